@@ -1,0 +1,47 @@
+//! Prints the outcome of every planner variant on every embedded scenario
+//! for every preset, forward and reverse.
+//!
+//! `cargo run --release -p adapark-core --example outcomes [scenario]`
+
+use std::sync::Arc;
+
+use adapark_core::control::{PlannerConfig, PlannerVariant};
+use adapark_core::sim::{Control, Episode, EpisodeConfig, Outcome};
+use adapark_core::vehicle::all_presets;
+use adapark_core::world::{embedded, embedded_names};
+
+fn main() {
+    let only: Option<String> = std::env::args().nth(1);
+    for name in embedded_names() {
+        if only.as_deref().is_some_and(|o| o != name) {
+            continue;
+        }
+        let scenario = Arc::new(embedded(name).expect("embedded scenario"));
+        for reverse in [false, true] {
+            println!("== {name} {}", if reverse { "reverse" } else { "forward" });
+            for v in all_presets() {
+                let mut line = format!("{:12}", v.name);
+                for variant in [PlannerVariant::Static, PlannerVariant::DimensionAware, PlannerVariant::Adaptive] {
+                    let config = EpisodeConfig { reverse, planner: PlannerConfig::variant(variant), ..Default::default() };
+                    let mut ep = Episode::new(Arc::clone(&scenario), v.clone(), config, 0).expect("episode");
+                    while ep.outcome == Outcome::Running {
+                        ep.tick(Control::Planner(Default::default())).expect("tick");
+                    }
+                    let m = &ep.metrics;
+                    line += &format!(
+                        " | {:?} {:9} t{:4} clr{:5.2} k[{:.2} {:.2} {:.2}]{}",
+                        variant,
+                        ep.outcome.as_str(),
+                        m.steps,
+                        m.min_clearance_m,
+                        m.final_k[0],
+                        m.final_k[1],
+                        m.final_k[2],
+                        if m.stalled { " stalled" } else { "" }
+                    );
+                }
+                println!("{line}");
+            }
+        }
+    }
+}

@@ -1,0 +1,190 @@
+//! The 12 ultrasonic sensors on the vehicle perimeter (paper Fig. 3).
+
+use rand::{Rng, RngExt};
+use serde::{Deserialize, Serialize};
+
+use super::cone::Beam;
+use crate::vehicle::VehicleSpec;
+use crate::world::World;
+
+/// Number of sensors on the perimeter.
+pub const SENSOR_COUNT: usize = 12;
+
+/// Where a sensor sits and where it points, in the body frame: x forward
+/// from the body centre and y to the left, as fractions of L/2 and W/2; the
+/// direction in radians from the heading (positive to the left).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SensorMount {
+    /// x position as a fraction of L/2 (1 = front bumper).
+    pub x_frac: f64,
+    /// y position as a fraction of W/2 (1 = left side).
+    pub y_frac: f64,
+    /// Axis direction relative to the heading, radians.
+    pub angle_rad: f64,
+}
+
+/// The layout of paper Fig. 3 as we read it, counter-clockwise numbering
+/// S1..S12 from the left side: S1 mid-left (90°), S2 left near the front
+/// (60°), S3 front-left corner (30°), S4 front (0°), S5 front-right corner
+/// (−30°), S6 right near the front (−60°), S7 mid-right (−90°), S8 right near
+/// the rear (−120°), S9 rear-right corner (−150°), S10 rear (180°), S11
+/// rear-left corner (150°), S12 left near the rear (120°). The mid-side
+/// sensors S1 and S7 belong to both the front and the rear half.
+pub const DEFAULT_LAYOUT: [SensorMount; SENSOR_COUNT] = {
+    const D: f64 = std::f64::consts::PI / 180.0;
+    [
+        SensorMount { x_frac: 0.0, y_frac: 1.0, angle_rad: 90.0 * D },
+        SensorMount { x_frac: 0.85, y_frac: 1.0, angle_rad: 60.0 * D },
+        SensorMount { x_frac: 1.0, y_frac: 0.8, angle_rad: 30.0 * D },
+        SensorMount { x_frac: 1.0, y_frac: 0.0, angle_rad: 0.0 },
+        SensorMount { x_frac: 1.0, y_frac: -0.8, angle_rad: -30.0 * D },
+        SensorMount { x_frac: 0.85, y_frac: -1.0, angle_rad: -60.0 * D },
+        SensorMount { x_frac: 0.0, y_frac: -1.0, angle_rad: -90.0 * D },
+        SensorMount { x_frac: -0.85, y_frac: -1.0, angle_rad: -120.0 * D },
+        SensorMount { x_frac: -1.0, y_frac: -0.8, angle_rad: -150.0 * D },
+        SensorMount { x_frac: -1.0, y_frac: 0.0, angle_rad: 180.0 * D },
+        SensorMount { x_frac: -1.0, y_frac: 0.8, angle_rad: 150.0 * D },
+        SensorMount { x_frac: -0.85, y_frac: 1.0, angle_rad: 120.0 * D },
+    ]
+};
+
+/// Sensor model. The paper gives no range, beam or noise; these defaults
+/// follow common automotive parking sensors (about 0.15 m to 2.5-5 m, a
+/// beam of a few tens of degrees).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SensorConfig {
+    /// Shortest distance reported, metres (closer echoes read this).
+    pub min_range_m: f64,
+    /// Longest distance reported, metres (no echo reads this).
+    pub max_range_m: f64,
+    /// Half of the beam's opening angle, radians.
+    pub half_angle_rad: f64,
+    /// Standard deviation of the Gaussian range noise, metres (0: none).
+    pub noise_std_m: f64,
+    /// Probability that a reading is lost and reads `max_range_m`.
+    pub dropout_probability: f64,
+    /// Mounts of S1..S12.
+    pub layout: [SensorMount; SENSOR_COUNT],
+}
+
+impl Default for SensorConfig {
+    fn default() -> Self {
+        SensorConfig {
+            min_range_m: 0.15,
+            max_range_m: 5.0,
+            half_angle_rad: 15f64.to_radians(),
+            noise_std_m: 0.0,
+            dropout_probability: 0.0,
+            layout: DEFAULT_LAYOUT,
+        }
+    }
+}
+
+impl SensorConfig {
+    /// Checks the ranges; the message names the field.
+    pub fn validate(&self) -> Result<(), String> {
+        if !(self.min_range_m.is_finite() && self.min_range_m >= 0.0) {
+            return Err(format!("sensors.min_range_m must be finite and >= 0, got {}", self.min_range_m));
+        }
+        if !(self.max_range_m.is_finite() && self.max_range_m > self.min_range_m && self.max_range_m <= 50.0) {
+            return Err(format!(
+                "sensors.max_range_m must be above min_range_m and at most 50 m, got {}",
+                self.max_range_m
+            ));
+        }
+        if !(self.half_angle_rad > 0.0 && self.half_angle_rad < 1.4) {
+            return Err(format!("sensors.half_angle_rad must be in (0, 1.4) rad, got {}", self.half_angle_rad));
+        }
+        if !(self.noise_std_m.is_finite() && (0.0..=5.0).contains(&self.noise_std_m)) {
+            return Err(format!("sensors.noise_std_m must be in [0, 5] m, got {}", self.noise_std_m));
+        }
+        if !(0.0..=1.0).contains(&self.dropout_probability) {
+            return Err(format!("sensors.dropout_probability must be in [0, 1], got {}", self.dropout_probability));
+        }
+        if self.layout.iter().any(|m| !(m.x_frac.is_finite() && m.y_frac.is_finite() && m.angle_rad.is_finite())) {
+            return Err("sensors.layout must hold finite numbers".into());
+        }
+        Ok(())
+    }
+}
+
+/// The 12 sensors of one vehicle.
+#[derive(Debug, Clone)]
+pub struct UltrasonicArray {
+    /// Sensor model.
+    pub config: SensorConfig,
+    /// Mount positions in the body frame, metres from the body centre.
+    offsets: [[f64; 2]; SENSOR_COUNT],
+}
+
+impl UltrasonicArray {
+    /// The array of `config` on `vehicle`.
+    pub fn new(config: SensorConfig, vehicle: &VehicleSpec) -> Self {
+        let (hl, hw) = (0.5 * vehicle.length_m, 0.5 * vehicle.width_m);
+        let offsets = config.layout.map(|m| [m.x_frac * hl, m.y_frac * hw]);
+        UltrasonicArray { config, offsets }
+    }
+
+    /// Reads all sensors for a body centred at `center` (metres) with
+    /// `heading` (radians), writing metres into `out`.
+    pub fn read<R: Rng>(&self, world: &World, center: [f64; 2], heading: f64, rng: &mut R, out: &mut [f64; SENSOR_COUNT]) {
+        let cfg = &self.config;
+        let (s, c) = heading.sin_cos();
+        // Candidate bodies: those whose bounding circle comes within range
+        // of the vehicle's sensor envelope.
+        let reach = cfg.max_range_m
+            + self.offsets.iter().map(|o| (o[0] * o[0] + o[1] * o[1]).sqrt()).fold(0.0, f64::max);
+        let mut near: [usize; 64] = [0; 64];
+        let mut count = 0;
+        let mut overflow = false;
+        for (i, body) in world.bodies.iter().enumerate() {
+            if !body.active {
+                continue;
+            }
+            let (bc, br) = body.shape.bounding_circle();
+            let d = ((bc[0] - center[0]).powi(2) + (bc[1] - center[1]).powi(2)).sqrt();
+            if d - br <= reach {
+                if count < near.len() {
+                    near[count] = i;
+                    count += 1;
+                } else {
+                    overflow = true;
+                }
+            }
+        }
+        for (k, (mount, off)) in cfg.layout.iter().zip(&self.offsets).enumerate() {
+            let origin = [center[0] + c * off[0] - s * off[1], center[1] + s * off[0] + c * off[1]];
+            let beam = Beam::new(origin, heading + mount.angle_rad, cfg.half_angle_rad);
+            let mut best = f64::INFINITY;
+            let mut consider = |body: &crate::world::Body| {
+                let (bc, br) = body.shape.bounding_circle();
+                let d = ((bc[0] - origin[0]).powi(2) + (bc[1] - origin[1]).powi(2)).sqrt();
+                if d - br < best.min(cfg.max_range_m) {
+                    best = best.min(beam.distance_to(&body.shape));
+                }
+            };
+            if overflow {
+                world.active().for_each(&mut consider);
+            } else {
+                near[..count].iter().for_each(|&i| consider(&world.bodies[i]));
+            }
+            let mut reading = best.clamp(cfg.min_range_m, cfg.max_range_m);
+            if cfg.noise_std_m > 0.0 && reading < cfg.max_range_m {
+                reading = (reading + cfg.noise_std_m * standard_normal(rng)).clamp(cfg.min_range_m, cfg.max_range_m);
+            }
+            if cfg.dropout_probability > 0.0 && rng.random::<f64>() < cfg.dropout_probability {
+                reading = cfg.max_range_m;
+            }
+            out[k] = reading;
+        }
+    }
+}
+
+/// A standard normal deviate by the Box-Muller transform (fixed algorithm,
+/// so results do not change with a rand release).
+pub fn standard_normal<R: Rng>(rng: &mut R) -> f64 {
+    let u1: f64 = 1.0 - rng.random::<f64>();
+    let u2: f64 = rng.random::<f64>();
+    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+}

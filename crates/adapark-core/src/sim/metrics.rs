@@ -1,0 +1,55 @@
+//! What an episode records.
+
+use serde::{Deserialize, Serialize};
+
+use crate::control::Mode;
+
+/// Metrics of one episode (SI units).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Metrics {
+    /// Control ticks done.
+    pub steps: u32,
+    /// Distance travelled by the rear axle, metres.
+    pub path_length_m: f64,
+    /// Smallest distance between the footprint and any wall or obstacle
+    /// over the episode, metres (0 on a collision).
+    pub min_clearance_m: f64,
+    /// Distance from the final body centre to the goal, metres (set at the
+    /// end).
+    pub final_position_error_m: f64,
+    /// Absolute final heading error, radians (set at the end).
+    pub final_heading_error_rad: f64,
+    /// Sum of the absolute steering changes, radians.
+    pub steering_effort_rad: f64,
+    /// Ticks driven by the avoidance controller.
+    pub avoiding_ticks: u32,
+    /// K1, K2, K3 at the latest tick.
+    pub final_k: [f64; 3],
+    /// The planner stopped at the goal's station in an invalid pose.
+    pub stalled: bool,
+    /// What the car hit, on a collision.
+    pub collided_with: Option<String>,
+}
+
+/// One tick of the trace (for plots of the path and of the factors).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TraceRow {
+    /// Time, seconds.
+    pub time_s: f64,
+    /// Body-centre x, metres.
+    pub x_m: f64,
+    /// Body-centre y, metres.
+    pub y_m: f64,
+    /// Heading, radians.
+    pub heading_rad: f64,
+    /// Steering angle, radians.
+    pub steer_rad: f64,
+    /// Signed speed, metres per second.
+    pub speed_m_s: f64,
+    /// K1, K2, K3.
+    pub k: [f64; 3],
+    /// d1, d2, d3, metres.
+    pub groups_m: [f64; 3],
+    /// Controller in charge.
+    pub mode: Mode,
+}

@@ -1,0 +1,16 @@
+//! One episode: tick, collision, parking success, metrics, reward and
+//! observation.
+
+mod config;
+mod episode;
+mod error;
+mod metrics;
+mod observation;
+mod reward;
+
+pub use config::EpisodeConfig;
+pub use episode::{Control, Episode, Outcome, MAX_SUBSTEP_M};
+pub use error::SimError;
+pub use metrics::{Metrics, TraceRow};
+pub use observation::{OBS_NAMES, OBS_SIZE};
+pub use reward::{RewardConfig, RewardTerms};

@@ -1,0 +1,112 @@
+//! Kinematic bicycle model with the rear axle as reference point.
+
+use serde::{Deserialize, Serialize};
+
+/// Planar pose: position of the rear-axle centre (metres) and heading
+/// (radians, counter-clockwise from +x).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Pose {
+    /// x position, metres.
+    pub x: f64,
+    /// y position, metres.
+    pub y: f64,
+    /// Heading, radians, counter-clockwise from the +x axis.
+    pub heading: f64,
+}
+
+/// Advances a pose along the arc driven at constant speed and steering angle.
+///
+/// `speed_m_s` is signed (negative in reverse), `steer_rad` is the virtual
+/// front-wheel angle (positive turns left), `wheelbase_m` in metres and
+/// `dt_s` in seconds. The integration is exact for the kinematic model: the
+/// rear axle moves on a circle of curvature tan(δ)/wheelbase, or on a
+/// straight line when the curvature is below 1e-9 1/m.
+#[inline]
+pub fn advance(pose: Pose, speed_m_s: f64, steer_rad: f64, wheelbase_m: f64, dt_s: f64) -> Pose {
+    let distance = speed_m_s * dt_s;
+    let curvature = steer_rad.tan() / wheelbase_m;
+    let (s0, c0) = pose.heading.sin_cos();
+    if curvature.abs() < 1e-9 {
+        return Pose {
+            x: pose.x + distance * c0,
+            y: pose.y + distance * s0,
+            heading: pose.heading,
+        };
+    }
+    let turn = distance * curvature;
+    let heading = pose.heading + turn;
+    let (s1, c1) = heading.sin_cos();
+    Pose {
+        x: pose.x + (s1 - s0) / curvature,
+        y: pose.y + (c0 - c1) / curvature,
+        heading: wrap_angle(heading),
+    }
+}
+
+/// Wraps an angle into (−π, π], radians.
+#[inline]
+pub fn wrap_angle(angle: f64) -> f64 {
+    use std::f64::consts::PI;
+    let mut a = angle % (2.0 * PI);
+    if a > PI {
+        a -= 2.0 * PI;
+    } else if a <= -PI {
+        a += 2.0 * PI;
+    }
+    a
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn straight_line_forward_and_reverse() {
+        let p = advance(Pose::default(), 2.0, 0.0, 2.5, 0.5);
+        assert!((p.x - 1.0).abs() < 1e-12 && p.y.abs() < 1e-12);
+        let p = advance(Pose::default(), -2.0, 0.0, 2.5, 0.5);
+        assert!((p.x + 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn arc_matches_many_small_steps() {
+        let start = Pose { x: 1.0, y: 2.0, heading: 0.3 };
+        let exact = advance(start, 1.5, 0.4, 2.6, 1.0);
+        let mut p = start;
+        let n = 100_000;
+        for _ in 0..n {
+            let (s, c) = p.heading.sin_cos();
+            let v = 1.5;
+            let dt = 1.0 / n as f64;
+            p.x += v * c * dt;
+            p.y += v * s * dt;
+            p.heading += v * 0.4f64.tan() / 2.6 * dt;
+        }
+        assert!((exact.x - p.x).abs() < 1e-4);
+        assert!((exact.y - p.y).abs() < 1e-4);
+        assert!((exact.heading - p.heading).abs() < 1e-6);
+    }
+
+    #[test]
+    fn full_circle_returns_home() {
+        let wb = 2.5;
+        let delta: f64 = 0.5;
+        let radius = wb / delta.tan();
+        let circumference = 2.0 * std::f64::consts::PI * radius;
+        let p = advance(Pose::default(), circumference, delta, wb, 1.0);
+        assert!(p.x.abs() < 1e-9 && p.y.abs() < 1e-9);
+        // Reverse with left lock turns clockwise.
+        let q = advance(Pose::default(), -1.0, delta, wb, 0.1);
+        assert!(q.heading < 0.0);
+    }
+
+    #[test]
+    fn wrap_angle_range() {
+        use std::f64::consts::PI;
+        for a in [-10.0, -PI, 0.0, PI, 3.5, 100.0] {
+            let w = wrap_angle(a);
+            assert!(w > -PI - 1e-12 && w <= PI + 1e-12);
+            assert!(((a - w) / (2.0 * PI)).fract().abs() < 1e-9 || ((a - w) / (2.0 * PI)).fract().abs() > 1.0 - 1e-9);
+        }
+    }
+}

@@ -1,0 +1,300 @@
+//! Obstacle shapes: the serde form and the convex geometry the sensors and
+//! the collision test use.
+
+use parry2d_f64::math::{Pose, Vector};
+use parry2d_f64::shape::{Ball, ConvexPolygon, Cuboid, SharedShape};
+use serde::{Deserialize, Serialize};
+
+use super::ScenarioError;
+
+/// Thinnest obstacle accepted, metres. Together with the collision
+/// sub-step (see [`crate::sim::MAX_SUBSTEP_M`]) it rules out tunnelling.
+pub const MIN_THICKNESS_M: f64 = 0.1;
+
+/// Largest coordinate accepted anywhere in a scenario, metres.
+pub const MAX_COORDINATE_M: f64 = 1000.0;
+
+/// Most vertices accepted in one polygon.
+pub const MAX_POLYGON_VERTICES: usize = 64;
+
+/// The shape of an obstacle as written in a scenario file (metres, radians).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ShapeSpec {
+    /// A rectangle of `size` = [length along its own x, width], centred at
+    /// `center`, rotated by `angle_rad` counter-clockwise.
+    Box {
+        /// Centre, metres.
+        center: [f64; 2],
+        /// Full extents [x, y] before rotation, metres.
+        size: [f64; 2],
+        /// Rotation, radians counter-clockwise.
+        #[serde(default)]
+        angle_rad: f64,
+    },
+    /// A disc.
+    Circle {
+        /// Centre, metres.
+        center: [f64; 2],
+        /// Radius, metres.
+        radius: f64,
+    },
+    /// A convex polygon, vertices in metres (any orientation; made
+    /// counter-clockwise when loaded).
+    Polygon {
+        /// Vertices, metres.
+        points: Vec<[f64; 2]>,
+    },
+}
+
+impl ShapeSpec {
+    /// Checks sizes and coordinates; `path` names the field in errors.
+    pub fn validate(&self, path: &str) -> Result<(), ScenarioError> {
+        let coord = |p: [f64; 2], what: &str| -> Result<(), ScenarioError> {
+            if !p[0].is_finite() || !p[1].is_finite() || p[0].abs() > MAX_COORDINATE_M || p[1].abs() > MAX_COORDINATE_M {
+                return Err(ScenarioError::field(
+                    format!("{path}.{what}"),
+                    format!("must be finite and within ±{MAX_COORDINATE_M} m, got {p:?}"),
+                ));
+            }
+            Ok(())
+        };
+        match self {
+            ShapeSpec::Box { center, size, angle_rad } => {
+                coord(*center, "center")?;
+                if !angle_rad.is_finite() {
+                    return Err(ScenarioError::field(format!("{path}.angle_rad"), "must be finite".into()));
+                }
+                for s in size {
+                    if !s.is_finite() || *s < MIN_THICKNESS_M || *s > MAX_COORDINATE_M {
+                        return Err(ScenarioError::field(
+                            format!("{path}.size"),
+                            format!("each side must be between {MIN_THICKNESS_M} and {MAX_COORDINATE_M} m, got {size:?}"),
+                        ));
+                    }
+                }
+            }
+            ShapeSpec::Circle { center, radius } => {
+                coord(*center, "center")?;
+                if !radius.is_finite() || *radius < 0.5 * MIN_THICKNESS_M || *radius > MAX_COORDINATE_M {
+                    return Err(ScenarioError::field(
+                        format!("{path}.radius"),
+                        format!("must be between {} and {MAX_COORDINATE_M} m, got {radius}", 0.5 * MIN_THICKNESS_M),
+                    ));
+                }
+            }
+            ShapeSpec::Polygon { points } => {
+                if points.len() < 3 || points.len() > MAX_POLYGON_VERTICES {
+                    return Err(ScenarioError::field(
+                        format!("{path}.points"),
+                        format!("needs 3 to {MAX_POLYGON_VERTICES} vertices, got {}", points.len()),
+                    ));
+                }
+                for (i, p) in points.iter().enumerate() {
+                    coord(*p, &format!("points[{i}]"))?;
+                }
+                let poly = ConvexShape::from_spec(self);
+                if poly.is_none() {
+                    return Err(ScenarioError::field(
+                        format!("{path}.points"),
+                        "must form a convex polygon with no repeated vertices".into(),
+                    ));
+                }
+                if let Some(ConvexShape::Polygon { min_width, .. }) = poly {
+                    if min_width < MIN_THICKNESS_M {
+                        return Err(ScenarioError::field(
+                            format!("{path}.points"),
+                            format!("polygon is {min_width:.3} m thin; the minimum is {MIN_THICKNESS_M} m"),
+                        ));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The same shape moved by `offset` (metres).
+    pub fn translated(&self, offset: [f64; 2]) -> ShapeSpec {
+        let m = |p: [f64; 2]| [p[0] + offset[0], p[1] + offset[1]];
+        match self {
+            ShapeSpec::Box { center, size, angle_rad } => ShapeSpec::Box { center: m(*center), size: *size, angle_rad: *angle_rad },
+            ShapeSpec::Circle { center, radius } => ShapeSpec::Circle { center: m(*center), radius: *radius },
+            ShapeSpec::Polygon { points } => ShapeSpec::Polygon { points: points.iter().map(|p| m(*p)).collect() },
+        }
+    }
+
+    /// A reference point of the shape (its centre or first vertex), metres.
+    pub fn anchor(&self) -> [f64; 2] {
+        match self {
+            ShapeSpec::Box { center, .. } | ShapeSpec::Circle { center, .. } => *center,
+            ShapeSpec::Polygon { points } => points.first().copied().unwrap_or([0.0, 0.0]),
+        }
+    }
+}
+
+/// A convex obstacle in world coordinates, ready for sensing and collision.
+#[derive(Debug, Clone)]
+pub enum ConvexShape {
+    /// Counter-clockwise convex polygon.
+    Polygon {
+        /// Vertices, counter-clockwise, metres.
+        vertices: Vec<[f64; 2]>,
+        /// Outward unit normal of the edge from vertex i to i+1.
+        normals: Vec<[f64; 2]>,
+        /// Centre of the bounding circle, metres.
+        center: [f64; 2],
+        /// Radius of the bounding circle, metres.
+        radius: f64,
+        /// Smallest width across the polygon, metres.
+        min_width: f64,
+    },
+    /// Disc.
+    Circle {
+        /// Centre, metres.
+        center: [f64; 2],
+        /// Radius, metres.
+        radius: f64,
+    },
+}
+
+impl ConvexShape {
+    /// Builds the world geometry of a spec; `None` for a degenerate or
+    /// non-convex polygon.
+    pub fn from_spec(spec: &ShapeSpec) -> Option<ConvexShape> {
+        match spec {
+            ShapeSpec::Box { center, size, angle_rad } => {
+                let (s, c) = angle_rad.sin_cos();
+                let (hx, hy) = (0.5 * size[0], 0.5 * size[1]);
+                let corners = [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)]
+                    .map(|(x, y)| [center[0] + c * x - s * y, center[1] + s * x + c * y]);
+                Self::polygon(corners.to_vec())
+            }
+            ShapeSpec::Circle { center, radius } => Some(ConvexShape::Circle { center: *center, radius: *radius }),
+            ShapeSpec::Polygon { points } => Self::polygon(points.clone()),
+        }
+    }
+
+    fn polygon(mut vertices: Vec<[f64; 2]>) -> Option<ConvexShape> {
+        let n = vertices.len();
+        if n < 3 {
+            return None;
+        }
+        let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+        let area2: f64 = (0..n).map(|i| cross([0.0, 0.0], vertices[i], vertices[(i + 1) % n])).sum();
+        if area2.abs() < 1e-12 {
+            return None;
+        }
+        if area2 < 0.0 {
+            vertices.reverse();
+        }
+        for i in 0..n {
+            if cross(vertices[i], vertices[(i + 1) % n], vertices[(i + 2) % n]) <= 1e-12 {
+                return None;
+            }
+        }
+        let mut normals = Vec::with_capacity(n);
+        for i in 0..n {
+            let (a, b) = (vertices[i], vertices[(i + 1) % n]);
+            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+            let len = (dx * dx + dy * dy).sqrt();
+            normals.push([dy / len, -dx / len]);
+        }
+        let cx = vertices.iter().map(|v| v[0]).sum::<f64>() / n as f64;
+        let cy = vertices.iter().map(|v| v[1]).sum::<f64>() / n as f64;
+        let radius = vertices
+            .iter()
+            .map(|v| ((v[0] - cx).powi(2) + (v[1] - cy).powi(2)).sqrt())
+            .fold(0.0, f64::max);
+        // Width of a convex polygon: the smallest, over edges, of the
+        // largest distance of a vertex behind that edge.
+        let min_width = (0..n)
+            .map(|i| {
+                let a = vertices[i];
+                vertices
+                    .iter()
+                    .map(|v| -((v[0] - a[0]) * normals[i][0] + (v[1] - a[1]) * normals[i][1]))
+                    .fold(0.0, f64::max)
+            })
+            .fold(f64::INFINITY, f64::min);
+        Some(ConvexShape::Polygon { vertices, normals, center: [cx, cy], radius, min_width })
+    }
+
+    /// Centre and radius of a circle that contains the shape, metres.
+    #[inline]
+    pub fn bounding_circle(&self) -> ([f64; 2], f64) {
+        match self {
+            ConvexShape::Polygon { center, radius, .. } | ConvexShape::Circle { center, radius } => (*center, *radius),
+        }
+    }
+
+    /// Moves the shape by `offset`, metres.
+    pub fn translate(&mut self, offset: [f64; 2]) {
+        match self {
+            ConvexShape::Polygon { vertices, center, .. } => {
+                for v in vertices.iter_mut() {
+                    v[0] += offset[0];
+                    v[1] += offset[1];
+                }
+                center[0] += offset[0];
+                center[1] += offset[1];
+            }
+            ConvexShape::Circle { center, .. } => {
+                center[0] += offset[0];
+                center[1] += offset[1];
+            }
+        }
+    }
+
+    /// The parry2d shape and pose of this obstacle, for collision tests.
+    pub fn to_parry(&self) -> (SharedShape, Pose) {
+        match self {
+            ConvexShape::Circle { center, radius } => (
+                SharedShape::new(Ball::new(*radius)),
+                Pose::translation(center[0], center[1]),
+            ),
+            ConvexShape::Polygon { vertices, .. } => {
+                let pts: Vec<Vector> = vertices.iter().map(|v| Vector::new(v[0], v[1])).collect();
+                match ConvexPolygon::from_convex_polyline(pts) {
+                    Some(poly) => (SharedShape::new(poly), Pose::IDENTITY),
+                    // Unreachable for validated shapes; a tiny cuboid keeps
+                    // the caller total.
+                    None => (
+                        SharedShape::new(Cuboid::new(Vector::new(1e-3, 1e-3))),
+                        Pose::translation(vertices[0][0], vertices[0][1]),
+                    ),
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn box_becomes_ccw_polygon() {
+        let s = ConvexShape::from_spec(&ShapeSpec::Box { center: [1.0, 2.0], size: [2.0, 1.0], angle_rad: 0.0 }).unwrap();
+        match s {
+            ConvexShape::Polygon { vertices, normals, min_width, radius, .. } => {
+                assert_eq!(vertices[0], [0.0, 1.5]);
+                assert_eq!(normals[0], [0.0, -1.0]);
+                assert!((min_width - 1.0).abs() < 1e-12);
+                assert!((radius - 1.25f64.sqrt()).abs() < 1e-12);
+            }
+            ConvexShape::Circle { .. } => panic!("expected polygon"),
+        }
+    }
+
+    #[test]
+    fn rejects_bad_shapes() {
+        let thin = ShapeSpec::Box { center: [0.0, 0.0], size: [2.0, 0.01], angle_rad: 0.0 };
+        assert!(thin.validate("obstacles[0].shape").unwrap_err().to_string().contains("obstacles[0].shape.size"));
+        let concave = ShapeSpec::Polygon { points: vec![[0.0, 0.0], [2.0, 0.0], [1.0, 0.2], [2.0, 2.0], [0.0, 2.0]] };
+        assert!(concave.validate("p").is_err());
+        let nan = ShapeSpec::Circle { center: [f64::NAN, 0.0], radius: 1.0 };
+        assert!(nan.validate("p").is_err());
+        let cw = ShapeSpec::Polygon { points: vec![[0.0, 0.0], [0.0, 1.0], [1.0, 1.0], [1.0, 0.0]] };
+        assert!(cw.validate("p").is_ok());
+    }
+}

@@ -1,0 +1,197 @@
+//! The world during an episode: which obstacles are present and where.
+
+use std::sync::Arc;
+
+use parry2d_f64::math::Pose;
+use parry2d_f64::shape::SharedShape;
+
+use super::{Appearance, ConvexShape, Scenario, ShapeSpec, Wall};
+
+/// Thickness of the boundary walls that close the world, metres.
+pub const BOUNDARY_THICKNESS_M: f64 = 0.5;
+
+/// One obstacle as simulated.
+#[derive(Debug, Clone)]
+pub struct Body {
+    /// Geometry at the current time, world coordinates.
+    pub shape: ConvexShape,
+    /// parry2d shape at its initial place.
+    pub parry: SharedShape,
+    /// Pose of `parry` at its initial place.
+    pub parry_pose: Pose,
+    /// Displacement since the initial place, metres.
+    pub offset: [f64; 2],
+    /// Present now.
+    pub active: bool,
+    /// Index in the scenario's obstacle list, or `None` for walls.
+    pub obstacle: Option<usize>,
+    /// Moves at some time.
+    pub moving: bool,
+    appear_time_s: f64,
+}
+
+impl Body {
+    fn new(spec: &ShapeSpec, obstacle: Option<usize>, active: bool, moving: bool) -> Option<Body> {
+        let shape = ConvexShape::from_spec(spec)?;
+        let (parry, parry_pose) = shape.to_parry();
+        Some(Body { shape, parry, parry_pose, offset: [0.0, 0.0], active, obstacle, moving, appear_time_s: 0.0 })
+    }
+
+    /// Current pose of the parry shape.
+    #[inline]
+    pub fn pose(&self) -> Pose {
+        let mut p = self.parry_pose;
+        p.translation.x += self.offset[0];
+        p.translation.y += self.offset[1];
+        p
+    }
+}
+
+/// The bodies of a scenario and the clock that moves them.
+#[derive(Debug, Clone)]
+pub struct World {
+    /// The scenario being simulated.
+    pub scenario: Arc<Scenario>,
+    /// Walls first (boundary, then the scenario's), then obstacles in order.
+    pub bodies: Vec<Body>,
+    /// Largest distance any obstacle moved in the last update, metres.
+    pub last_max_displacement_m: f64,
+    first_obstacle: usize,
+}
+
+impl World {
+    /// Builds the world of a validated scenario.
+    pub fn new(scenario: Arc<Scenario>) -> World {
+        let (w, h, t) = (scenario.world.width_m, scenario.world.height_m, BOUNDARY_THICKNESS_M);
+        let boundary = [
+            Wall { from: [0.0, 0.0], to: [w, 0.0], thickness_m: t },
+            Wall { from: [w, 0.0], to: [w, h], thickness_m: t },
+            Wall { from: [w, h], to: [0.0, h], thickness_m: t },
+            Wall { from: [0.0, h], to: [0.0, 0.0], thickness_m: t },
+        ];
+        // Boundary walls are thickened outwards: reverse them so the left
+        // side (where thickness goes) is outside.
+        let mut bodies: Vec<Body> = boundary
+            .iter()
+            .map(|wall| Wall { from: wall.to, to: wall.from, thickness_m: wall.thickness_m })
+            .chain(scenario.walls.iter().copied())
+            .filter_map(|wall| Body::new(&wall.to_shape(), None, true, false))
+            .collect();
+        let first_obstacle = bodies.len();
+        for (i, ob) in scenario.obstacles.iter().enumerate() {
+            let active = matches!(ob.appear, Appearance::Always);
+            if let Some(body) = Body::new(&ob.shape, Some(i), active, ob.motion.is_some()) {
+                bodies.push(body);
+            }
+        }
+        World { scenario, bodies, last_max_displacement_m: 0.0, first_obstacle }
+    }
+
+    /// Moves obstacles and lets them appear for time `time_s` (seconds since
+    /// the start) with the car's body centre at `car_x_m`.
+    pub fn update(&mut self, time_s: f64, car_x_m: f64) {
+        self.last_max_displacement_m = 0.0;
+        let scenario = Arc::clone(&self.scenario);
+        for body in &mut self.bodies[self.first_obstacle..] {
+            let Some(i) = body.obstacle else { continue };
+            let ob = &scenario.obstacles[i];
+            if !body.active {
+                body.active = match ob.appear {
+                    Appearance::Always => true,
+                    Appearance::AtTime { time_s: t } => time_s >= t,
+                    Appearance::WhenCarPasses { x_m } => car_x_m >= x_m,
+                };
+                if body.active {
+                    body.appeared_at(time_s);
+                }
+            }
+            if !(body.active && body.moving) {
+                continue;
+            }
+            if let Some(motion) = &ob.motion {
+                let anchor = ob.shape.anchor();
+                let since = (time_s - body.appear_time()).max(0.0);
+                let target = position_on_path(anchor, &motion.waypoints, motion.speed_m_s * since, motion.looped);
+                let delta = [target[0] - anchor[0] - body.offset[0], target[1] - anchor[1] - body.offset[1]];
+                body.shape.translate(delta);
+                body.offset = [target[0] - anchor[0], target[1] - anchor[1]];
+                let moved = (delta[0] * delta[0] + delta[1] * delta[1]).sqrt();
+                self.last_max_displacement_m = self.last_max_displacement_m.max(moved);
+            }
+        }
+    }
+
+    /// The active bodies.
+    #[inline]
+    pub fn active(&self) -> impl Iterator<Item = &Body> {
+        self.bodies.iter().filter(|b| b.active)
+    }
+}
+
+impl Body {
+    fn appeared_at(&mut self, time_s: f64) {
+        self.appear_time_s = time_s;
+    }
+    fn appear_time(&self) -> f64 {
+        self.appear_time_s
+    }
+}
+
+/// The point at arc length `s` (metres) along the polyline `start`,
+/// `waypoints...` (closed back to `start` when `looped`).
+pub fn position_on_path(start: [f64; 2], waypoints: &[[f64; 2]], mut s: f64, looped: bool) -> [f64; 2] {
+    let mut pts = Vec::with_capacity(waypoints.len() + 2);
+    pts.push(start);
+    pts.extend_from_slice(waypoints);
+    if looped {
+        pts.push(start);
+    }
+    let seg_len = |a: [f64; 2], b: [f64; 2]| ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+    let total: f64 = pts.windows(2).map(|w| seg_len(w[0], w[1])).sum();
+    if total <= 0.0 {
+        return start;
+    }
+    if looped {
+        s %= total;
+    }
+    for w in pts.windows(2) {
+        let l = seg_len(w[0], w[1]);
+        if s <= l {
+            let f = if l > 0.0 { s / l } else { 0.0 };
+            return [w[0][0] + f * (w[1][0] - w[0][0]), w[0][1] + f * (w[1][1] - w[0][1])];
+        }
+        s -= l;
+    }
+    *pts.last().unwrap_or(&start)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn path_positions() {
+        let p = position_on_path([0.0, 0.0], &[[2.0, 0.0], [2.0, 2.0]], 3.0, false);
+        assert_eq!(p, [2.0, 1.0]);
+        let p = position_on_path([0.0, 0.0], &[[2.0, 0.0], [2.0, 2.0]], 30.0, false);
+        assert_eq!(p, [2.0, 2.0]);
+        let p = position_on_path([0.0, 0.0], &[[1.0, 0.0]], 2.5, true);
+        assert!((p[0] - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn obstacles_appear_and_move() {
+        let sc = Arc::new(crate::world::embedded("valet-oncoming").unwrap());
+        let mut w = World::new(sc);
+        let n = w.bodies.len();
+        assert!(w.bodies[n - 1].active);
+        w.update(1.0, 0.0);
+        assert!(w.last_max_displacement_m > 1.0);
+        let sc = Arc::new(crate::world::embedded("paper-static").unwrap());
+        let mut w = World::new(sc);
+        let n = w.bodies.len();
+        assert!(!w.bodies[n - 1].active);
+        w.update(0.1, 3.3);
+        assert!(w.bodies[n - 1].active);
+    }
+}
