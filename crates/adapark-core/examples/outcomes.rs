@@ -12,6 +12,7 @@ use adapark_core::world::{embedded, embedded_names};
 
 fn main() {
     let only: Option<String> = std::env::args().nth(1);
+    let brief = std::env::var("BRIEF").is_ok();
     for name in embedded_names() {
         if only.as_deref().is_some_and(|o| o != name) {
             continue;
@@ -21,16 +22,34 @@ fn main() {
             println!("== {name} {}", if reverse { "reverse" } else { "forward" });
             for v in all_presets() {
                 let mut line = format!("{:12}", v.name);
-                for variant in [PlannerVariant::Static, PlannerVariant::DimensionAware, PlannerVariant::Adaptive] {
-                    let config = EpisodeConfig { reverse, planner: PlannerConfig::variant(variant), ..Default::default() };
-                    let mut ep = Episode::new(Arc::clone(&scenario), v.clone(), config, 0).expect("episode");
+                for variant in [
+                    PlannerVariant::Static,
+                    PlannerVariant::DimensionAware,
+                    PlannerVariant::Adaptive,
+                ] {
+                    let config = EpisodeConfig {
+                        reverse,
+                        planner: PlannerConfig::variant(variant),
+                        ..Default::default()
+                    };
+                    let mut ep =
+                        Episode::new(Arc::clone(&scenario), v.clone(), config, 0).expect("episode");
                     while ep.outcome == Outcome::Running {
                         ep.tick(Control::Planner(Default::default())).expect("tick");
                     }
                     let m = &ep.metrics;
+                    if brief {
+                        line += match (ep.outcome, m.stalled) {
+                            (Outcome::Parked, _) => " P",
+                            (Outcome::Collision, _) => " C",
+                            (_, true) => " s",
+                            _ => " T",
+                        };
+                        continue;
+                    }
                     line += &format!(
-                        " | {:?} {:9} t{:4} clr{:5.2} k[{:.2} {:.2} {:.2}]{}",
-                        variant,
+                        " | {:>15} {:9} t{:4} clr{:5.2} k[{:.2} {:.2} {:.2}]{}",
+                        format!("{variant:?}"),
                         ep.outcome.as_str(),
                         m.steps,
                         m.min_clearance_m,

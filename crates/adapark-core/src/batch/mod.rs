@@ -49,7 +49,13 @@ impl Batch {
     /// Steps every lane `ticks` control ticks (stopping early in a lane that
     /// ends) with its control, writing observations into `obs` (lanes ×
     /// [`OBS_SIZE`]) and the per-lane results into `out`.
-    pub fn step(&mut self, controls: &[Control], ticks: u32, obs: &mut [f32], out: &mut [LaneStep]) -> Result<(), SimError> {
+    pub fn step(
+        &mut self,
+        controls: &[Control],
+        ticks: u32,
+        obs: &mut [f32],
+        out: &mut [LaneStep],
+    ) -> Result<(), SimError> {
         let n = self.lanes.len();
         if controls.len() != n || out.len() != n || obs.len() != n * OBS_SIZE {
             return Err(SimError::BadAction(format!(
@@ -60,12 +66,20 @@ impl Batch {
                 obs.len()
             )));
         }
-        let work = |((lane, control), (o, res)): ((&mut Episode, &Control), (&mut [f32], &mut LaneStep))| -> Result<(), SimError> {
+        let work = |((lane, control), (o, res)): (
+            (&mut Episode, &Control),
+            (&mut [f32], &mut LaneStep),
+        )|
+         -> Result<(), SimError> {
             *res = step_lane(lane, *control, ticks)?;
             lane.observe(o);
             Ok(())
         };
-        let zipped_par = self.lanes.par_iter_mut().zip(controls.par_iter()).zip(obs.par_chunks_mut(OBS_SIZE).zip(out.par_iter_mut()));
+        let zipped_par = self
+            .lanes
+            .par_iter_mut()
+            .zip(controls.par_iter())
+            .zip(obs.par_chunks_mut(OBS_SIZE).zip(out.par_iter_mut()));
         if n >= PARALLEL_MIN_LANES {
             zipped_par.try_for_each(work)
         } else {

@@ -51,9 +51,32 @@ pub fn distance_variable(name: &str, r: f64) -> LinguisticVariable {
         name,
         (0.0, 3.0 * r),
         vec![
-            Term::new("near", MembershipFunction::Trapezoid { a: -r, b: 0.0, c: 0.75 * r, d: r }),
-            Term::new("medium", MembershipFunction::Triangle { a: 0.75 * r, b: r, c: 1.25 * r }),
-            Term::new("far", MembershipFunction::Trapezoid { a: r, b: 1.25 * r, c: 3.0 * r, d: 4.0 * r }),
+            Term::new(
+                "near",
+                MembershipFunction::Trapezoid {
+                    a: -r,
+                    b: 0.0,
+                    c: 0.75 * r,
+                    d: r,
+                },
+            ),
+            Term::new(
+                "medium",
+                MembershipFunction::Triangle {
+                    a: 0.75 * r,
+                    b: r,
+                    c: 1.25 * r,
+                },
+            ),
+            Term::new(
+                "far",
+                MembershipFunction::Trapezoid {
+                    a: r,
+                    b: 1.25 * r,
+                    c: 3.0 * r,
+                    d: 4.0 * r,
+                },
+            ),
         ],
     )
 }
@@ -64,11 +87,27 @@ fn target_variable() -> LinguisticVariable {
         "target_steer",
         (-PI, PI),
         vec![
-            Term::new("nb", MembershipFunction::Trapezoid { a: -PI - 1.0, b: -PI, c: -0.6, d: -0.3 }),
+            Term::new(
+                "nb",
+                MembershipFunction::Trapezoid {
+                    a: -PI - 1.0,
+                    b: -PI,
+                    c: -0.6,
+                    d: -0.3,
+                },
+            ),
             Term::new("ns", t(-0.6, -0.3, 0.0)),
             Term::new("z", t(-0.3, 0.0, 0.3)),
             Term::new("ps", t(0.0, 0.3, 0.6)),
-            Term::new("pb", MembershipFunction::Trapezoid { a: 0.3, b: 0.6, c: PI, d: PI + 1.0 }),
+            Term::new(
+                "pb",
+                MembershipFunction::Trapezoid {
+                    a: 0.3,
+                    b: 0.6,
+                    c: PI,
+                    d: PI + 1.0,
+                },
+            ),
         ],
     )
 }
@@ -84,7 +123,14 @@ fn steering_variable() -> LinguisticVariable {
             .enumerate()
             .map(|(i, n)| {
                 let c = (i as f64 - 3.0) * third;
-                Term::new(*n, MembershipFunction::Triangle { a: c - third, b: c, c: c + third })
+                Term::new(
+                    *n,
+                    MembershipFunction::Triangle {
+                        a: c - third,
+                        b: c,
+                        c: c + third,
+                    },
+                )
             })
             .collect(),
     )
@@ -134,7 +180,10 @@ impl AvoidanceController {
             for d2 in 0..3 {
                 for d3 in 0..3 {
                     for t in 0..5 {
-                        rules.push(Rule::new(vec![Some(d1), Some(d2), Some(d3), Some(t)], rule_consequent(d1, d2, d3, t)));
+                        rules.push(Rule::new(
+                            vec![Some(d1), Some(d2), Some(d3), Some(t)],
+                            rule_consequent(d1, d2, d3, t),
+                        ));
                     }
                 }
             }
@@ -163,7 +212,10 @@ impl AvoidanceController {
     pub fn steer(&mut self, d: [f64; 3], target_rad: f64, radii: [f64; 3]) -> f64 {
         let x = [d[0], d[1], d[2], target_rad.clamp(-PI, PI)];
         let scales = [radii[0], radii[1], radii[2], 1.0];
-        self.system.evaluate_scaled(&x, &scales, &mut self.scratch).output.clamp(-1.0, 1.0)
+        self.system
+            .evaluate_scaled(&x, &scales, &mut self.scratch)
+            .output
+            .clamp(-1.0, 1.0)
     }
 }
 

@@ -57,7 +57,11 @@ impl AdaptiveFactors {
     /// (clamped into the bounds).
     pub fn new(length_m: f64, width_m: f64, initial: [f64; 3]) -> Self {
         let (lower, upper) = k_bounds(length_m, width_m);
-        AdaptiveFactors { k: initial.map(|k| k.clamp(lower, upper)), lower, upper }
+        AdaptiveFactors {
+            k: initial.map(|k| k.clamp(lower, upper)),
+            lower,
+            upper,
+        }
     }
 
     /// ΔKi of eq. (12) for the group distances `d` (metres), learning rates

@@ -10,5 +10,10 @@ mod planner;
 pub use avoidance::{distance_variable, rule_consequent, AvoidanceController};
 pub use decision::{decide, Mode};
 pub use factors::{k_bounds, r1, r2, AdaptiveFactors, R2Reading};
-pub use parking::{ParkingCommand, ParkingController, ParkingGoal, CREEP_SPEED_M_S, END_GAP_M, KERB_GAP_M, STOP_DISTANCE_M};
-pub use planner::{Adaptation, Planner, PlannerConfig, PlannerOutput, PlannerVariant, UpdatePolicy, DEFAULT_ETA};
+pub use parking::{
+    ParkingCommand, ParkingController, ParkingGoal, CREEP_SPEED_M_S, END_GAP_M, KERB_GAP_M,
+    STOP_DISTANCE_M,
+};
+pub use planner::{
+    Adaptation, Planner, PlannerConfig, PlannerOutput, PlannerVariant, UpdatePolicy, DEFAULT_ETA,
+};

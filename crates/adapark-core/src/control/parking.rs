@@ -4,11 +4,12 @@
 //! The authors' parking controller comes from their earlier hybrid system
 //! and is not printed. Ours is geometric and reactive, so that it can take
 //! over again wherever obstacle avoidance leaves the car: pure pursuit of a
-//! reference line for the leading axle (the rear axle — the reference point
-//! of the kinematic model) that runs along the lane and steps down to the
-//! goal line inside the slot at `step_x`, chosen so that the descent ends at
-//! the goal. Speed is the cruise speed, tapering to a creep on the last
-//! metres, and the car stops at the goal.
+//! reference line for the rear axle (the reference point of the kinematic
+//! model) that runs along the lane, descends to the goal line on a
+//! half-cosine between `step_x` and `end_x` whose largest curvature is that
+//! of a circle of 1.5 × the car's smallest turning radius, and then runs
+//! straight to the goal. Speed is the cruise speed, tapering to a creep on
+//! the last metres, and the car stops at the goal.
 
 use crate::vehicle::{wrap_angle, Pose, VehicleSpec};
 use crate::world::Scenario;
@@ -20,6 +21,26 @@ pub const KERB_GAP_M: f64 = 0.3;
 pub const END_GAP_M: f64 = 0.4;
 /// Slowest approach speed before stopping, metres per second.
 pub const CREEP_SPEED_M_S: f64 = 0.25;
+/// Pursuit distance as a multiple of the smallest turning radius.
+pub const LOOKAHEAD_FACTOR: f64 = 0.3;
+/// Radius of the descent's sharpest bend as a multiple of the smallest
+/// turning radius.
+pub const DESCENT_RADIUS_FACTOR: f64 = 1.5;
+/// Cross-track gain of the forward (Stanley) tracking, metres per second
+/// per metre.
+pub const STANLEY_GAIN: f64 = 1.5;
+/// Forward settling run in wheelbases (see `settle`).
+pub const SETTLE_WHEELBASES: f64 = 1.0;
+/// Most back-and-forth corrections at the goal.
+pub const MAX_SHUFFLES: u32 = 3;
+/// Length of one correction run back along the goal line, metres.
+pub const SHUFFLE_M: f64 = 1.5;
+/// Heading tolerance of the controller's own alignment test, radians.
+pub const ALIGN_TOLERANCE_RAD: f64 = 0.05;
+/// Lateral tolerance of the controller's own alignment test, metres.
+pub const ALIGN_TOLERANCE_M: f64 = 0.2;
+/// Straight run on the goal line before the goal, metres.
+pub const SETTLE_M: f64 = 0.5;
 /// Distance to the goal below which the controller stops, metres.
 pub const STOP_DISTANCE_M: f64 = 0.05;
 
@@ -45,7 +66,12 @@ impl ParkingGoal {
         let center_y = s.kerb_y_m + gap + 0.5 * vehicle.width_m;
         let heading = if reverse { std::f64::consts::PI } else { 0.0 };
         let axle_x = center_x - heading.cos() * vehicle.center_offset_m();
-        ParkingGoal { center_x, center_y, heading, axle_x }
+        ParkingGoal {
+            center_x,
+            center_y,
+            heading,
+            axle_x,
+        }
     }
 }
 
@@ -70,10 +96,16 @@ pub struct ParkingController {
     pub goal: ParkingGoal,
     /// y of the lane line for the rear axle, metres.
     pub lane_y: f64,
-    /// x where the reference line steps down to the goal line, metres.
+    /// x where the reference line leaves the lane, metres.
     pub step_x: f64,
+    /// x where the reference line reaches the goal line, metres.
+    pub end_x: f64,
     /// Pursuit distance, metres.
     pub lookahead_m: f64,
+    r_min: f64,
+    lead_offset: f64,
+    shuffles: u32,
+    backing: bool,
     reverse: bool,
     wheelbase: f64,
     max_steer: f64,
@@ -85,17 +117,24 @@ impl ParkingController {
     pub fn new(scenario: &Scenario, vehicle: &VehicleSpec, reverse: bool) -> Self {
         let goal = ParkingGoal::new(scenario, vehicle, reverse);
         let r_min = vehicle.min_turn_radius_m();
-        let lookahead_m = (0.9 * r_min).clamp(2.5, 6.0);
+        let lookahead_m = LOOKAHEAD_FACTOR * r_min;
         let lateral = (scenario.lane_y_m - goal.center_y).abs();
-        // Length of a two-arc lane change of this lateral size at 1.3 R_min.
-        let rc = 1.3 * r_min;
-        let descent = 2.0 * (lateral * rc - 0.25 * lateral * lateral).max(0.0).sqrt();
-        let step_x = goal.axle_x - 0.5 * descent;
+        // A half-cosine of height A over length T has largest curvature
+        // A·π²/(2T²); make that 1/(1.5 R_min).
+        let descent = std::f64::consts::PI * (lateral * DESCENT_RADIUS_FACTOR * r_min / 2.0).sqrt();
+        let lead_offset = if reverse { 0.0 } else { vehicle.wheelbase_m };
+        let end_x = goal.axle_x + lead_offset - settle(reverse, vehicle.wheelbase_m);
+        let step_x = end_x - descent;
         ParkingController {
             goal,
             lane_y: scenario.lane_y_m,
             step_x,
+            end_x,
             lookahead_m,
+            r_min,
+            lead_offset,
+            shuffles: 0,
+            backing: false,
             reverse,
             wheelbase: vehicle.wheelbase_m,
             max_steer: vehicle.max_steer_rad,
@@ -103,31 +142,147 @@ impl ParkingController {
         }
     }
 
-    /// y of the reference line at `x`, metres.
+    /// Replans the descent from the rear axle at `pose`: the reference line
+    /// now leaves from the current position (used when the parking
+    /// controller takes over again after obstacle avoidance). Keeps the
+    /// planned shape when the car is still before the original descent.
+    pub fn replan(&mut self, pose: Pose) {
+        let lead = self.lead(pose);
+        if lead[0] <= self.step_x && (lead[1] - self.lane_y).abs() < 0.05 {
+            return;
+        }
+        self.lane_y = lead[1];
+        let lateral = (lead[1] - self.goal.center_y).abs();
+        let descent =
+            std::f64::consts::PI * (lateral * DESCENT_RADIUS_FACTOR * self.r_min / 2.0).sqrt();
+        self.end_x = self.goal.axle_x + self.lead_offset - settle(self.reverse, self.wheelbase);
+        self.step_x = lead[0].max(self.end_x - descent).min(self.end_x - 0.1);
+    }
+
+    /// The tracked point: the front axle going forward, the rear axle in
+    /// reverse (the leading axle), metres.
     #[inline]
-    pub fn reference_y(&self, x: f64) -> f64 {
-        if x < self.step_x {
-            self.lane_y
+    pub fn lead(&self, pose: Pose) -> [f64; 2] {
+        let (s, c) = pose.heading.sin_cos();
+        [pose.x + self.lead_offset * c, pose.y + self.lead_offset * s]
+    }
+
+    /// Slope dy/dx of the reference line at `x`.
+    #[inline]
+    fn reference_slope(&self, x: f64) -> f64 {
+        if x <= self.step_x || x >= self.end_x {
+            0.0
         } else {
-            self.goal.center_y
+            let span = self.end_x - self.step_x;
+            let u = (x - self.step_x) / span;
+            0.5 * std::f64::consts::PI / span
+                * (std::f64::consts::PI * u).sin()
+                * (self.goal.center_y - self.lane_y)
         }
     }
 
-    /// The command for a car whose rear axle is at `pose`.
-    pub fn command(&self, pose: Pose) -> ParkingCommand {
-        // Direction of travel: +x along the route in both modes.
-        let travel_heading = if self.reverse { wrap_angle(pose.heading + std::f64::consts::PI) } else { pose.heading };
-        let remaining = self.goal.axle_x - pose.x;
-        let look = self.lookahead_m.min(remaining.max(0.0) + 1.0);
-        let px = pose.x + look;
-        let py = self.reference_y(px);
-        let bearing = wrap_angle((py - pose.y).atan2(px - pose.x) - travel_heading);
-        let dist = ((px - pose.x).powi(2) + (py - pose.y).powi(2)).sqrt().max(1e-6);
-        let curvature = 2.0 * bearing.sin() / dist;
-        let mut steer = (curvature * self.wheelbase).atan().clamp(-self.max_steer, self.max_steer);
-        if self.reverse {
-            steer = -steer;
+    /// y of the reference line at `x`, metres.
+    #[inline]
+    pub fn reference_y(&self, x: f64) -> f64 {
+        if x <= self.step_x {
+            self.lane_y
+        } else if x >= self.end_x {
+            self.goal.center_y
+        } else {
+            let u = (x - self.step_x) / (self.end_x - self.step_x);
+            let blend = 0.5 * (1.0 - (std::f64::consts::PI * u).cos());
+            self.lane_y + blend * (self.goal.center_y - self.lane_y)
         }
+    }
+
+    /// Steering that tracks the line `y = reference(x)` (slope `slope(x)`)
+    /// while moving along `dir` (+1: +x, −1: −x) in the given gear. Forward
+    /// gear: Stanley control of the front axle; reverse gear: pure pursuit
+    /// of the rear axle, the sign of the steering flipped. Returns the
+    /// steering (radians) and the bearing of the pursuit point in the frame
+    /// of travel (radians, positive left).
+    fn track(&self, pose: Pose, forward_gear: bool, dir: f64, main_path: bool) -> (f64, f64) {
+        let offset = if forward_gear { self.wheelbase } else { 0.0 };
+        let (s, c) = pose.heading.sin_cos();
+        let lead = [pose.x + offset * c, pose.y + offset * s];
+        let travel_heading = if forward_gear {
+            pose.heading
+        } else {
+            wrap_angle(pose.heading + std::f64::consts::PI)
+        };
+        let y_at = |x: f64| {
+            if main_path {
+                self.reference_y(x)
+            } else {
+                self.goal.center_y
+            }
+        };
+        let px = lead[0] + dir * self.lookahead_m;
+        let py = y_at(px);
+        let bearing = wrap_angle((py - lead[1]).atan2(px - lead[0]) - travel_heading);
+        let steer = if forward_gear {
+            let slope = if main_path {
+                self.reference_slope(lead[0])
+            } else {
+                0.0
+            };
+            let path_heading = if dir > 0.0 {
+                slope.atan()
+            } else {
+                std::f64::consts::PI + slope.atan()
+            };
+            let left_offset = dir * (lead[1] - y_at(lead[0]));
+            wrap_angle(path_heading - pose.heading)
+                - (STANLEY_GAIN * left_offset / (self.cruise + 0.5)).atan()
+        } else {
+            let dist = ((px - lead[0]).powi(2) + (py - lead[1]).powi(2))
+                .sqrt()
+                .max(1e-6);
+            -(2.0 * bearing.sin() / dist * self.wheelbase).atan()
+        };
+        (steer.clamp(-self.max_steer, self.max_steer), bearing)
+    }
+
+    /// True when the pose is aligned with the goal line within the
+    /// controller's own tolerances (3°, 0.2 m).
+    fn aligned(&self, pose: Pose) -> bool {
+        let e = wrap_angle(pose.heading - self.goal.heading).abs();
+        let lateral = (pose.y - self.goal.center_y).abs();
+        e.min(std::f64::consts::PI - e) <= ALIGN_TOLERANCE_RAD && lateral <= ALIGN_TOLERANCE_M
+    }
+
+    /// The command for a car whose rear axle is at `pose`. Updates the
+    /// shuffle state: a car that reaches the goal's station misaligned backs
+    /// up along the goal line and tries again, up to [`MAX_SHUFFLES`] times.
+    pub fn command(&mut self, pose: Pose) -> ParkingCommand {
+        let travel_forward = !self.reverse;
+        let remaining = self.goal.axle_x - pose.x;
+        if !self.backing
+            && remaining <= STOP_DISTANCE_M
+            && !self.aligned(pose)
+            && self.shuffles < MAX_SHUFFLES
+        {
+            self.backing = true;
+            self.shuffles += 1;
+        }
+        if self.backing {
+            let back_remaining = pose.x - (self.goal.axle_x - SHUFFLE_M);
+            if back_remaining <= STOP_DISTANCE_M {
+                self.backing = false;
+            } else {
+                let (steer, bearing) = self.track(pose, !travel_forward, -1.0, false);
+                let speed = (0.8 * back_remaining).clamp(CREEP_SPEED_M_S, self.cruise);
+                return ParkingCommand {
+                    steer_rad: steer,
+                    speed_m_s: if travel_forward { -speed } else { speed },
+                    target_bearing_rad: bearing,
+                    done: false,
+                };
+            }
+        }
+        let remaining = self.goal.axle_x - pose.x;
+        let on_goal_line = self.shuffles > 0;
+        let (steer, bearing) = self.track(pose, travel_forward, 1.0, !on_goal_line);
         let done = remaining <= STOP_DISTANCE_M;
         let speed = if done {
             0.0
@@ -136,7 +291,7 @@ impl ParkingController {
         };
         ParkingCommand {
             steer_rad: steer,
-            speed_m_s: if self.reverse { -speed } else { speed },
+            speed_m_s: if travel_forward { speed } else { -speed },
             target_bearing_rad: bearing,
             done,
         }
@@ -162,15 +317,38 @@ mod tests {
     fn steers_towards_the_reference_and_stops_at_the_goal() {
         let sc = crate::world::embedded("empty").unwrap();
         let v = crate::vehicle::preset("i20").unwrap();
-        let c = ParkingController::new(&sc, &v, false);
-        let above = c.command(Pose { x: c.step_x, y: sc.lane_y_m, heading: 0.0 });
+        let mut c = ParkingController::new(&sc, &v, false);
+        let above = c.command(Pose {
+            x: c.step_x,
+            y: sc.lane_y_m,
+            heading: 0.0,
+        });
         assert!(above.steer_rad < 0.0 && above.speed_m_s > 0.0);
-        let at_goal = c.command(Pose { x: c.goal.axle_x, y: c.goal.center_y, heading: 0.0 });
+        let at_goal = c.command(Pose {
+            x: c.goal.axle_x,
+            y: c.goal.center_y,
+            heading: 0.0,
+        });
         assert!(at_goal.done && at_goal.speed_m_s == 0.0);
-        let rc = ParkingController::new(&sc, &v, true);
-        let cmd = rc.command(Pose { x: rc.step_x, y: sc.lane_y_m, heading: std::f64::consts::PI });
+        let mut rc = ParkingController::new(&sc, &v, true);
+        let cmd = rc.command(Pose {
+            x: rc.step_x,
+            y: sc.lane_y_m,
+            heading: std::f64::consts::PI,
+        });
         assert!(cmd.speed_m_s < 0.0);
         // Reversing, the route's right is reached by steering left.
         assert!(cmd.steer_rad > 0.0, "{}", cmd.steer_rad);
+    }
+}
+
+/// Straight run on the goal line before the goal, metres: [`SETTLE_M`] in
+/// reverse; going forward the front axle leads, and the rear needs about
+/// `SETTLE_WHEELBASES` wheelbases to line up behind it.
+fn settle(reverse: bool, wheelbase_m: f64) -> f64 {
+    if reverse {
+        SETTLE_M
+    } else {
+        SETTLE_M.max(SETTLE_WHEELBASES * wheelbase_m)
     }
 }

@@ -4,7 +4,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{decide, r1, r2, AdaptiveFactors, AvoidanceController, Mode, ParkingController, R2Reading};
+use super::{
+    decide, r1, r2, AdaptiveFactors, AvoidanceController, Mode, ParkingController, R2Reading,
+};
 use crate::vehicle::{preset, Pose, VehicleSpec};
 use crate::world::Scenario;
 
@@ -83,19 +85,31 @@ impl Default for PlannerConfig {
 impl PlannerConfig {
     /// The configuration of a variant with the other fields at defaults.
     pub fn variant(variant: PlannerVariant) -> Self {
-        PlannerConfig { variant, ..Default::default() }
+        PlannerConfig {
+            variant,
+            ..Default::default()
+        }
     }
 
     /// Checks every field; the message names it.
     pub fn validate(&self) -> Result<(), String> {
         for i in 0..3 {
             if !(self.eta[i].is_finite() && (0.0..=10.0).contains(&self.eta[i])) {
-                return Err(format!("planner.eta[{i}] must be in [0, 10], got {}", self.eta[i]));
+                return Err(format!(
+                    "planner.eta[{i}] must be in [0, 10], got {}",
+                    self.eta[i]
+                ));
             }
             if !(self.initial_k[i].is_finite() && self.initial_k[i] > 0.0) {
-                return Err(format!("planner.initial_k[{i}] must be finite and > 0, got {}", self.initial_k[i]));
+                return Err(format!(
+                    "planner.initial_k[{i}] must be finite and > 0, got {}",
+                    self.initial_k[i]
+                ));
             }
-            if !(self.safe_distance_m[i].is_finite() && self.safe_distance_m[i] > 0.01 && self.safe_distance_m[i] <= 50.0) {
+            if !(self.safe_distance_m[i].is_finite()
+                && self.safe_distance_m[i] > 0.01
+                && self.safe_distance_m[i] <= 50.0)
+            {
                 return Err(format!(
                     "planner.safe_distance_m[{i}] must be in (0.01, 50] m, got {}",
                     self.safe_distance_m[i]
@@ -104,10 +118,14 @@ impl PlannerConfig {
         }
         if let Some(g) = self.goal_threshold_m {
             if !(g.is_finite() && g >= 0.0) {
-                return Err(format!("planner.goal_threshold_m must be finite and >= 0, got {g}"));
+                return Err(format!(
+                    "planner.goal_threshold_m must be finite and >= 0, got {g}"
+                ));
             }
         }
-        if !(self.avoid_threshold_factor.is_finite() && (0.0..=4.0).contains(&self.avoid_threshold_factor)) {
+        if !(self.avoid_threshold_factor.is_finite()
+            && (0.0..=4.0).contains(&self.avoid_threshold_factor))
+        {
             return Err(format!(
                 "planner.avoid_threshold_factor must be in [0, 4], got {}",
                 self.avoid_threshold_factor
@@ -158,15 +176,23 @@ pub struct Planner {
     pub parking: ParkingController,
     avoidance: AvoidanceController,
     goal_threshold_m: f64,
+    last_mode: Mode,
     reverse: bool,
     max_steer: f64,
 }
 
 impl Planner {
     /// A planner for `vehicle` parking in `scenario`.
-    pub fn new(config: PlannerConfig, scenario: &Scenario, vehicle: &VehicleSpec, reverse: bool) -> Self {
+    pub fn new(
+        config: PlannerConfig,
+        scenario: &Scenario,
+        vehicle: &VehicleSpec,
+        reverse: bool,
+    ) -> Self {
         let (l, w) = match config.variant {
-            PlannerVariant::Static => preset("i20").map(|v| (v.length_m, v.width_m)).unwrap_or((3.996, 1.734)),
+            PlannerVariant::Static => preset("i20")
+                .map(|v| (v.length_m, v.width_m))
+                .unwrap_or((3.996, 1.734)),
             _ => (vehicle.length_m, vehicle.width_m),
         };
         let radii = [r1(l, w), r2(l, w, config.r2_reading), r1(l, w)];
@@ -182,6 +208,7 @@ impl Planner {
             factors,
             radii,
             goal_threshold_m,
+            last_mode: Mode::Parking,
             reverse,
             max_steer: vehicle.max_steer_rad,
             config,
@@ -202,16 +229,32 @@ impl Planner {
     /// One control tick for the rear axle at `pose`, group distances `d`
     /// (metres, frame of travel) and body-centre distance to the goal
     /// `goal_distance_m`.
-    pub fn tick(&mut self, pose: Pose, d: [f64; 3], goal_distance_m: f64, adaptation: Adaptation) -> PlannerOutput {
-        let park = self.parking.command(pose);
-        let thresholds = self.scaled_radii().map(|r| r * self.config.avoid_threshold_factor);
+    pub fn tick(
+        &mut self,
+        pose: Pose,
+        d: [f64; 3],
+        goal_distance_m: f64,
+        adaptation: Adaptation,
+    ) -> PlannerOutput {
+        let thresholds = self
+            .scaled_radii()
+            .map(|r| r * self.config.avoid_threshold_factor);
         let mode = decide(goal_distance_m, self.goal_threshold_m, d, thresholds);
+        if mode == Mode::Parking && self.last_mode == Mode::Avoiding {
+            self.parking.replan(pose);
+        }
+        self.last_mode = mode;
+        let park = self.parking.command(pose);
         if self.config.variant == PlannerVariant::Adaptive
             && (self.config.update_policy == UpdatePolicy::EveryTick || mode == Mode::Avoiding)
         {
             let delta = match adaptation {
-                Adaptation::Configured => AdaptiveFactors::eq12_delta(d, self.config.eta, self.config.safe_distance_m),
-                Adaptation::Eta(eta) => AdaptiveFactors::eq12_delta(d, eta, self.config.safe_distance_m),
+                Adaptation::Configured => {
+                    AdaptiveFactors::eq12_delta(d, self.config.eta, self.config.safe_distance_m)
+                }
+                Adaptation::Eta(eta) => {
+                    AdaptiveFactors::eq12_delta(d, eta, self.config.safe_distance_m)
+                }
                 Adaptation::DeltaK(dk) => dk,
             };
             self.factors.apply(delta);
@@ -225,11 +268,17 @@ impl Planner {
                 target_bearing_rad: park.target_bearing_rad,
             },
             Mode::Avoiding => {
-                let fraction = self.avoidance.steer(d, park.target_bearing_rad, self.scaled_radii());
+                let fraction =
+                    self.avoidance
+                        .steer(d, park.target_bearing_rad, self.scaled_radii());
                 let travel_steer = fraction * self.max_steer;
                 let speed = park.speed_m_s.abs().max(super::parking::CREEP_SPEED_M_S);
                 PlannerOutput {
-                    steer_rad: if self.reverse { -travel_steer } else { travel_steer },
+                    steer_rad: if self.reverse {
+                        -travel_steer
+                    } else {
+                        travel_steer
+                    },
                     speed_m_s: if self.reverse { -speed } else { speed },
                     mode,
                     done: false,

@@ -29,7 +29,12 @@ impl Beam {
         let (s, c) = angle_rad.sin_cos();
         let (sr, cr) = (angle_rad - half_angle_rad).sin_cos();
         let (sl, cl) = (angle_rad + half_angle_rad).sin_cos();
-        Beam { origin, right: [cr, sr], left: [cl, sl], axis: [c, s] }
+        Beam {
+            origin,
+            right: [cr, sr],
+            left: [cl, sl],
+            axis: [c, s],
+        }
     }
 
     /// Distance to the nearest point of `shape` inside the wedge, metres, or
@@ -37,7 +42,9 @@ impl Beam {
     #[inline]
     pub fn distance_to(&self, shape: &ConvexShape) -> f64 {
         match shape {
-            ConvexShape::Polygon { vertices, normals, .. } => self.distance_to_polygon(vertices, normals),
+            ConvexShape::Polygon {
+                vertices, normals, ..
+            } => self.distance_to_polygon(vertices, normals),
             ConvexShape::Circle { center, radius } => self.distance_to_circle(*center, *radius),
         }
     }
@@ -84,7 +91,11 @@ impl Beam {
                 continue;
             }
             let ee = e[0] * e[0] + e[1] * e[1];
-            let t_star = if ee > 0.0 { (-(rel[0] * e[0] + rel[1] * e[1]) / ee).clamp(t0, t1) } else { t0 };
+            let t_star = if ee > 0.0 {
+                (-(rel[0] * e[0] + rel[1] * e[1]) / ee).clamp(t0, t1)
+            } else {
+                t0
+            };
             let p = [rel[0] + t_star * e[0], rel[1] + t_star * e[1]];
             // The wedge test above also admits the opposite wedge only when
             // β >= 90°; ahead-of-sensor check for safety.
@@ -133,7 +144,12 @@ mod tests {
     use crate::world::ShapeSpec;
 
     fn square(cx: f64, cy: f64) -> ConvexShape {
-        ConvexShape::from_spec(&ShapeSpec::Box { center: [cx, cy], size: [1.0, 1.0], angle_rad: 0.0 }).unwrap()
+        ConvexShape::from_spec(&ShapeSpec::Box {
+            center: [cx, cy],
+            size: [1.0, 1.0],
+            angle_rad: 0.0,
+        })
+        .unwrap()
     }
 
     #[test]
@@ -161,7 +177,9 @@ mod tests {
         // Compare with a dense fan of rays against boxes at random places.
         let mut seed = 12345u64;
         let mut rnd = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((seed >> 11) as f64) / ((1u64 << 53) as f64)
         };
         for _ in 0..200 {
@@ -183,7 +201,9 @@ mod tests {
                 while r < 12.0 {
                     let p = [r * c, r * s];
                     let inside = match &shape {
-                        ConvexShape::Polygon { vertices, normals, .. } => vertices
+                        ConvexShape::Polygon {
+                            vertices, normals, ..
+                        } => vertices
                             .iter()
                             .zip(normals)
                             .all(|(v, n)| (p[0] - v[0]) * n[0] + (p[1] - v[1]) * n[1] <= 0.0),
@@ -205,12 +225,21 @@ mod tests {
     #[test]
     fn circle_inside_and_beside_the_beam() {
         let beam = Beam::new([0.0, 0.0], 0.0, 0.3);
-        let c = ConvexShape::Circle { center: [3.0, 0.0], radius: 0.5 };
+        let c = ConvexShape::Circle {
+            center: [3.0, 0.0],
+            radius: 0.5,
+        };
         assert!((beam.distance_to(&c) - 2.5).abs() < 1e-12);
-        let c = ConvexShape::Circle { center: [3.0, 1.3], radius: 0.5 };
+        let c = ConvexShape::Circle {
+            center: [3.0, 1.3],
+            radius: 0.5,
+        };
         let d = beam.distance_to(&c);
         assert!(d.is_finite() && d > 2.5);
-        let c = ConvexShape::Circle { center: [0.0, 3.0], radius: 0.5 };
+        let c = ConvexShape::Circle {
+            center: [0.0, 3.0],
+            radius: 0.5,
+        };
         assert_eq!(beam.distance_to(&c), f64::INFINITY);
     }
 }

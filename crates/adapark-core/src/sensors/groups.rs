@@ -16,7 +16,11 @@ pub const REVERSE_GROUPS: [[usize; 3]; 3] = [[6, 7, 8], [8, 9, 10], [10, 11, 0]]
 /// direction of travel.
 #[inline]
 pub fn group_distances(readings: &[f64; SENSOR_COUNT], reverse: bool) -> [f64; 3] {
-    let groups = if reverse { &REVERSE_GROUPS } else { &FORWARD_GROUPS };
+    let groups = if reverse {
+        &REVERSE_GROUPS
+    } else {
+        &FORWARD_GROUPS
+    };
     groups.map(|g| readings[g[0]].min(readings[g[1]]).min(readings[g[2]]))
 }
 

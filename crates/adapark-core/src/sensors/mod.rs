@@ -7,4 +7,6 @@ mod ultrasonic;
 
 pub use cone::Beam;
 pub use groups::{group_distances, FORWARD_GROUPS, REVERSE_GROUPS};
-pub use ultrasonic::{standard_normal, SensorConfig, SensorMount, UltrasonicArray, DEFAULT_LAYOUT, SENSOR_COUNT};
+pub use ultrasonic::{
+    standard_normal, SensorConfig, SensorMount, UltrasonicArray, DEFAULT_LAYOUT, SENSOR_COUNT,
+};

@@ -33,18 +33,66 @@ pub struct SensorMount {
 pub const DEFAULT_LAYOUT: [SensorMount; SENSOR_COUNT] = {
     const D: f64 = std::f64::consts::PI / 180.0;
     [
-        SensorMount { x_frac: 0.0, y_frac: 1.0, angle_rad: 90.0 * D },
-        SensorMount { x_frac: 0.85, y_frac: 1.0, angle_rad: 60.0 * D },
-        SensorMount { x_frac: 1.0, y_frac: 0.8, angle_rad: 30.0 * D },
-        SensorMount { x_frac: 1.0, y_frac: 0.0, angle_rad: 0.0 },
-        SensorMount { x_frac: 1.0, y_frac: -0.8, angle_rad: -30.0 * D },
-        SensorMount { x_frac: 0.85, y_frac: -1.0, angle_rad: -60.0 * D },
-        SensorMount { x_frac: 0.0, y_frac: -1.0, angle_rad: -90.0 * D },
-        SensorMount { x_frac: -0.85, y_frac: -1.0, angle_rad: -120.0 * D },
-        SensorMount { x_frac: -1.0, y_frac: -0.8, angle_rad: -150.0 * D },
-        SensorMount { x_frac: -1.0, y_frac: 0.0, angle_rad: 180.0 * D },
-        SensorMount { x_frac: -1.0, y_frac: 0.8, angle_rad: 150.0 * D },
-        SensorMount { x_frac: -0.85, y_frac: 1.0, angle_rad: 120.0 * D },
+        SensorMount {
+            x_frac: 0.0,
+            y_frac: 1.0,
+            angle_rad: 90.0 * D,
+        },
+        SensorMount {
+            x_frac: 0.85,
+            y_frac: 1.0,
+            angle_rad: 60.0 * D,
+        },
+        SensorMount {
+            x_frac: 1.0,
+            y_frac: 0.8,
+            angle_rad: 30.0 * D,
+        },
+        SensorMount {
+            x_frac: 1.0,
+            y_frac: 0.0,
+            angle_rad: 0.0,
+        },
+        SensorMount {
+            x_frac: 1.0,
+            y_frac: -0.8,
+            angle_rad: -30.0 * D,
+        },
+        SensorMount {
+            x_frac: 0.85,
+            y_frac: -1.0,
+            angle_rad: -60.0 * D,
+        },
+        SensorMount {
+            x_frac: 0.0,
+            y_frac: -1.0,
+            angle_rad: -90.0 * D,
+        },
+        SensorMount {
+            x_frac: -0.85,
+            y_frac: -1.0,
+            angle_rad: -120.0 * D,
+        },
+        SensorMount {
+            x_frac: -1.0,
+            y_frac: -0.8,
+            angle_rad: -150.0 * D,
+        },
+        SensorMount {
+            x_frac: -1.0,
+            y_frac: 0.0,
+            angle_rad: 180.0 * D,
+        },
+        SensorMount {
+            x_frac: -1.0,
+            y_frac: 0.8,
+            angle_rad: 150.0 * D,
+        },
+        SensorMount {
+            x_frac: -0.85,
+            y_frac: 1.0,
+            angle_rad: 120.0 * D,
+        },
     ]
 };
 
@@ -85,24 +133,43 @@ impl SensorConfig {
     /// Checks the ranges; the message names the field.
     pub fn validate(&self) -> Result<(), String> {
         if !(self.min_range_m.is_finite() && self.min_range_m >= 0.0) {
-            return Err(format!("sensors.min_range_m must be finite and >= 0, got {}", self.min_range_m));
+            return Err(format!(
+                "sensors.min_range_m must be finite and >= 0, got {}",
+                self.min_range_m
+            ));
         }
-        if !(self.max_range_m.is_finite() && self.max_range_m > self.min_range_m && self.max_range_m <= 50.0) {
+        if !(self.max_range_m.is_finite()
+            && self.max_range_m > self.min_range_m
+            && self.max_range_m <= 50.0)
+        {
             return Err(format!(
                 "sensors.max_range_m must be above min_range_m and at most 50 m, got {}",
                 self.max_range_m
             ));
         }
         if !(self.half_angle_rad > 0.0 && self.half_angle_rad < 1.4) {
-            return Err(format!("sensors.half_angle_rad must be in (0, 1.4) rad, got {}", self.half_angle_rad));
+            return Err(format!(
+                "sensors.half_angle_rad must be in (0, 1.4) rad, got {}",
+                self.half_angle_rad
+            ));
         }
         if !(self.noise_std_m.is_finite() && (0.0..=5.0).contains(&self.noise_std_m)) {
-            return Err(format!("sensors.noise_std_m must be in [0, 5] m, got {}", self.noise_std_m));
+            return Err(format!(
+                "sensors.noise_std_m must be in [0, 5] m, got {}",
+                self.noise_std_m
+            ));
         }
         if !(0.0..=1.0).contains(&self.dropout_probability) {
-            return Err(format!("sensors.dropout_probability must be in [0, 1], got {}", self.dropout_probability));
+            return Err(format!(
+                "sensors.dropout_probability must be in [0, 1], got {}",
+                self.dropout_probability
+            ));
         }
-        if self.layout.iter().any(|m| !(m.x_frac.is_finite() && m.y_frac.is_finite() && m.angle_rad.is_finite())) {
+        if self
+            .layout
+            .iter()
+            .any(|m| !(m.x_frac.is_finite() && m.y_frac.is_finite() && m.angle_rad.is_finite()))
+        {
             return Err("sensors.layout must hold finite numbers".into());
         }
         Ok(())
@@ -128,13 +195,24 @@ impl UltrasonicArray {
 
     /// Reads all sensors for a body centred at `center` (metres) with
     /// `heading` (radians), writing metres into `out`.
-    pub fn read<R: Rng>(&self, world: &World, center: [f64; 2], heading: f64, rng: &mut R, out: &mut [f64; SENSOR_COUNT]) {
+    pub fn read<R: Rng>(
+        &self,
+        world: &World,
+        center: [f64; 2],
+        heading: f64,
+        rng: &mut R,
+        out: &mut [f64; SENSOR_COUNT],
+    ) {
         let cfg = &self.config;
         let (s, c) = heading.sin_cos();
         // Candidate bodies: those whose bounding circle comes within range
         // of the vehicle's sensor envelope.
         let reach = cfg.max_range_m
-            + self.offsets.iter().map(|o| (o[0] * o[0] + o[1] * o[1]).sqrt()).fold(0.0, f64::max);
+            + self
+                .offsets
+                .iter()
+                .map(|o| (o[0] * o[0] + o[1] * o[1]).sqrt())
+                .fold(0.0, f64::max);
         let mut near: [usize; 64] = [0; 64];
         let mut count = 0;
         let mut overflow = false;
@@ -154,7 +232,10 @@ impl UltrasonicArray {
             }
         }
         for (k, (mount, off)) in cfg.layout.iter().zip(&self.offsets).enumerate() {
-            let origin = [center[0] + c * off[0] - s * off[1], center[1] + s * off[0] + c * off[1]];
+            let origin = [
+                center[0] + c * off[0] - s * off[1],
+                center[1] + s * off[0] + c * off[1],
+            ];
             let beam = Beam::new(origin, heading + mount.angle_rad, cfg.half_angle_rad);
             let mut best = f64::INFINITY;
             let mut consider = |body: &crate::world::Body| {
@@ -167,11 +248,14 @@ impl UltrasonicArray {
             if overflow {
                 world.active().for_each(&mut consider);
             } else {
-                near[..count].iter().for_each(|&i| consider(&world.bodies[i]));
+                near[..count]
+                    .iter()
+                    .for_each(|&i| consider(&world.bodies[i]));
             }
             let mut reading = best.clamp(cfg.min_range_m, cfg.max_range_m);
             if cfg.noise_std_m > 0.0 && reading < cfg.max_range_m {
-                reading = (reading + cfg.noise_std_m * standard_normal(rng)).clamp(cfg.min_range_m, cfg.max_range_m);
+                reading = (reading + cfg.noise_std_m * standard_normal(rng))
+                    .clamp(cfg.min_range_m, cfg.max_range_m);
             }
             if cfg.dropout_probability > 0.0 && rng.random::<f64>() < cfg.dropout_probability {
                 reading = cfg.max_range_m;

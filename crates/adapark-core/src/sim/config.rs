@@ -52,10 +52,19 @@ impl EpisodeConfig {
             return Err(format!("dt_s must be in [0.001, 1] s, got {}", self.dt_s));
         }
         if self.max_ticks == 0 || self.max_ticks > 10_000_000 {
-            return Err(format!("max_ticks must be in [1, 10000000], got {}", self.max_ticks));
+            return Err(format!(
+                "max_ticks must be in [1, 10000000], got {}",
+                self.max_ticks
+            ));
         }
-        if !(self.heading_tolerance_rad.is_finite() && self.heading_tolerance_rad > 0.0 && self.heading_tolerance_rad < 1.6) {
-            return Err(format!("heading_tolerance_rad must be in (0, 1.6), got {}", self.heading_tolerance_rad));
+        if !(self.heading_tolerance_rad.is_finite()
+            && self.heading_tolerance_rad > 0.0
+            && self.heading_tolerance_rad < 1.6)
+        {
+            return Err(format!(
+                "heading_tolerance_rad must be in (0, 1.6), got {}",
+                self.heading_tolerance_rad
+            ));
         }
         self.sensors.validate()?;
         self.planner.validate()?;

@@ -107,11 +107,21 @@ impl Episode {
     /// A new episode of `vehicle` in `scenario`, seeded by `seed` (sensor
     /// noise and dropout). Errors name what is wrong: an invalid vehicle or
     /// configuration, or a start pose that overlaps an obstacle.
-    pub fn new(scenario: Arc<Scenario>, vehicle: VehicleSpec, config: EpisodeConfig, seed: u64) -> Result<Episode, SimError> {
+    pub fn new(
+        scenario: Arc<Scenario>,
+        vehicle: VehicleSpec,
+        config: EpisodeConfig,
+        seed: u64,
+    ) -> Result<Episode, SimError> {
         vehicle.validate()?;
         config.validate().map_err(SimError::Config)?;
         scenario.validate()?;
-        let heading = scenario.start.heading_rad + if config.reverse { std::f64::consts::PI } else { 0.0 };
+        let heading = scenario.start.heading_rad
+            + if config.reverse {
+                std::f64::consts::PI
+            } else {
+                0.0
+            };
         let heading = wrap_angle(heading);
         let off = vehicle.center_offset_m();
         let pose = Pose {
@@ -128,7 +138,9 @@ impl Episode {
             .filter_map(|o| o.motion.as_ref().map(|m| m.speed_m_s))
             .fold(0.0, f64::max);
         let far_x = vehicle.length_m - vehicle.rear_overhang_m;
-        let corner_radius = far_x.max(vehicle.rear_overhang_m).hypot(0.5 * vehicle.width_m);
+        let corner_radius = far_x
+            .max(vehicle.rear_overhang_m)
+            .hypot(0.5 * vehicle.width_m);
         let mut world = World::new(Arc::clone(&scenario));
         world.update(0.0, scenario.start.x_m);
         let mut ep = Episode {
@@ -154,7 +166,9 @@ impl Episode {
             config,
         };
         if let Some(i) = ep.colliding_body() {
-            return Err(SimError::StartBlocked { what: ep.body_name(i) });
+            return Err(SimError::StartBlocked {
+                what: ep.body_name(i),
+            });
         }
         ep.sense();
         ep.metrics.min_clearance_m = ep.clearance();
@@ -196,12 +210,19 @@ impl Episode {
         let c = self.center();
         let (s, co) = self.pose.heading.sin_cos();
         let (hl, hw) = (0.5 * self.vehicle.length_m, 0.5 * self.vehicle.width_m);
-        [(hl, hw), (-hl, hw), (-hl, -hw), (hl, -hw)].map(|(x, y)| [c[0] + co * x - s * y, c[1] + s * x + co * y])
+        [(hl, hw), (-hl, hw), (-hl, -hw), (hl, -hw)]
+            .map(|(x, y)| [c[0] + co * x - s * y, c[1] + s * x + co * y])
     }
 
     fn sense(&mut self) {
         let c = self.center();
-        self.sensors.read(&self.world, c, self.pose.heading, &mut self.rng, &mut self.readings);
+        self.sensors.read(
+            &self.world,
+            c,
+            self.pose.heading,
+            &mut self.rng,
+            &mut self.readings,
+        );
         self.groups = group_distances(&self.readings, self.config.reverse);
     }
 
@@ -222,7 +243,10 @@ impl Episode {
             if (bc[0] - c[0]).hypot(bc[1] - c[1]) > r + br {
                 continue;
             }
-            if query::intersection_test(&fp, &self.footprint, &body.pose(), body.parry.as_ref()).map(|r| r.intersecting).unwrap_or(false) {
+            if query::intersection_test(&fp, &self.footprint, &body.pose(), body.parry.as_ref())
+                .map(|r| r.intersecting)
+                .unwrap_or(false)
+            {
                 return Some(i);
             }
         }
@@ -241,7 +265,8 @@ impl Episode {
             if lower >= best {
                 continue;
             }
-            if let Ok(d) = query::distance(&fp, &self.footprint, &body.pose(), body.parry.as_ref()) {
+            if let Ok(d) = query::distance(&fp, &self.footprint, &body.pose(), body.parry.as_ref())
+            {
                 best = best.min(d.distance);
             }
         }
@@ -265,7 +290,10 @@ impl Episode {
     fn inside_slot(&self) -> bool {
         let s = &self.world.scenario.slot;
         self.corners().iter().all(|p| {
-            p[0] >= s.x_min_m && p[0] <= s.x_max_m && p[1] >= s.kerb_y_m && p[1] <= s.kerb_y_m + s.depth_m
+            p[0] >= s.x_min_m
+                && p[0] <= s.x_max_m
+                && p[1] >= s.kerb_y_m
+                && p[1] <= s.kerb_y_m + s.depth_m
         })
     }
 
@@ -296,19 +324,25 @@ impl Episode {
     /// After the episode has ended this is an error.
     pub fn tick(&mut self, control: Control) -> Result<RewardTerms, SimError> {
         if self.outcome != Outcome::Running {
-            return Err(SimError::Finished { outcome: self.outcome });
+            return Err(SimError::Finished {
+                outcome: self.outcome,
+            });
         }
         let dt = self.config.dt_s;
         let before = self.goal_distance();
         let (steer_cmd, speed, done) = match control {
             Control::Planner(adaptation) => {
-                let out = self.planner.tick(self.pose, self.groups, before, adaptation);
+                let out = self
+                    .planner
+                    .tick(self.pose, self.groups, before, adaptation);
                 self.mode = out.mode;
                 (out.steer_rad, out.speed_m_s, out.done)
             }
             Control::Direct { steer, speed } => {
                 if !(steer.is_finite() && speed.is_finite()) {
-                    return Err(SimError::BadAction(format!("steer and speed must be finite, got ({steer}, {speed})")));
+                    return Err(SimError::BadAction(format!(
+                        "steer and speed must be finite, got ({steer}, {speed})"
+                    )));
                 }
                 self.mode = Mode::Parking;
                 (
@@ -321,19 +355,27 @@ impl Episode {
         // Steering follows the command at the rate limit, then holds for the
         // tick so that the arc is exact.
         let max_change = self.vehicle.max_steer_rate_rad_s * dt;
-        let new_steer = self.steer_rad + (steer_cmd - self.steer_rad).clamp(-max_change, max_change);
+        let new_steer =
+            self.steer_rad + (steer_cmd - self.steer_rad).clamp(-max_change, max_change);
         self.metrics.steering_effort_rad += (new_steer - self.steer_rad).abs();
         self.steer_rad = new_steer;
         self.speed_m_s = speed;
 
         let curvature = (self.steer_rad.tan() / self.vehicle.wheelbase_m).abs();
-        let sweep = speed.abs() * dt * (1.0 + curvature * self.corner_radius) + self.max_obstacle_speed * dt;
+        let sweep = speed.abs() * dt * (1.0 + curvature * self.corner_radius)
+            + self.max_obstacle_speed * dt;
         let substeps = ((sweep / MAX_SUBSTEP_M).ceil() as u32).clamp(1, 1000);
         let sub_dt = dt / substeps as f64;
         let mut collided = None;
         for k in 0..substeps {
             let prev = self.pose;
-            self.pose = advance(self.pose, speed, self.steer_rad, self.vehicle.wheelbase_m, sub_dt);
+            self.pose = advance(
+                self.pose,
+                speed,
+                self.steer_rad,
+                self.vehicle.wheelbase_m,
+                sub_dt,
+            );
             self.metrics.path_length_m += (self.pose.x - prev.x).hypot(self.pose.y - prev.y);
             let cx = self.center()[0];
             self.world.update(self.time_s + sub_dt * (k + 1) as f64, cx);
@@ -349,13 +391,19 @@ impl Episode {
             self.metrics.avoiding_ticks += 1;
         }
         self.sense();
-        let clearance = if collided.is_some() { 0.0 } else { self.clearance() };
+        let clearance = if collided.is_some() {
+            0.0
+        } else {
+            self.clearance()
+        };
         self.metrics.min_clearance_m = self.metrics.min_clearance_m.min(clearance);
 
         let w = &self.config.reward;
         let after = self.goal_distance();
         let safe = self.planner.config.safe_distance_m;
-        let intrusion: f64 = (0..3).map(|i| ((safe[i] - self.groups[i]) / safe[i]).max(0.0)).sum();
+        let intrusion: f64 = (0..3)
+            .map(|i| ((safe[i] - self.groups[i]) / safe[i]).max(0.0))
+            .sum();
         let mut terms = RewardTerms {
             progress: w.progress * (before - after),
             clearance: -w.clearance * intrusion,

@@ -9,11 +9,32 @@ pub const OBS_SIZE: usize = 26;
 
 /// Names of the observation entries, in order, with units.
 pub const OBS_NAMES: [&str; OBS_SIZE] = [
-    "d1_m", "d2_m", "d3_m",
-    "s1_m", "s2_m", "s3_m", "s4_m", "s5_m", "s6_m", "s7_m", "s8_m", "s9_m", "s10_m", "s11_m", "s12_m",
-    "k1", "k2", "k3",
-    "goal_distance_m", "goal_bearing_rad", "heading_error_rad",
-    "speed_m_s", "gear", "length_m", "width_m", "mode",
+    "d1_m",
+    "d2_m",
+    "d3_m",
+    "s1_m",
+    "s2_m",
+    "s3_m",
+    "s4_m",
+    "s5_m",
+    "s6_m",
+    "s7_m",
+    "s8_m",
+    "s9_m",
+    "s10_m",
+    "s11_m",
+    "s12_m",
+    "k1",
+    "k2",
+    "k3",
+    "goal_distance_m",
+    "goal_bearing_rad",
+    "heading_error_rad",
+    "speed_m_s",
+    "gear",
+    "length_m",
+    "width_m",
+    "mode",
 ];
 
 impl Episode {
@@ -27,8 +48,13 @@ impl Episode {
         debug_assert!(out.len() >= OBS_SIZE);
         let c = self.center();
         let g = &self.planner.parking.goal;
-        let travel = if self.reverse() { self.pose.heading + std::f64::consts::PI } else { self.pose.heading };
-        let bearing = crate::vehicle::wrap_angle((g.center_y - c[1]).atan2(g.center_x - c[0]) - travel);
+        let travel = if self.reverse() {
+            self.pose.heading + std::f64::consts::PI
+        } else {
+            self.pose.heading
+        };
+        let bearing =
+            crate::vehicle::wrap_angle((g.center_y - c[1]).atan2(g.center_x - c[0]) - travel);
         let mut v = [0f64; OBS_SIZE];
         v[0..3].copy_from_slice(&self.groups);
         v[3..3 + SENSOR_COUNT].copy_from_slice(&self.readings);
@@ -40,7 +66,11 @@ impl Episode {
         v[22] = if self.reverse() { -1.0 } else { 1.0 };
         v[23] = self.vehicle.length_m;
         v[24] = self.vehicle.width_m;
-        v[25] = if self.mode == Mode::Avoiding { 1.0 } else { 0.0 };
+        v[25] = if self.mode == Mode::Avoiding {
+            1.0
+        } else {
+            0.0
+        };
         for (o, x) in out.iter_mut().zip(v) {
             *o = x as f32;
         }

@@ -24,7 +24,13 @@ pub struct RewardConfig {
 
 impl Default for RewardConfig {
     fn default() -> Self {
-        RewardConfig { progress: 1.0, clearance: 0.1, time: 0.01, success: 10.0, collision: 10.0 }
+        RewardConfig {
+            progress: 1.0,
+            clearance: 0.1,
+            time: 0.01,
+            success: 10.0,
+            collision: 10.0,
+        }
     }
 }
 

@@ -70,7 +70,11 @@ mod tests {
 
     #[test]
     fn arc_matches_many_small_steps() {
-        let start = Pose { x: 1.0, y: 2.0, heading: 0.3 };
+        let start = Pose {
+            x: 1.0,
+            y: 2.0,
+            heading: 0.3,
+        };
         let exact = advance(start, 1.5, 0.4, 2.6, 1.0);
         let mut p = start;
         let n = 100_000;
@@ -106,7 +110,10 @@ mod tests {
         for a in [-10.0, -PI, 0.0, PI, 3.5, 100.0] {
             let w = wrap_angle(a);
             assert!(w > -PI - 1e-12 && w <= PI + 1e-12);
-            assert!(((a - w) / (2.0 * PI)).fract().abs() < 1e-9 || ((a - w) / (2.0 * PI)).fract().abs() > 1.0 - 1e-9);
+            assert!(
+                ((a - w) / (2.0 * PI)).fract().abs() < 1e-9
+                    || ((a - w) / (2.0 * PI)).fract().abs() > 1.0 - 1e-9
+            );
         }
     }
 }

@@ -68,7 +68,10 @@ impl VehicleSpec {
         ];
         for (field, value) in finite {
             if !value.is_finite() {
-                return Err(VehicleError::new(field, format!("must be finite, got {value}")));
+                return Err(VehicleError::new(
+                    field,
+                    format!("must be finite, got {value}"),
+                ));
             }
         }
         for (field, value, max) in [
@@ -110,7 +113,10 @@ impl VehicleSpec {
         if !(0.05..=1.2).contains(&self.max_steer_rad) {
             return Err(VehicleError::new(
                 "max_steer_rad",
-                format!("must be between 0.05 and 1.2 rad, got {}", self.max_steer_rad),
+                format!(
+                    "must be between 0.05 and 1.2 rad, got {}",
+                    self.max_steer_rad
+                ),
             ));
         }
         if self.max_steer_rate_rad_s <= 0.0 {
@@ -190,20 +196,49 @@ mod tests {
     fn rejects_impossible_vehicles() {
         let good = preset("i20").unwrap();
         let cases = [
-            VehicleSpec { length_m: f64::NAN, ..good.clone() },
-            VehicleSpec { width_m: -1.0, ..good.clone() },
-            VehicleSpec { length_m: 1e9, ..good.clone() },
-            VehicleSpec { wheelbase_m: 5.0, ..good.clone() },
-            VehicleSpec { wheelbase_m: 0.0, ..good.clone() },
-            VehicleSpec { rear_overhang_m: 3.0, ..good.clone() },
-            VehicleSpec { max_steer_rad: 1.5, ..good.clone() },
-            VehicleSpec { cruise_speed_m_s: f64::INFINITY, ..good.clone() },
+            VehicleSpec {
+                length_m: f64::NAN,
+                ..good.clone()
+            },
+            VehicleSpec {
+                width_m: -1.0,
+                ..good.clone()
+            },
+            VehicleSpec {
+                length_m: 1e9,
+                ..good.clone()
+            },
+            VehicleSpec {
+                wheelbase_m: 5.0,
+                ..good.clone()
+            },
+            VehicleSpec {
+                wheelbase_m: 0.0,
+                ..good.clone()
+            },
+            VehicleSpec {
+                rear_overhang_m: 3.0,
+                ..good.clone()
+            },
+            VehicleSpec {
+                max_steer_rad: 1.5,
+                ..good.clone()
+            },
+            VehicleSpec {
+                cruise_speed_m_s: f64::INFINITY,
+                ..good.clone()
+            },
         ];
         for case in cases {
             let err = case.validate().unwrap_err();
             assert!(!err.to_string().is_empty());
         }
-        let err = VehicleSpec { wheelbase_m: 5.0, ..good }.validate().unwrap_err();
+        let err = VehicleSpec {
+            wheelbase_m: 5.0,
+            ..good
+        }
+        .validate()
+        .unwrap_err();
         assert_eq!(err.field, "wheelbase_m");
         assert!(err.to_string().contains("not shorter"));
     }

@@ -35,14 +35,25 @@ pub enum ScenarioError {
 impl ScenarioError {
     /// A field error whose source is filled in later by [`Self::in_source`].
     pub fn field(field: String, reason: String) -> Self {
-        ScenarioError::Field { source_name: "scenario".into(), field, reason }
+        ScenarioError::Field {
+            source_name: "scenario".into(),
+            field,
+            reason,
+        }
     }
 
     /// The same error, naming `source` (a file path or preset name).
     pub fn in_source(self, source: &str) -> Self {
         match self {
-            ScenarioError::Field { field, reason, .. } => ScenarioError::Field { source_name: source.into(), field, reason },
-            ScenarioError::Parse { reason, .. } => ScenarioError::Parse { source_name: source.into(), reason },
+            ScenarioError::Field { field, reason, .. } => ScenarioError::Field {
+                source_name: source.into(),
+                field,
+                reason,
+            },
+            ScenarioError::Parse { reason, .. } => ScenarioError::Parse {
+                source_name: source.into(),
+                reason,
+            },
             other => other,
         }
     }

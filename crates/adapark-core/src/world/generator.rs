@@ -4,7 +4,9 @@ use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 use serde::{Deserialize, Serialize};
 
-use super::{Appearance, Obstacle, ParkingSlot, PathMotion, Scenario, ShapeSpec, StartPose, ScenarioError};
+use super::{
+    Appearance, Obstacle, ParkingSlot, PathMotion, Scenario, ScenarioError, ShapeSpec, StartPose,
+};
 
 /// Parameters of the randomised scenarios (all ranges inclusive, metres
 /// unless named otherwise). The road is that of the embedded presets: a
@@ -56,7 +58,10 @@ impl GeneratorConfig {
     pub fn validate(&self) -> Result<(), ScenarioError> {
         let err = |f: &str, r: String| Err(ScenarioError::field(format!("generator.{f}"), r));
         if self.obstacle_count[0] > self.obstacle_count[1] || self.obstacle_count[1] > 16 {
-            return err("obstacle_count", format!("needs min <= max <= 16, got {:?}", self.obstacle_count));
+            return err(
+                "obstacle_count",
+                format!("needs min <= max <= 16, got {:?}", self.obstacle_count),
+            );
         }
         let ranges = [
             ("obstacle_length_m", self.obstacle_length_m, 0.1, 5.0),
@@ -69,10 +74,16 @@ impl GeneratorConfig {
         ];
         for (f, [lo, hi], min, max) in ranges {
             if !(lo.is_finite() && hi.is_finite() && min <= lo && lo <= hi && hi <= max) {
-                return err(f, format!("needs {min} <= min <= max <= {max}, got [{lo}, {hi}]"));
+                return err(
+                    f,
+                    format!("needs {min} <= min <= max <= {max}, got [{lo}, {hi}]"),
+                );
             }
         }
-        for (f, p) in [("appear_probability", self.appear_probability), ("moving_probability", self.moving_probability)] {
+        for (f, p) in [
+            ("appear_probability", self.appear_probability),
+            ("moving_probability", self.moving_probability),
+        ] {
             if !(0.0..=1.0).contains(&p) {
                 return err(f, format!("must be a probability in [0, 1], got {p}"));
             }
@@ -84,22 +95,45 @@ impl GeneratorConfig {
     pub fn generate(&self, seed: u64) -> Result<Scenario, ScenarioError> {
         self.validate()?;
         let mut rng = Pcg64Mcg::seed_from_u64(seed ^ 0x5CE7_A210_0000_0001);
-        let mut uniform = |r: [f64; 2]| if r[1] > r[0] { rng.random_range(r[0]..=r[1]) } else { r[0] };
+        let mut uniform = |r: [f64; 2]| {
+            if r[1] > r[0] {
+                rng.random_range(r[0]..=r[1])
+            } else {
+                r[0]
+            }
+        };
         let slot_len = uniform(self.slot_length_m);
         let x_max = 19.8;
-        let slot = ParkingSlot { x_min_m: x_max - slot_len, x_max_m: x_max, kerb_y_m: 5.0, depth_m: 2.5 };
-        let start = StartPose { x_m: uniform(self.start_x_m), y_m: 8.6 + uniform(self.start_y_offset_m), heading_rad: 0.0 };
+        let slot = ParkingSlot {
+            x_min_m: x_max - slot_len,
+            x_max_m: x_max,
+            kerb_y_m: 5.0,
+            depth_m: 2.5,
+        };
+        let start = StartPose {
+            x_m: uniform(self.start_x_m),
+            y_m: 8.6 + uniform(self.start_y_offset_m),
+            heading_rad: 0.0,
+        };
         let mut rng = Pcg64Mcg::seed_from_u64(seed ^ 0x0B57_AC1E_0000_0002);
         let count = rng.random_range(self.obstacle_count[0]..=self.obstacle_count[1]);
         let mut obstacles = Vec::new();
         for i in 0..count {
-            let mut u = |r: [f64; 2]| if r[1] > r[0] { rng.random_range(r[0]..=r[1]) } else { r[0] };
+            let mut u = |r: [f64; 2]| {
+                if r[1] > r[0] {
+                    rng.random_range(r[0]..=r[1])
+                } else {
+                    r[0]
+                }
+            };
             let center = [u(self.obstacle_x_m), u(self.obstacle_y_m)];
             let size = [u(self.obstacle_length_m), u(self.obstacle_width_m)];
             let appear_roll = u([0.0, 1.0]);
             let move_roll = u([0.0, 1.0]);
             let appear = if appear_roll < self.appear_probability {
-                Appearance::WhenCarPasses { x_m: start.x_m + 0.3 }
+                Appearance::WhenCarPasses {
+                    x_m: start.x_m + 0.3,
+                }
             } else {
                 Appearance::Always
             };
@@ -110,7 +144,11 @@ impl GeneratorConfig {
             });
             obstacles.push(Obstacle {
                 name: format!("random obstacle {i}"),
-                shape: ShapeSpec::Box { center, size, angle_rad: 0.0 },
+                shape: ShapeSpec::Box {
+                    center,
+                    size,
+                    angle_rad: 0.0,
+                },
                 appear,
                 motion,
             });
@@ -139,9 +177,19 @@ mod tests {
 
     #[test]
     fn rejects_bad_ranges() {
-        let g = GeneratorConfig { slot_length_m: [9.0, 2.0], ..Default::default() };
-        assert!(g.validate().unwrap_err().to_string().contains("slot_length_m"));
-        let g = GeneratorConfig { moving_probability: 2.0, ..Default::default() };
+        let g = GeneratorConfig {
+            slot_length_m: [9.0, 2.0],
+            ..Default::default()
+        };
+        assert!(g
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("slot_length_m"));
+        let g = GeneratorConfig {
+            moving_probability: 2.0,
+            ..Default::default()
+        };
         assert!(g.generate(1).is_err());
     }
 }

@@ -11,18 +11,27 @@ mod world;
 pub use error::ScenarioError;
 pub use generator::GeneratorConfig;
 pub use scenario::{
-    Appearance, Obstacle, ParkingSlot, PathMotion, Scenario, StartPose, Wall, WorldBounds, MAX_ITEMS,
-    MAX_OBSTACLE_SPEED_M_S, MAX_WAYPOINTS, SCENARIO_VERSION,
+    Appearance, Obstacle, ParkingSlot, PathMotion, Scenario, StartPose, Wall, WorldBounds,
+    MAX_ITEMS, MAX_OBSTACLE_SPEED_M_S, MAX_WAYPOINTS, SCENARIO_VERSION,
 };
 pub use shape::{ConvexShape, ShapeSpec, MAX_COORDINATE_M, MAX_POLYGON_VERTICES, MIN_THICKNESS_M};
 pub use world::{position_on_path, Body, World, BOUNDARY_THICKNESS_M};
 
 const EMBEDDED: &[(&str, &str)] = &[
     ("empty", include_str!("../../scenarios/empty.json")),
-    ("paper-static", include_str!("../../scenarios/paper-static.json")),
-    ("paper-narrow", include_str!("../../scenarios/paper-narrow.json")),
+    (
+        "paper-static",
+        include_str!("../../scenarios/paper-static.json"),
+    ),
+    (
+        "paper-narrow",
+        include_str!("../../scenarios/paper-narrow.json"),
+    ),
     ("u-shape", include_str!("../../scenarios/u-shape.json")),
-    ("valet-oncoming", include_str!("../../scenarios/valet-oncoming.json")),
+    (
+        "valet-oncoming",
+        include_str!("../../scenarios/valet-oncoming.json"),
+    ),
 ];
 
 /// Names of the embedded scenarios.
@@ -34,7 +43,10 @@ pub fn embedded_names() -> Vec<&'static str> {
 pub fn embedded(name: &str) -> Result<Scenario, ScenarioError> {
     match EMBEDDED.iter().find(|(n, _)| *n == name) {
         Some((n, text)) => Scenario::from_json(text, n),
-        None => Err(ScenarioError::Unknown { name: name.into(), known: embedded_names().join(", ") }),
+        None => Err(ScenarioError::Unknown {
+            name: name.into(),
+            known: embedded_names().join(", "),
+        }),
     }
 }
 
@@ -49,6 +61,9 @@ pub fn load(name_or_path: &str) -> Result<Scenario, ScenarioError> {
     }
     Err(ScenarioError::Unknown {
         name: name_or_path.into(),
-        known: format!("{} (or a path to a scenario JSON file)", embedded_names().join(", ")),
+        known: format!(
+            "{} (or a path to a scenario JSON file)",
+            embedded_names().join(", ")
+        ),
     })
 }

@@ -201,7 +201,10 @@ impl Scenario {
         if meta.len() > 16 * 1024 * 1024 {
             return Err(ScenarioError::Parse {
                 source_name: source,
-                reason: format!("file is {} bytes; scenario files are limited to 16 MiB", meta.len()),
+                reason: format!(
+                    "file is {} bytes; scenario files are limited to 16 MiB",
+                    meta.len()
+                ),
             });
         }
         let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Parse {
@@ -222,55 +225,94 @@ impl Scenario {
         if self.version != SCENARIO_VERSION {
             return err(
                 "version",
-                format!("is {}, but this build reads version {SCENARIO_VERSION}", self.version),
+                format!(
+                    "is {}, but this build reads version {SCENARIO_VERSION}",
+                    self.version
+                ),
             );
         }
         let (w, h) = (self.world.width_m, self.world.height_m);
         for (f, v) in [("world.width_m", w), ("world.height_m", h)] {
             if !v.is_finite() || !(5.0..=MAX_COORDINATE_M).contains(&v) {
-                return err(f, format!("must be between 5 and {MAX_COORDINATE_M} m, got {v}"));
+                return err(
+                    f,
+                    format!("must be between 5 and {MAX_COORDINATE_M} m, got {v}"),
+                );
             }
         }
-        let inside = |x: f64, y: f64| x.is_finite() && y.is_finite() && x > 0.0 && x < w && y > 0.0 && y < h;
+        let inside =
+            |x: f64, y: f64| x.is_finite() && y.is_finite() && x > 0.0 && x < w && y > 0.0 && y < h;
         if !inside(w * 0.5, self.lane_y_m) {
-            return err("lane_y_m", format!("must lie inside the world (0, {h}), got {}", self.lane_y_m));
+            return err(
+                "lane_y_m",
+                format!("must lie inside the world (0, {h}), got {}", self.lane_y_m),
+            );
         }
         if !inside(self.start.x_m, self.start.y_m) || !self.start.heading_rad.is_finite() {
             return err(
                 "start",
-                format!("must be a finite pose inside the {w} × {h} m world, got {:?}", self.start),
+                format!(
+                    "must be a finite pose inside the {w} × {h} m world, got {:?}",
+                    self.start
+                ),
             );
         }
         let s = &self.slot;
-        if !(inside(s.x_min_m, s.kerb_y_m) || s.kerb_y_m == 0.0) || !inside(s.x_max_m, s.kerb_y_m + s.depth_m) {
+        if !(inside(s.x_min_m, s.kerb_y_m) || s.kerb_y_m == 0.0)
+            || !inside(s.x_max_m, s.kerb_y_m + s.depth_m)
+        {
             return err("slot", format!("must lie inside the world, got {s:?}"));
         }
         if s.length_m() < 1.0 || !(0.5..=10.0).contains(&s.depth_m) {
             return err(
                 "slot",
-                format!("needs length >= 1 m and depth in [0.5, 10] m, got length {} and depth {}", s.length_m(), s.depth_m),
+                format!(
+                    "needs length >= 1 m and depth in [0.5, 10] m, got length {} and depth {}",
+                    s.length_m(),
+                    s.depth_m
+                ),
             );
         }
         if s.kerb_y_m + s.depth_m > self.lane_y_m {
             return err(
                 "slot.depth_m",
-                format!("the slot's inner edge {} m must lie below the lane centre lane_y_m {} m", s.kerb_y_m + s.depth_m, self.lane_y_m),
+                format!(
+                    "the slot's inner edge {} m must lie below the lane centre lane_y_m {} m",
+                    s.kerb_y_m + s.depth_m,
+                    self.lane_y_m
+                ),
             );
         }
         if self.walls.len() > MAX_ITEMS || self.obstacles.len() > MAX_ITEMS {
             return err(
-                if self.walls.len() > MAX_ITEMS { "walls" } else { "obstacles" },
+                if self.walls.len() > MAX_ITEMS {
+                    "walls"
+                } else {
+                    "obstacles"
+                },
                 format!("at most {MAX_ITEMS} entries are accepted"),
             );
         }
         for (i, wall) in self.walls.iter().enumerate() {
             let f = format!("walls[{i}]");
-            if !wall.thickness_m.is_finite() || !(MIN_THICKNESS_M..=MAX_COORDINATE_M).contains(&wall.thickness_m) {
-                return err(&format!("{f}.thickness_m"), format!("must be between {MIN_THICKNESS_M} and {MAX_COORDINATE_M} m, got {}", wall.thickness_m));
+            if !wall.thickness_m.is_finite()
+                || !(MIN_THICKNESS_M..=MAX_COORDINATE_M).contains(&wall.thickness_m)
+            {
+                return err(
+                    &format!("{f}.thickness_m"),
+                    format!(
+                        "must be between {MIN_THICKNESS_M} and {MAX_COORDINATE_M} m, got {}",
+                        wall.thickness_m
+                    ),
+                );
             }
-            let len = ((wall.to[0] - wall.from[0]).powi(2) + (wall.to[1] - wall.from[1]).powi(2)).sqrt();
+            let len =
+                ((wall.to[0] - wall.from[0]).powi(2) + (wall.to[1] - wall.from[1]).powi(2)).sqrt();
             if !len.is_finite() || len < MIN_THICKNESS_M {
-                return err(&f, format!("from and to must be finite and at least {MIN_THICKNESS_M} m apart"));
+                return err(
+                    &f,
+                    format!("from and to must be finite and at least {MIN_THICKNESS_M} m apart"),
+                );
             }
             wall.to_shape().validate(&f)?;
         }
@@ -280,18 +322,46 @@ impl Scenario {
             match ob.appear {
                 Appearance::Always => {}
                 Appearance::AtTime { time_s } if time_s.is_finite() && time_s >= 0.0 => {}
-                Appearance::WhenCarPasses { x_m } if x_m.is_finite() && x_m.abs() <= MAX_COORDINATE_M => {}
-                other => return err(&format!("{f}.appear"), format!("needs a finite, non-negative value, got {other:?}")),
+                Appearance::WhenCarPasses { x_m }
+                    if x_m.is_finite() && x_m.abs() <= MAX_COORDINATE_M => {}
+                other => {
+                    return err(
+                        &format!("{f}.appear"),
+                        format!("needs a finite, non-negative value, got {other:?}"),
+                    )
+                }
             }
             if let Some(m) = &ob.motion {
                 if m.waypoints.is_empty() || m.waypoints.len() > MAX_WAYPOINTS {
-                    return err(&format!("{f}.motion.waypoints"), format!("needs 1 to {MAX_WAYPOINTS} waypoints, got {}", m.waypoints.len()));
+                    return err(
+                        &format!("{f}.motion.waypoints"),
+                        format!(
+                            "needs 1 to {MAX_WAYPOINTS} waypoints, got {}",
+                            m.waypoints.len()
+                        ),
+                    );
                 }
-                if m.waypoints.iter().any(|p| !p[0].is_finite() || !p[1].is_finite() || p[0].abs() > MAX_COORDINATE_M || p[1].abs() > MAX_COORDINATE_M) {
-                    return err(&format!("{f}.motion.waypoints"), format!("must be finite and within ±{MAX_COORDINATE_M} m"));
+                if m.waypoints.iter().any(|p| {
+                    !p[0].is_finite()
+                        || !p[1].is_finite()
+                        || p[0].abs() > MAX_COORDINATE_M
+                        || p[1].abs() > MAX_COORDINATE_M
+                }) {
+                    return err(
+                        &format!("{f}.motion.waypoints"),
+                        format!("must be finite and within ±{MAX_COORDINATE_M} m"),
+                    );
                 }
-                if !m.speed_m_s.is_finite() || !(0.0..=MAX_OBSTACLE_SPEED_M_S).contains(&m.speed_m_s) {
-                    return err(&format!("{f}.motion.speed_m_s"), format!("must be between 0 and {MAX_OBSTACLE_SPEED_M_S} m/s, got {}", m.speed_m_s));
+                if !m.speed_m_s.is_finite()
+                    || !(0.0..=MAX_OBSTACLE_SPEED_M_S).contains(&m.speed_m_s)
+                {
+                    return err(
+                        &format!("{f}.motion.speed_m_s"),
+                        format!(
+                            "must be between 0 and {MAX_OBSTACLE_SPEED_M_S} m/s, got {}",
+                            m.speed_m_s
+                        ),
+                    );
                 }
             }
         }
@@ -320,14 +390,20 @@ mod tests {
     fn bad_files_name_the_field() {
         let mut s = base();
         s.version = 7;
-        let e = Scenario::from_json(&s.to_json(), "x.json").unwrap_err().to_string();
+        let e = Scenario::from_json(&s.to_json(), "x.json")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("x.json") && e.contains("version"), "{e}");
         let mut s = base();
         s.slot.x_max_m = 1e9;
         assert!(s.validate().unwrap_err().to_string().contains("slot"));
-        let e = Scenario::from_json("{\"version\": 1,", "t.json").unwrap_err().to_string();
+        let e = Scenario::from_json("{\"version\": 1,", "t.json")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("t.json") && e.contains("line"), "{e}");
-        let e = Scenario::from_json("{\"version\": 1, \"bogus\": 2}", "u.json").unwrap_err().to_string();
+        let e = Scenario::from_json("{\"version\": 1, \"bogus\": 2}", "u.json")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("bogus"), "{e}");
         let deep = "[".repeat(100_000);
         assert!(Scenario::from_json(&deep, "deep.json").is_err());

@@ -51,7 +51,11 @@ impl ShapeSpec {
     /// Checks sizes and coordinates; `path` names the field in errors.
     pub fn validate(&self, path: &str) -> Result<(), ScenarioError> {
         let coord = |p: [f64; 2], what: &str| -> Result<(), ScenarioError> {
-            if !p[0].is_finite() || !p[1].is_finite() || p[0].abs() > MAX_COORDINATE_M || p[1].abs() > MAX_COORDINATE_M {
+            if !p[0].is_finite()
+                || !p[1].is_finite()
+                || p[0].abs() > MAX_COORDINATE_M
+                || p[1].abs() > MAX_COORDINATE_M
+            {
                 return Err(ScenarioError::field(
                     format!("{path}.{what}"),
                     format!("must be finite and within ±{MAX_COORDINATE_M} m, got {p:?}"),
@@ -60,10 +64,17 @@ impl ShapeSpec {
             Ok(())
         };
         match self {
-            ShapeSpec::Box { center, size, angle_rad } => {
+            ShapeSpec::Box {
+                center,
+                size,
+                angle_rad,
+            } => {
                 coord(*center, "center")?;
                 if !angle_rad.is_finite() {
-                    return Err(ScenarioError::field(format!("{path}.angle_rad"), "must be finite".into()));
+                    return Err(ScenarioError::field(
+                        format!("{path}.angle_rad"),
+                        "must be finite".into(),
+                    ));
                 }
                 for s in size {
                     if !s.is_finite() || *s < MIN_THICKNESS_M || *s > MAX_COORDINATE_M {
@@ -76,10 +87,16 @@ impl ShapeSpec {
             }
             ShapeSpec::Circle { center, radius } => {
                 coord(*center, "center")?;
-                if !radius.is_finite() || *radius < 0.5 * MIN_THICKNESS_M || *radius > MAX_COORDINATE_M {
+                if !radius.is_finite()
+                    || *radius < 0.5 * MIN_THICKNESS_M
+                    || *radius > MAX_COORDINATE_M
+                {
                     return Err(ScenarioError::field(
                         format!("{path}.radius"),
-                        format!("must be between {} and {MAX_COORDINATE_M} m, got {radius}", 0.5 * MIN_THICKNESS_M),
+                        format!(
+                            "must be between {} and {MAX_COORDINATE_M} m, got {radius}",
+                            0.5 * MIN_THICKNESS_M
+                        ),
                     ));
                 }
             }
@@ -87,7 +104,10 @@ impl ShapeSpec {
                 if points.len() < 3 || points.len() > MAX_POLYGON_VERTICES {
                     return Err(ScenarioError::field(
                         format!("{path}.points"),
-                        format!("needs 3 to {MAX_POLYGON_VERTICES} vertices, got {}", points.len()),
+                        format!(
+                            "needs 3 to {MAX_POLYGON_VERTICES} vertices, got {}",
+                            points.len()
+                        ),
                     ));
                 }
                 for (i, p) in points.iter().enumerate() {
@@ -117,9 +137,22 @@ impl ShapeSpec {
     pub fn translated(&self, offset: [f64; 2]) -> ShapeSpec {
         let m = |p: [f64; 2]| [p[0] + offset[0], p[1] + offset[1]];
         match self {
-            ShapeSpec::Box { center, size, angle_rad } => ShapeSpec::Box { center: m(*center), size: *size, angle_rad: *angle_rad },
-            ShapeSpec::Circle { center, radius } => ShapeSpec::Circle { center: m(*center), radius: *radius },
-            ShapeSpec::Polygon { points } => ShapeSpec::Polygon { points: points.iter().map(|p| m(*p)).collect() },
+            ShapeSpec::Box {
+                center,
+                size,
+                angle_rad,
+            } => ShapeSpec::Box {
+                center: m(*center),
+                size: *size,
+                angle_rad: *angle_rad,
+            },
+            ShapeSpec::Circle { center, radius } => ShapeSpec::Circle {
+                center: m(*center),
+                radius: *radius,
+            },
+            ShapeSpec::Polygon { points } => ShapeSpec::Polygon {
+                points: points.iter().map(|p| m(*p)).collect(),
+            },
         }
     }
 
@@ -162,14 +195,21 @@ impl ConvexShape {
     /// non-convex polygon.
     pub fn from_spec(spec: &ShapeSpec) -> Option<ConvexShape> {
         match spec {
-            ShapeSpec::Box { center, size, angle_rad } => {
+            ShapeSpec::Box {
+                center,
+                size,
+                angle_rad,
+            } => {
                 let (s, c) = angle_rad.sin_cos();
                 let (hx, hy) = (0.5 * size[0], 0.5 * size[1]);
                 let corners = [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)]
                     .map(|(x, y)| [center[0] + c * x - s * y, center[1] + s * x + c * y]);
                 Self::polygon(corners.to_vec())
             }
-            ShapeSpec::Circle { center, radius } => Some(ConvexShape::Circle { center: *center, radius: *radius }),
+            ShapeSpec::Circle { center, radius } => Some(ConvexShape::Circle {
+                center: *center,
+                radius: *radius,
+            }),
             ShapeSpec::Polygon { points } => Self::polygon(points.clone()),
         }
     }
@@ -179,8 +219,12 @@ impl ConvexShape {
         if n < 3 {
             return None;
         }
-        let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-        let area2: f64 = (0..n).map(|i| cross([0.0, 0.0], vertices[i], vertices[(i + 1) % n])).sum();
+        let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| {
+            (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+        };
+        let area2: f64 = (0..n)
+            .map(|i| cross([0.0, 0.0], vertices[i], vertices[(i + 1) % n]))
+            .sum();
         if area2.abs() < 1e-12 {
             return None;
         }
@@ -216,21 +260,30 @@ impl ConvexShape {
                     .fold(0.0, f64::max)
             })
             .fold(f64::INFINITY, f64::min);
-        Some(ConvexShape::Polygon { vertices, normals, center: [cx, cy], radius, min_width })
+        Some(ConvexShape::Polygon {
+            vertices,
+            normals,
+            center: [cx, cy],
+            radius,
+            min_width,
+        })
     }
 
     /// Centre and radius of a circle that contains the shape, metres.
     #[inline]
     pub fn bounding_circle(&self) -> ([f64; 2], f64) {
         match self {
-            ConvexShape::Polygon { center, radius, .. } | ConvexShape::Circle { center, radius } => (*center, *radius),
+            ConvexShape::Polygon { center, radius, .. }
+            | ConvexShape::Circle { center, radius } => (*center, *radius),
         }
     }
 
     /// Moves the shape by `offset`, metres.
     pub fn translate(&mut self, offset: [f64; 2]) {
         match self {
-            ConvexShape::Polygon { vertices, center, .. } => {
+            ConvexShape::Polygon {
+                vertices, center, ..
+            } => {
                 for v in vertices.iter_mut() {
                     v[0] += offset[0];
                     v[1] += offset[1];
@@ -274,9 +327,20 @@ mod tests {
 
     #[test]
     fn box_becomes_ccw_polygon() {
-        let s = ConvexShape::from_spec(&ShapeSpec::Box { center: [1.0, 2.0], size: [2.0, 1.0], angle_rad: 0.0 }).unwrap();
+        let s = ConvexShape::from_spec(&ShapeSpec::Box {
+            center: [1.0, 2.0],
+            size: [2.0, 1.0],
+            angle_rad: 0.0,
+        })
+        .unwrap();
         match s {
-            ConvexShape::Polygon { vertices, normals, min_width, radius, .. } => {
+            ConvexShape::Polygon {
+                vertices,
+                normals,
+                min_width,
+                radius,
+                ..
+            } => {
                 assert_eq!(vertices[0], [0.0, 1.5]);
                 assert_eq!(normals[0], [0.0, -1.0]);
                 assert!((min_width - 1.0).abs() < 1e-12);
@@ -288,13 +352,28 @@ mod tests {
 
     #[test]
     fn rejects_bad_shapes() {
-        let thin = ShapeSpec::Box { center: [0.0, 0.0], size: [2.0, 0.01], angle_rad: 0.0 };
-        assert!(thin.validate("obstacles[0].shape").unwrap_err().to_string().contains("obstacles[0].shape.size"));
-        let concave = ShapeSpec::Polygon { points: vec![[0.0, 0.0], [2.0, 0.0], [1.0, 0.2], [2.0, 2.0], [0.0, 2.0]] };
+        let thin = ShapeSpec::Box {
+            center: [0.0, 0.0],
+            size: [2.0, 0.01],
+            angle_rad: 0.0,
+        };
+        assert!(thin
+            .validate("obstacles[0].shape")
+            .unwrap_err()
+            .to_string()
+            .contains("obstacles[0].shape.size"));
+        let concave = ShapeSpec::Polygon {
+            points: vec![[0.0, 0.0], [2.0, 0.0], [1.0, 0.2], [2.0, 2.0], [0.0, 2.0]],
+        };
         assert!(concave.validate("p").is_err());
-        let nan = ShapeSpec::Circle { center: [f64::NAN, 0.0], radius: 1.0 };
+        let nan = ShapeSpec::Circle {
+            center: [f64::NAN, 0.0],
+            radius: 1.0,
+        };
         assert!(nan.validate("p").is_err());
-        let cw = ShapeSpec::Polygon { points: vec![[0.0, 0.0], [0.0, 1.0], [1.0, 1.0], [1.0, 0.0]] };
+        let cw = ShapeSpec::Polygon {
+            points: vec![[0.0, 0.0], [0.0, 1.0], [1.0, 1.0], [1.0, 0.0]],
+        };
         assert!(cw.validate("p").is_ok());
     }
 }

@@ -34,7 +34,16 @@ impl Body {
     fn new(spec: &ShapeSpec, obstacle: Option<usize>, active: bool, moving: bool) -> Option<Body> {
         let shape = ConvexShape::from_spec(spec)?;
         let (parry, parry_pose) = shape.to_parry();
-        Some(Body { shape, parry, parry_pose, offset: [0.0, 0.0], active, obstacle, moving, appear_time_s: 0.0 })
+        Some(Body {
+            shape,
+            parry,
+            parry_pose,
+            offset: [0.0, 0.0],
+            active,
+            obstacle,
+            moving,
+            appear_time_s: 0.0,
+        })
     }
 
     /// Current pose of the parry shape.
@@ -62,18 +71,42 @@ pub struct World {
 impl World {
     /// Builds the world of a validated scenario.
     pub fn new(scenario: Arc<Scenario>) -> World {
-        let (w, h, t) = (scenario.world.width_m, scenario.world.height_m, BOUNDARY_THICKNESS_M);
+        let (w, h, t) = (
+            scenario.world.width_m,
+            scenario.world.height_m,
+            BOUNDARY_THICKNESS_M,
+        );
         let boundary = [
-            Wall { from: [0.0, 0.0], to: [w, 0.0], thickness_m: t },
-            Wall { from: [w, 0.0], to: [w, h], thickness_m: t },
-            Wall { from: [w, h], to: [0.0, h], thickness_m: t },
-            Wall { from: [0.0, h], to: [0.0, 0.0], thickness_m: t },
+            Wall {
+                from: [0.0, 0.0],
+                to: [w, 0.0],
+                thickness_m: t,
+            },
+            Wall {
+                from: [w, 0.0],
+                to: [w, h],
+                thickness_m: t,
+            },
+            Wall {
+                from: [w, h],
+                to: [0.0, h],
+                thickness_m: t,
+            },
+            Wall {
+                from: [0.0, h],
+                to: [0.0, 0.0],
+                thickness_m: t,
+            },
         ];
         // Boundary walls are thickened outwards: reverse them so the left
         // side (where thickness goes) is outside.
         let mut bodies: Vec<Body> = boundary
             .iter()
-            .map(|wall| Wall { from: wall.to, to: wall.from, thickness_m: wall.thickness_m })
+            .map(|wall| Wall {
+                from: wall.to,
+                to: wall.from,
+                thickness_m: wall.thickness_m,
+            })
             .chain(scenario.walls.iter().copied())
             .filter_map(|wall| Body::new(&wall.to_shape(), None, true, false))
             .collect();
@@ -84,7 +117,12 @@ impl World {
                 bodies.push(body);
             }
         }
-        World { scenario, bodies, last_max_displacement_m: 0.0, first_obstacle }
+        World {
+            scenario,
+            bodies,
+            last_max_displacement_m: 0.0,
+            first_obstacle,
+        }
     }
 
     /// Moves obstacles and lets them appear for time `time_s` (seconds since
@@ -111,8 +149,16 @@ impl World {
             if let Some(motion) = &ob.motion {
                 let anchor = ob.shape.anchor();
                 let since = (time_s - body.appear_time()).max(0.0);
-                let target = position_on_path(anchor, &motion.waypoints, motion.speed_m_s * since, motion.looped);
-                let delta = [target[0] - anchor[0] - body.offset[0], target[1] - anchor[1] - body.offset[1]];
+                let target = position_on_path(
+                    anchor,
+                    &motion.waypoints,
+                    motion.speed_m_s * since,
+                    motion.looped,
+                );
+                let delta = [
+                    target[0] - anchor[0] - body.offset[0],
+                    target[1] - anchor[1] - body.offset[1],
+                ];
                 body.shape.translate(delta);
                 body.offset = [target[0] - anchor[0], target[1] - anchor[1]];
                 let moved = (delta[0] * delta[0] + delta[1] * delta[1]).sqrt();
@@ -139,7 +185,12 @@ impl Body {
 
 /// The point at arc length `s` (metres) along the polyline `start`,
 /// `waypoints...` (closed back to `start` when `looped`).
-pub fn position_on_path(start: [f64; 2], waypoints: &[[f64; 2]], mut s: f64, looped: bool) -> [f64; 2] {
+pub fn position_on_path(
+    start: [f64; 2],
+    waypoints: &[[f64; 2]],
+    mut s: f64,
+    looped: bool,
+) -> [f64; 2] {
     let mut pts = Vec::with_capacity(waypoints.len() + 2);
     pts.push(start);
     pts.extend_from_slice(waypoints);
@@ -158,7 +209,10 @@ pub fn position_on_path(start: [f64; 2], waypoints: &[[f64; 2]], mut s: f64, loo
         let l = seg_len(w[0], w[1]);
         if s <= l {
             let f = if l > 0.0 { s / l } else { 0.0 };
-            return [w[0][0] + f * (w[1][0] - w[0][0]), w[0][1] + f * (w[1][1] - w[0][1])];
+            return [
+                w[0][0] + f * (w[1][0] - w[0][0]),
+                w[0][1] + f * (w[1][1] - w[0][1]),
+            ];
         }
         s -= l;
     }

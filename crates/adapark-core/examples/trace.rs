@@ -1,0 +1,51 @@
+//! Prints the trace of one episode.
+//!
+//! `cargo run --release -p adapark-core --example trace -- SCENARIO VEHICLE VARIANT [reverse]`
+
+use std::sync::Arc;
+
+use adapark_core::control::{PlannerConfig, PlannerVariant};
+use adapark_core::sim::{Control, Episode, EpisodeConfig, Outcome};
+use adapark_core::vehicle::preset;
+use adapark_core::world::load;
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let scenario = Arc::new(
+        load(args.get(1).map(String::as_str).unwrap_or("paper-static")).expect("scenario"),
+    );
+    let vehicle = preset(args.get(2).map(String::as_str).unwrap_or("i20")).expect("vehicle");
+    let variant = match args.get(3).map(String::as_str).unwrap_or("adaptive") {
+        "static" => PlannerVariant::Static,
+        "dimension-aware" => PlannerVariant::DimensionAware,
+        _ => PlannerVariant::Adaptive,
+    };
+    let reverse = args.get(4).is_some_and(|a| a == "reverse");
+    let config = EpisodeConfig {
+        reverse,
+        record_trace: true,
+        planner: PlannerConfig::variant(variant),
+        ..Default::default()
+    };
+    let mut ep = Episode::new(scenario, vehicle, config, 0).expect("episode");
+    while ep.outcome == Outcome::Running {
+        ep.tick(Control::Planner(Default::default())).expect("tick");
+    }
+    for (i, r) in ep.trace.iter().enumerate() {
+        if i % 5 == 0 || i + 1 == ep.trace.len() {
+            println!(
+                "t{:6.2} x{:6.2} y{:6.2} h{:6.1} st{:6.1} v{:5.2} d[{:4.2} {:4.2} {:4.2}] k[{:.2} {:.2} {:.2}] {:?}",
+                r.time_s, r.x_m, r.y_m, r.heading_rad.to_degrees(), r.steer_rad.to_degrees(), r.speed_m_s,
+                r.groups_m[0], r.groups_m[1], r.groups_m[2], r.k[0], r.k[1], r.k[2], r.mode
+            );
+        }
+    }
+    println!(
+        "{} {:?} goal ({:.2},{:.2}) step_x {:.2}",
+        ep.outcome.as_str(),
+        ep.metrics,
+        ep.planner.parking.goal.center_x,
+        ep.planner.parking.goal.center_y,
+        ep.planner.parking.step_x
+    );
+}
