@@ -90,8 +90,8 @@ impl AdaptiveFactors {
     /// Adds `delta` and clamps into the bounds of eq. (8).
     #[inline]
     pub fn apply(&mut self, delta: [f64; 3]) {
-        for i in 0..3 {
-            self.k[i] = (self.k[i] + delta[i]).clamp(self.lower, self.upper);
+        for (k, d) in self.k.iter_mut().zip(delta) {
+            *k = (*k + d).clamp(self.lower, self.upper);
         }
     }
 }

@@ -298,6 +298,17 @@ impl ParkingController {
     }
 }
 
+/// Straight run on the goal line before the goal, metres: [`SETTLE_M`] in
+/// reverse; going forward the front axle leads, and the rear needs about
+/// `SETTLE_WHEELBASES` wheelbases to line up behind it.
+fn settle(reverse: bool, wheelbase_m: f64) -> f64 {
+    if reverse {
+        SETTLE_M
+    } else {
+        SETTLE_M.max(SETTLE_WHEELBASES * wheelbase_m)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -339,16 +350,5 @@ mod tests {
         assert!(cmd.speed_m_s < 0.0);
         // Reversing, the route's right is reached by steering left.
         assert!(cmd.steer_rad > 0.0, "{}", cmd.steer_rad);
-    }
-}
-
-/// Straight run on the goal line before the goal, metres: [`SETTLE_M`] in
-/// reverse; going forward the front axle leads, and the rear needs about
-/// `SETTLE_WHEELBASES` wheelbases to line up behind it.
-fn settle(reverse: bool, wheelbase_m: f64) -> f64 {
-    if reverse {
-        SETTLE_M
-    } else {
-        SETTLE_M.max(SETTLE_WHEELBASES * wheelbase_m)
     }
 }

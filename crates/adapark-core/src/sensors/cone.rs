@@ -189,7 +189,7 @@ mod tests {
                 angle_rad: rnd() * 3.0,
             })
             .unwrap();
-            let angle = rnd() * 6.28;
+            let angle = rnd() * std::f64::consts::TAU;
             let half = 0.05 + rnd() * 0.6;
             let beam = Beam::new([0.0, 0.0], angle, half);
             let exact = beam.distance_to(&shape);
