@@ -1,0 +1,828 @@
+//! `NativeBatch`: a `adapark_core::batch::Batch` of lanes behind
+//! preallocated numpy arrays.
+
+use adapark_core::batch::{step_lane, Batch, LaneStep};
+use adapark_core::control::{k_bounds, Adaptation};
+use adapark_core::sim::{Control, Episode, EpisodeConfig, Outcome, RewardTerms, OBS_SIZE};
+use numpy::prelude::*;
+use numpy::{PyArray1, PyArray2, PyArray3, PyReadonlyArray2};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple, PyType};
+
+use crate::convert::{episode_config, to_py, ScenarioSource, VehicleArg};
+use crate::errors::{Error, ErrorKind, Result};
+use crate::render;
+
+/// Names of the reward terms, in the column order of `reward_terms`.
+pub const REWARD_TERM_NAMES: [&str; 5] = ["progress", "clearance", "time", "success", "collision"];
+
+/// What an action row means.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ActionMode {
+    /// No action: the planner adapts with its configured η.
+    Planner,
+    /// η1..η3 of eq. (12) for this step.
+    Eta,
+    /// ΔK1..ΔK3 for this step (eq. 12 bypassed).
+    DeltaK,
+    /// Steering and speed fractions (the planner is bypassed).
+    Steer,
+    /// Initial K1..K3 and η1..η3; the step runs the episode to its end.
+    InitialK,
+}
+
+impl ActionMode {
+    /// Parses the Python name of a mode.
+    pub fn parse(name: &str) -> Result<Self> {
+        Ok(match name {
+            "planner" => ActionMode::Planner,
+            "eta" => ActionMode::Eta,
+            "delta_k" => ActionMode::DeltaK,
+            "steer" => ActionMode::Steer,
+            "initial_k" => ActionMode::InitialK,
+            other => {
+                return Err(Error::new(
+                    ErrorKind::Config,
+                    format!(
+                        "unknown action_mode {other:?}; use \"eta\", \"delta_k\", \"steer\", \"initial_k\" or \"planner\""
+                    ),
+                ))
+            }
+        })
+    }
+
+    /// Values per action row.
+    pub fn dim(self) -> usize {
+        match self {
+            ActionMode::Planner => 0,
+            ActionMode::Eta | ActionMode::DeltaK => 3,
+            ActionMode::Steer => 2,
+            ActionMode::InitialK => 6,
+        }
+    }
+
+    /// The control of one (clipped) action row.
+    fn control(self, row: &[f32]) -> Control {
+        let v = |i: usize| row.get(i).copied().unwrap_or(0.0) as f64;
+        match self {
+            ActionMode::Planner | ActionMode::InitialK => Control::Planner(Adaptation::Configured),
+            ActionMode::Eta => Control::Planner(Adaptation::Eta([v(0), v(1), v(2)])),
+            ActionMode::DeltaK => Control::Planner(Adaptation::DeltaK([v(0), v(1), v(2)])),
+            ActionMode::Steer => Control::Direct {
+                steer: v(0),
+                speed: v(1),
+            },
+        }
+    }
+}
+
+/// How a lane was started and what it was given since: enough to replay
+/// it exactly (pickling).
+#[derive(Debug, Clone, PartialEq, FromPyObject, IntoPyObject)]
+#[pyo3(from_item_all)]
+struct LaneRecord {
+    seed: u64,
+    vehicle: VehicleArg,
+    /// Action rows since the reset, clipped, `dim` values each.
+    actions: Vec<f32>,
+    /// Steps since the reset.
+    steps: u32,
+    /// `run_to_end` was called after those steps.
+    ran_to_end: bool,
+}
+
+/// The constructor arguments, kept for pickling.
+#[derive(Debug, Clone, IntoPyObject)]
+struct Args {
+    num_lanes: usize,
+    scenario: String,
+    vehicle: VehicleArg,
+    config_json: String,
+    action_mode: String,
+    action_low: Vec<f32>,
+    action_high: Vec<f32>,
+    ticks_per_step: u32,
+    generator: Option<String>,
+}
+
+/// A batch of parking episodes stepped together in Rust.
+///
+/// Observations, rewards, termination flags and reward terms are written
+/// into arrays owned by the batch and returned by `reset`/`step`; they are
+/// overwritten by the next call, so copy what you keep.
+#[pyclass(module = "adapark._adapark")]
+pub struct NativeBatch {
+    args: Args,
+    source: ScenarioSource,
+    config: EpisodeConfig,
+    mode: ActionMode,
+    low: Vec<f32>,
+    high: Vec<f32>,
+    batch: Batch,
+    records: Vec<LaneRecord>,
+    results: Vec<LaneStep>,
+    obs: Py<PyArray2<f32>>,
+    rewards: Py<PyArray1<f32>>,
+    terminated: Py<PyArray1<bool>>,
+    truncated: Py<PyArray1<bool>>,
+    terms: Py<PyArray2<f64>>,
+}
+
+fn call_order(message: impl Into<String>) -> Error {
+    Error::new(ErrorKind::CallOrder, message)
+}
+
+impl NativeBatch {
+    fn build(py: Python<'_>, args: Args) -> Result<Self> {
+        if args.num_lanes == 0 || args.num_lanes > 1_000_000 {
+            return Err(Error::new(
+                ErrorKind::Config,
+                format!("num_lanes must be in [1, 1000000], got {}", args.num_lanes),
+            ));
+        }
+        if args.ticks_per_step == 0 || args.ticks_per_step > 10_000 {
+            return Err(Error::new(
+                ErrorKind::Config,
+                format!(
+                    "ticks_per_step must be in [1, 10000], got {}",
+                    args.ticks_per_step
+                ),
+            ));
+        }
+        let mode = ActionMode::parse(&args.action_mode)?;
+        let dim = mode.dim();
+        let low = if args.action_low.is_empty() {
+            vec![f32::NEG_INFINITY; dim]
+        } else {
+            args.action_low.clone()
+        };
+        let high = if args.action_high.is_empty() {
+            vec![f32::INFINITY; dim]
+        } else {
+            args.action_high.clone()
+        };
+        if low.len() != dim
+            || high.len() != dim
+            || low
+                .iter()
+                .zip(&high)
+                .any(|(l, h)| l.is_nan() || h.is_nan() || l > h)
+        {
+            return Err(Error::new(
+                ErrorKind::Config,
+                format!(
+                    "action_low and action_high need {dim} values each with low <= high for action_mode {:?}, got {:?} and {:?}",
+                    args.action_mode, low, high
+                ),
+            ));
+        }
+        let source = ScenarioSource::parse(&args.scenario, args.generator.as_deref())?;
+        let config = episode_config(&args.config_json)?;
+        // Fail at construction, not at the first reset, on a bad vehicle or
+        // a start pose that overlaps an obstacle.
+        Episode::new(source.get(0)?, args.vehicle.spec()?, config.clone(), 0)?;
+        let n = args.num_lanes;
+        Ok(NativeBatch {
+            source,
+            config,
+            mode,
+            low,
+            high,
+            batch: Batch::default(),
+            records: Vec::new(),
+            results: vec![LaneStep::default(); n],
+            obs: PyArray2::zeros(py, [n, OBS_SIZE], false).unbind(),
+            rewards: PyArray1::zeros(py, n, false).unbind(),
+            terminated: PyArray1::zeros(py, n, false).unbind(),
+            truncated: PyArray1::zeros(py, n, false).unbind(),
+            terms: PyArray2::zeros(py, [n, REWARD_TERM_NAMES.len()], false).unbind(),
+            args,
+        })
+    }
+
+    fn lane(&self, lane: usize) -> Result<&Episode> {
+        if self.batch.is_empty() {
+            return Err(call_order("call reset() first"));
+        }
+        self.batch.lanes.get(lane).ok_or_else(|| {
+            Error::new(
+                ErrorKind::Config,
+                format!(
+                    "lane {lane} out of range for a batch of {} lanes",
+                    self.args.num_lanes
+                ),
+            )
+        })
+    }
+
+    /// A new episode for a lane, with the initial factors and η of an
+    /// `initial_k` action when given.
+    fn episode(&self, seed: u64, vehicle: &VehicleArg, initial: Option<&[f32]>) -> Result<Episode> {
+        let mut config = self.config.clone();
+        if let Some(a) = initial {
+            for i in 0..3 {
+                config.planner.initial_k[i] = a[i] as f64;
+                config.planner.eta[i] = a[3 + i] as f64;
+            }
+        }
+        Ok(Episode::new(
+            self.source.get(seed)?,
+            vehicle.spec()?,
+            config,
+            seed,
+        )?)
+    }
+
+    /// Resets lanes `targets` from their records (already in place).
+    fn start_lanes(&mut self, py: Python<'_>, targets: &[usize]) -> Result<()> {
+        let mut made = Vec::with_capacity(targets.len());
+        for &i in targets {
+            let r = &self.records[i];
+            made.push(self.episode(r.seed, &r.vehicle, None)?);
+        }
+        if self.batch.is_empty() {
+            self.batch = Batch::new(made);
+        } else {
+            for (&i, ep) in targets.iter().zip(made) {
+                self.batch.lanes[i] = ep;
+            }
+        }
+        let obs = self.obs.bind(py).clone();
+        let mut rw = obs.try_readwrite().map_err(borrow_error)?;
+        let out = rw.as_slice_mut().map_err(borrow_error)?;
+        for &i in targets {
+            self.batch.lanes[i].observe(&mut out[i * OBS_SIZE..(i + 1) * OBS_SIZE]);
+        }
+        drop(rw);
+        self.write_results(py, targets, true)
+    }
+
+    /// Copies `results` of `targets` into the reward and flag arrays (zeros
+    /// when `clear`).
+    fn write_results(&self, py: Python<'_>, targets: &[usize], clear: bool) -> Result<()> {
+        let rewards = self.rewards.bind(py).clone();
+        let terminated = self.terminated.bind(py).clone();
+        let truncated = self.truncated.bind(py).clone();
+        let terms = self.terms.bind(py).clone();
+        let mut r = rewards.try_readwrite().map_err(borrow_error)?;
+        let mut te = terminated.try_readwrite().map_err(borrow_error)?;
+        let mut tr = truncated.try_readwrite().map_err(borrow_error)?;
+        let mut tm = terms.try_readwrite().map_err(borrow_error)?;
+        let (r, te, tr, tm) = (
+            r.as_slice_mut().map_err(borrow_error)?,
+            te.as_slice_mut().map_err(borrow_error)?,
+            tr.as_slice_mut().map_err(borrow_error)?,
+            tm.as_slice_mut().map_err(borrow_error)?,
+        );
+        let k = REWARD_TERM_NAMES.len();
+        for &i in targets {
+            let res = if clear {
+                LaneStep::default()
+            } else {
+                self.results[i]
+            };
+            let t: RewardTerms = res.terms;
+            r[i] = t.total() as f32;
+            te[i] = res.terminated;
+            tr[i] = res.truncated;
+            tm[i * k..(i + 1) * k].copy_from_slice(&[
+                t.progress,
+                t.clearance,
+                t.time,
+                t.success,
+                t.collision,
+            ]);
+        }
+        Ok(())
+    }
+
+    /// Validates and clips an action array into rows of `dim` values.
+    fn clipped_actions(&self, actions: Option<PyReadonlyArray2<'_, f32>>) -> Result<Vec<f32>> {
+        let (n, dim) = (self.args.num_lanes, self.mode.dim());
+        let Some(actions) = actions else {
+            if dim == 0 {
+                return Ok(Vec::new());
+            }
+            return Err(Error::new(
+                ErrorKind::Action,
+                format!(
+                    "action_mode {:?} needs actions of shape ({n}, {dim}), got None",
+                    self.args.action_mode
+                ),
+            ));
+        };
+        let view = actions.as_array();
+        if view.shape() != [n, dim] {
+            return Err(Error::new(
+                ErrorKind::Action,
+                format!(
+                    "action_mode {:?} needs actions of shape ({n}, {dim}), got {:?}",
+                    self.args.action_mode,
+                    view.shape()
+                ),
+            ));
+        }
+        let mut out = Vec::with_capacity(n * dim);
+        for ((lane, j), v) in view.indexed_iter() {
+            if !v.is_finite() {
+                return Err(Error::new(
+                    ErrorKind::Action,
+                    format!("action [{lane}, {j}] is {v}; actions must be finite numbers"),
+                ));
+            }
+            out.push(v.clamp(self.low[j], self.high[j]));
+        }
+        Ok(out)
+    }
+
+    fn check_running(&self) -> Result<()> {
+        if self.batch.is_empty() {
+            return Err(call_order("call reset() before step()"));
+        }
+        if let Some((i, lane)) = self
+            .batch
+            .lanes
+            .iter()
+            .enumerate()
+            .find(|(_, l)| l.outcome != Outcome::Running)
+        {
+            return Err(call_order(format!(
+                "lane {i} has already ended ({}); reset it before stepping again",
+                lane.outcome.as_str()
+            )));
+        }
+        Ok(())
+    }
+
+    /// Steps every lane with these clipped rows (`InitialK`: restarts each
+    /// lane with its row and runs it to the end).
+    fn advance(&mut self, py: Python<'_>, rows: Vec<f32>, to_end: bool) -> Result<()> {
+        let n = self.args.num_lanes;
+        let dim = self.mode.dim();
+        if self.mode == ActionMode::InitialK && !to_end {
+            let mut fresh = Vec::with_capacity(n);
+            for (i, r) in self.records.iter().enumerate() {
+                if r.steps > 0 {
+                    return Err(call_order(format!(
+                        "lane {i} already took its one step; reset it first"
+                    )));
+                }
+                fresh.push(self.episode(
+                    r.seed,
+                    &r.vehicle,
+                    Some(&rows[i * dim..(i + 1) * dim]),
+                )?);
+            }
+            self.batch.lanes = fresh;
+        }
+        let (controls, ticks): (Vec<Control>, u32) = if to_end || self.mode == ActionMode::InitialK
+        {
+            (
+                vec![Control::Planner(Adaptation::Configured); n],
+                self.config.max_ticks,
+            )
+        } else {
+            (
+                (0..n)
+                    .map(|i| self.mode.control(&rows[i * dim..(i + 1) * dim]))
+                    .collect(),
+                self.args.ticks_per_step,
+            )
+        };
+        let obs = self.obs.bind(py).clone();
+        let mut rw = obs.try_readwrite().map_err(borrow_error)?;
+        let out = rw.as_slice_mut().map_err(borrow_error)?;
+        let batch = &mut self.batch;
+        let results = &mut self.results;
+        py.detach(|| batch.step(&controls, ticks, out, results))?;
+        drop(rw);
+        for (i, r) in self.records.iter_mut().enumerate() {
+            if to_end {
+                r.ran_to_end = true;
+            } else {
+                r.actions.extend_from_slice(&rows[i * dim..(i + 1) * dim]);
+                r.steps += 1;
+            }
+        }
+        let all: Vec<usize> = (0..n).collect();
+        self.write_results(py, &all, false)
+    }
+
+    fn arrays<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        PyTuple::new(
+            py,
+            [
+                self.obs.bind(py).clone().into_any(),
+                self.rewards.bind(py).clone().into_any(),
+                self.terminated.bind(py).clone().into_any(),
+                self.truncated.bind(py).clone().into_any(),
+            ],
+        )
+    }
+
+    /// Replays one lane's record into its episode (pickling).
+    fn replay(&mut self, lane: usize) -> Result<()> {
+        let r = self.records[lane].clone();
+        let dim = self.mode.dim();
+        let mut ep = self.episode(
+            r.seed,
+            &r.vehicle,
+            (self.mode == ActionMode::InitialK && r.steps > 0).then_some(&r.actions[..dim]),
+        )?;
+        let mut last = LaneStep::default();
+        for s in 0..r.steps as usize {
+            let row = &r.actions[s * dim..(s + 1) * dim];
+            let ticks = if self.mode == ActionMode::InitialK {
+                self.config.max_ticks
+            } else {
+                self.args.ticks_per_step
+            };
+            last = step_lane(&mut ep, self.mode.control(row), ticks)?;
+        }
+        if r.ran_to_end {
+            last = step_lane(
+                &mut ep,
+                Control::Planner(Adaptation::Configured),
+                self.config.max_ticks,
+            )?;
+        }
+        self.results[lane] = last;
+        self.batch.lanes[lane] = ep;
+        Ok(())
+    }
+}
+
+fn borrow_error(e: impl std::fmt::Display) -> Error {
+    Error::new(
+        ErrorKind::CallOrder,
+        format!("the batch's output arrays are borrowed elsewhere or not writeable: {e}"),
+    )
+}
+
+#[pymethods]
+impl NativeBatch {
+    /// See the stub file `adapark/_adapark.pyi` for the documentation.
+    #[new]
+    #[pyo3(signature = (
+        num_lanes,
+        scenario = "paper-static".to_string(),
+        vehicle = VehicleArg::Name("i20".to_string()),
+        config_json = "{}".to_string(),
+        action_mode = "eta".to_string(),
+        action_low = Vec::new(),
+        action_high = Vec::new(),
+        ticks_per_step = 1,
+        generator = None,
+    ))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        num_lanes: usize,
+        scenario: String,
+        vehicle: VehicleArg,
+        config_json: String,
+        action_mode: String,
+        action_low: Vec<f32>,
+        action_high: Vec<f32>,
+        ticks_per_step: u32,
+        generator: Option<String>,
+    ) -> Result<Self> {
+        Self::build(
+            py,
+            Args {
+                num_lanes,
+                scenario,
+                vehicle,
+                config_json,
+                action_mode,
+                action_low,
+                action_high,
+                ticks_per_step,
+                generator,
+            },
+        )
+    }
+
+    /// Number of lanes.
+    #[getter]
+    fn num_lanes(&self) -> usize {
+        self.args.num_lanes
+    }
+
+    /// The action mode's name.
+    #[getter]
+    fn action_mode(&self) -> &str {
+        &self.args.action_mode
+    }
+
+    /// Values per action row.
+    #[getter]
+    fn action_dim(&self) -> usize {
+        self.mode.dim()
+    }
+
+    /// Control ticks per step.
+    #[getter]
+    fn ticks_per_step(&self) -> u32 {
+        self.args.ticks_per_step
+    }
+
+    /// The episode configuration in force, as JSON.
+    #[getter]
+    fn config_json(&self) -> String {
+        serde_json::to_string(&self.config).unwrap_or_default()
+    }
+
+    /// Observations, lanes × 26 float32 (see `OBS_NAMES`).
+    #[getter]
+    fn observations<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
+        self.obs.bind(py).clone()
+    }
+
+    /// Rewards of the last step, float32 per lane.
+    #[getter]
+    fn rewards<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f32>> {
+        self.rewards.bind(py).clone()
+    }
+
+    /// Lanes that ended by parking or collision at the last step.
+    #[getter]
+    fn terminated<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        self.terminated.bind(py).clone()
+    }
+
+    /// Lanes that ended by timeout at the last step.
+    #[getter]
+    fn truncated<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        self.truncated.bind(py).clone()
+    }
+
+    /// Reward terms of the last step, lanes × 5 float64 (`REWARD_TERM_NAMES`).
+    #[getter]
+    fn reward_terms<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        self.terms.bind(py).clone()
+    }
+
+    #[pyo3(signature = (seeds, lanes = None, vehicles = None))]
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seeds: Vec<u64>,
+        lanes: Option<Vec<usize>>,
+        vehicles: Option<Vec<VehicleArg>>,
+    ) -> Result<Bound<'py, PyArray2<f32>>> {
+        let n = self.args.num_lanes;
+        let targets: Vec<usize> = match lanes {
+            Some(l) => {
+                if self.batch.is_empty() && l.len() != n {
+                    return Err(call_order(
+                        "the first reset() must reset every lane (lanes=None)",
+                    ));
+                }
+                l
+            }
+            None => (0..n).collect(),
+        };
+        let mut seen = vec![false; n];
+        for &i in &targets {
+            if i >= n || std::mem::replace(&mut seen[i], true) {
+                return Err(Error::new(
+                    ErrorKind::Config,
+                    format!("lanes must be distinct indices below {n}, got {targets:?}"),
+                ));
+            }
+        }
+        if seeds.len() != targets.len() {
+            return Err(Error::new(
+                ErrorKind::Config,
+                format!(
+                    "reset() needs one seed per lane reset ({}), got {}",
+                    targets.len(),
+                    seeds.len()
+                ),
+            ));
+        }
+        let vehicles = match vehicles {
+            Some(v) if v.len() != targets.len() => {
+                return Err(Error::new(
+                    ErrorKind::Vehicle,
+                    format!(
+                        "reset() needs one vehicle per lane reset ({}), got {}",
+                        targets.len(),
+                        v.len()
+                    ),
+                ))
+            }
+            Some(v) => v,
+            None => vec![self.args.vehicle.clone(); targets.len()],
+        };
+        if self.records.len() != n {
+            self.records = targets
+                .iter()
+                .map(|_| LaneRecord {
+                    seed: 0,
+                    vehicle: self.args.vehicle.clone(),
+                    actions: Vec::new(),
+                    steps: 0,
+                    ran_to_end: false,
+                })
+                .collect();
+        }
+        let previous = self.records.clone();
+        for ((&i, seed), vehicle) in targets.iter().zip(seeds).zip(vehicles) {
+            self.records[i] = LaneRecord {
+                seed,
+                vehicle,
+                actions: Vec::new(),
+                steps: 0,
+                ran_to_end: false,
+            };
+        }
+        if let Err(e) = self.start_lanes(py, &targets) {
+            self.records = previous;
+            return Err(e);
+        }
+        Ok(self.obs.bind(py).clone())
+    }
+
+    #[pyo3(signature = (actions = None))]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: Option<PyReadonlyArray2<'py, f32>>,
+    ) -> Result<Bound<'py, PyTuple>> {
+        self.check_running()?;
+        let rows = self.clipped_actions(actions)?;
+        self.advance(py, rows, false)?;
+        Ok(self.arrays(py)?)
+    }
+
+    fn run_to_end<'py>(&mut self, py: Python<'py>) -> Result<Bound<'py, PyTuple>> {
+        self.check_running()?;
+        self.advance(py, Vec::new(), true)?;
+        Ok(self.arrays(py)?)
+    }
+
+    fn outcomes(&self) -> Vec<&'static str> {
+        self.batch
+            .lanes
+            .iter()
+            .map(|l| l.outcome.as_str())
+            .collect()
+    }
+
+    fn metrics<'py>(&self, py: Python<'py>, lane: usize) -> Result<Bound<'py, PyAny>> {
+        Ok(to_py(py, &self.lane(lane)?.metrics)?)
+    }
+
+    fn lane_info<'py>(&self, py: Python<'py>, lane: usize) -> Result<Bound<'py, PyDict>> {
+        let ep = self.lane(lane)?;
+        let r = &self.records[lane];
+        let d = PyDict::new(py);
+        let (lo, hi) = k_bounds(ep.vehicle.length_m, ep.vehicle.width_m);
+        let goal = &ep.planner.parking.goal;
+        d.set_item("seed", r.seed)?;
+        d.set_item("steps", r.steps)?;
+        d.set_item("ticks", ep.ticks)?;
+        d.set_item("time_s", ep.time_s)?;
+        d.set_item("outcome", ep.outcome.as_str())?;
+        d.set_item("scenario", ep.world.scenario.name.as_str())?;
+        d.set_item("vehicle", to_py(py, &ep.vehicle)?)?;
+        d.set_item("k", ep.planner.factors.k.to_vec())?;
+        d.set_item("k_bounds", (lo, hi))?;
+        d.set_item("center", ep.center().to_vec())?;
+        d.set_item("heading_rad", ep.pose.heading)?;
+        d.set_item("corners", ep.corners().map(|c| c.to_vec()).to_vec())?;
+        d.set_item("goal", (goal.center_x, goal.center_y, goal.heading))?;
+        d.set_item("world_size_m", {
+            let w = &ep.world.scenario.world;
+            (w.width_m, w.height_m)
+        })?;
+        Ok(d)
+    }
+
+    fn trace<'py>(&self, py: Python<'py>, lane: usize) -> Result<Bound<'py, PyDict>> {
+        Ok(crate::simulate::trace_dict(py, self.lane(lane)?)?)
+    }
+
+    fn scenario_json(&self, lane: usize) -> Result<String> {
+        Ok(self.lane(lane)?.world.scenario.to_json())
+    }
+
+    #[pyo3(signature = (lane = 0, width = 600, height = 600))]
+    fn render_rgb<'py>(
+        &self,
+        py: Python<'py>,
+        lane: usize,
+        width: usize,
+        height: usize,
+    ) -> Result<Bound<'py, PyArray3<u8>>> {
+        render_episode(py, self.lane(lane)?, width, height)
+    }
+
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
+        let py = slf.py();
+        let this = slf.borrow();
+        let cls: Bound<'py, PyType> = py.get_type::<NativeBatch>();
+        let a = this.args.clone();
+        let args = (
+            a.num_lanes,
+            a.scenario,
+            a.vehicle,
+            a.config_json,
+            a.action_mode,
+            a.action_low,
+            a.action_high,
+            a.ticks_per_step,
+            a.generator,
+        )
+            .into_pyobject(py)?;
+        let state = this.records.clone().into_pyobject(py)?;
+        PyTuple::new(py, [cls.into_any(), args.into_any(), state.into_any()])
+    }
+
+    fn __setstate__(&mut self, py: Python<'_>, state: Vec<LaneRecord>) -> Result<()> {
+        if state.is_empty() {
+            return Ok(());
+        }
+        let n = self.args.num_lanes;
+        if state.len() != n {
+            return Err(Error::new(
+                ErrorKind::Config,
+                format!("pickled state has {} lanes, batch has {n}", state.len()),
+            ));
+        }
+        self.records = state;
+        let all: Vec<usize> = (0..n).collect();
+        self.batch = Batch::default();
+        self.start_lanes(py, &all)?;
+        for i in 0..n {
+            self.replay(i)?;
+        }
+        let obs = self.obs.bind(py).clone();
+        let mut rw = obs.try_readwrite().map_err(borrow_error)?;
+        let out = rw.as_slice_mut().map_err(borrow_error)?;
+        for (i, lane) in self.batch.lanes.iter().enumerate() {
+            lane.observe(&mut out[i * OBS_SIZE..(i + 1) * OBS_SIZE]);
+        }
+        drop(rw);
+        self.write_results(py, &all, false)
+    }
+
+    fn __copy__(&self, py: Python<'_>) -> PyResult<Self> {
+        self.duplicate(py)
+    }
+
+    fn __deepcopy__(&self, py: Python<'_>, _memo: Bound<'_, PyAny>) -> PyResult<Self> {
+        self.duplicate(py)
+    }
+}
+
+impl NativeBatch {
+    /// An independent copy: same episodes, new output arrays.
+    fn duplicate(&self, py: Python<'_>) -> PyResult<Self> {
+        Ok(NativeBatch {
+            args: self.args.clone(),
+            source: self.source.clone(),
+            config: self.config.clone(),
+            mode: self.mode,
+            low: self.low.clone(),
+            high: self.high.clone(),
+            batch: self.batch.clone(),
+            records: self.records.clone(),
+            results: self.results.clone(),
+            obs: copy_array(py, &self.obs)?,
+            rewards: copy_array(py, &self.rewards)?,
+            terminated: copy_array(py, &self.terminated)?,
+            truncated: copy_array(py, &self.truncated)?,
+            terms: copy_array(py, &self.terms)?,
+        })
+    }
+}
+
+fn copy_array<T: pyo3::PyTypeCheck>(py: Python<'_>, a: &Py<T>) -> PyResult<Py<T>> {
+    Ok(a.bind(py)
+        .as_any()
+        .call_method0("copy")?
+        .cast_into::<T>()?
+        .unbind())
+}
+
+/// A frame of `ep` as a `height × width × 3` uint8 array.
+pub fn render_episode<'py>(
+    py: Python<'py>,
+    ep: &Episode,
+    width: usize,
+    height: usize,
+) -> Result<Bound<'py, PyArray3<u8>>> {
+    if !(16..=4096).contains(&width) || !(16..=4096).contains(&height) {
+        return Err(Error::new(
+            ErrorKind::Config,
+            format!("frame size must be within 16..=4096 pixels, got {width} × {height}"),
+        ));
+    }
+    let path: Vec<[f64; 2]> = ep.trace.iter().map(|r| [r.x_m, r.y_m]).collect();
+    let canvas = py.detach(|| render::frame(ep, &path, width, height));
+    let flat = PyArray1::from_vec(py, canvas.pixels);
+    Ok(flat.reshape([height, width, 3])?)
+}

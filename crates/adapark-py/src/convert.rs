@@ -1,0 +1,131 @@
+//! Conversions between Python arguments and core types.
+
+use std::sync::Arc;
+
+use adapark_core::sim::EpisodeConfig;
+use adapark_core::vehicle::{preset, preset_names, VehicleSpec};
+use adapark_core::world::{load, GeneratorConfig, Scenario};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use crate::errors::{Error, ErrorKind, Result};
+
+/// Where the scenario of each episode comes from.
+#[derive(Debug, Clone)]
+pub enum ScenarioSource {
+    /// The same scenario every episode.
+    Fixed(Arc<Scenario>),
+    /// A fresh scenario from the generator, seeded by the episode's seed.
+    Generated(GeneratorConfig),
+}
+
+impl ScenarioSource {
+    /// `scenario` is an embedded name, a path to a JSON file or JSON text
+    /// (starting with `{`); `generator`, when given, is the JSON text of a
+    /// generator configuration and takes precedence.
+    pub fn parse(scenario: &str, generator: Option<&str>) -> Result<Self> {
+        if let Some(text) = generator {
+            let config: GeneratorConfig = serde_json::from_str(text).map_err(|e| {
+                Error::new(ErrorKind::Config, format!("generator configuration: {e}"))
+            })?;
+            config.validate()?;
+            return Ok(ScenarioSource::Generated(config));
+        }
+        let parsed = if scenario.trim_start().starts_with('{') {
+            Scenario::from_json(scenario, "scenario JSON")?
+        } else {
+            load(scenario)?
+        };
+        Ok(ScenarioSource::Fixed(Arc::new(parsed)))
+    }
+
+    /// The scenario of an episode seeded by `seed`.
+    pub fn get(&self, seed: u64) -> Result<Arc<Scenario>> {
+        match self {
+            ScenarioSource::Fixed(s) => Ok(Arc::clone(s)),
+            ScenarioSource::Generated(g) => Ok(Arc::new(g.generate(seed)?)),
+        }
+    }
+}
+
+/// A vehicle as Python gives it: a preset name, `(L, W)` in metres, or a
+/// full specification as JSON text.
+#[derive(Debug, Clone, PartialEq, FromPyObject, IntoPyObject)]
+pub enum VehicleArg {
+    /// Preset name, or JSON text of a `VehicleSpec` (starting with `{`).
+    Name(String),
+    /// Length and width, metres.
+    Dimensions(f64, f64),
+}
+
+impl VehicleArg {
+    /// The specification.
+    pub fn spec(&self) -> Result<VehicleSpec> {
+        match self {
+            VehicleArg::Name(text) if text.trim_start().starts_with('{') => {
+                let spec: VehicleSpec = serde_json::from_str(text).map_err(|e| {
+                    Error::new(ErrorKind::Vehicle, format!("vehicle JSON: {e}"))
+                })?;
+                spec.validate()?;
+                Ok(spec)
+            }
+            VehicleArg::Name(name) => preset(name).ok_or_else(|| {
+                Error::new(
+                    ErrorKind::Vehicle,
+                    format!(
+                        "unknown vehicle preset {name:?}; presets are: {} (or give (length_m, width_m))",
+                        preset_names().join(", ")
+                    ),
+                )
+            }),
+            VehicleArg::Dimensions(l, w) => Ok(VehicleSpec::from_length_width(*l, *w)?),
+        }
+    }
+}
+
+/// Parses an episode configuration from JSON text (missing fields take
+/// their defaults) and validates it.
+pub fn episode_config(text: &str) -> Result<EpisodeConfig> {
+    let config: EpisodeConfig = serde_json::from_str(text)
+        .map_err(|e| Error::new(ErrorKind::Config, format!("episode configuration: {e}")))?;
+    config
+        .validate()
+        .map_err(|e| Error::new(ErrorKind::Config, format!("episode configuration: {e}")))?;
+    Ok(config)
+}
+
+/// A JSON value as the equivalent Python object.
+pub fn json_to_py<'py>(py: Python<'py>, value: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+    use serde_json::Value;
+    Ok(match value {
+        Value::Null => py.None().into_bound(py),
+        Value::Bool(b) => b.into_pyobject(py)?.to_owned().into_any(),
+        Value::Number(n) => match (n.as_i64(), n.as_f64()) {
+            (Some(i), _) => i.into_pyobject(py)?.into_any(),
+            (None, Some(f)) => f.into_pyobject(py)?.into_any(),
+            (None, None) => n.to_string().into_pyobject(py)?.into_any(),
+        },
+        Value::String(s) => s.into_pyobject(py)?.into_any(),
+        Value::Array(items) => {
+            let list = PyList::empty(py);
+            for item in items {
+                list.append(json_to_py(py, item)?)?;
+            }
+            list.into_any()
+        }
+        Value::Object(map) => {
+            let dict = PyDict::new(py);
+            for (k, v) in map {
+                dict.set_item(k, json_to_py(py, v)?)?;
+            }
+            dict.into_any()
+        }
+    })
+}
+
+/// Any serialisable core value as a Python object (through its serde form).
+pub fn to_py<'py, T: serde::Serialize>(py: Python<'py>, value: &T) -> PyResult<Bound<'py, PyAny>> {
+    let v = serde_json::to_value(value)
+        .map_err(|e| PyErr::from(Error::new(ErrorKind::Base, format!("serialisation: {e}"))))?;
+    json_to_py(py, &v)
+}

@@ -1,0 +1,81 @@
+"""adapark: Gymnasium environments over a Rust simulation of the vehicle-size-adaptive fuzzy
+parking planner of Nakrani & Joshi (2021).
+
+``import adapark`` registers ``adapark/Parking-v0`` and ``adapark/InitialK-v0``::
+
+    import gymnasium as gym
+    import adapark
+
+    env = gym.make("adapark/Parking-v0", action_mode="eta", vehicle="range-rover")
+    obs, info = env.reset(seed=0)
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from gymnasium.envs.registration import register, registry
+
+from adapark._adapark import (
+    DEFAULT_ETA,
+    OBS_NAMES,
+    OBS_SIZE,
+    REWARD_TERM_NAMES,
+    AdaparkError,
+    CallOrderError,
+    InvalidActionError,
+    InvalidConfigError,
+    InvalidScenarioError,
+    InvalidVehicleError,
+    NativeBatch,
+    __version__,
+    scenario_json,
+    scenario_names,
+    simulate,
+)
+from adapark._adapark import vehicle_presets as _vehicle_presets
+from adapark.envs import InitialKEnv, ParkingEnv
+
+__all__ = [
+    "DEFAULT_ETA",
+    "OBS_NAMES",
+    "OBS_SIZE",
+    "REWARD_TERM_NAMES",
+    "AdaparkError",
+    "CallOrderError",
+    "InitialKEnv",
+    "InvalidActionError",
+    "InvalidConfigError",
+    "InvalidScenarioError",
+    "InvalidVehicleError",
+    "NativeBatch",
+    "ParkingEnv",
+    "__version__",
+    "scenario_json",
+    "scenario_names",
+    "simulate",
+    "vehicle_presets",
+]
+
+
+def vehicle_presets() -> list[dict[str, Any]]:
+    """The vehicle presets, smallest first: name, dimensions (m), limits and source."""
+    return _vehicle_presets()
+
+
+#: Steps after which the registered envs are truncated (the core's default ``max_ticks``).
+PARKING_MAX_EPISODE_STEPS = 1200
+
+if "adapark/Parking-v0" not in registry:
+    register(
+        id="adapark/Parking-v0",
+        entry_point="adapark.envs.parking:ParkingEnv",
+        max_episode_steps=PARKING_MAX_EPISODE_STEPS,
+    )
+if "adapark/InitialK-v0" not in registry:
+    register(
+        id="adapark/InitialK-v0",
+        # Every episode is one step by construction: no TimeLimit, so that a parked or
+        # collided episode reads terminated and not also truncated.
+        entry_point="adapark.envs.initial_k:InitialKEnv",
+    )

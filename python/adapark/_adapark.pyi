@@ -1,0 +1,150 @@
+"""Native module of adapark (Rust, pyo3). Private: use the package ``adapark``."""
+
+from typing import Any, Final
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: Final[str]
+OBS_SIZE: Final[int]
+OBS_NAMES: Final[list[str]]
+REWARD_TERM_NAMES: Final[list[str]]
+DEFAULT_ETA: Final[float]
+
+VehicleLike = str | tuple[float, float]
+
+class AdaparkError(Exception):
+    """Base class of every error raised by adapark."""
+
+class InvalidVehicleError(AdaparkError, ValueError):
+    """The vehicle cannot be simulated (unknown preset, impossible dimensions)."""
+
+class InvalidScenarioError(AdaparkError, ValueError):
+    """The scenario cannot be loaded (the message names the file and the field)."""
+
+class InvalidActionError(AdaparkError, ValueError):
+    """An action has the wrong shape or holds NaN or infinity."""
+
+class InvalidConfigError(AdaparkError, ValueError):
+    """A setting is invalid."""
+
+class CallOrderError(AdaparkError, RuntimeError):
+    """Methods called in the wrong order (step before reset, after the end)."""
+
+class NativeBatch:
+    """Lanes of parking episodes stepped together in Rust.
+
+    ``scenario``: an embedded name, a path to a JSON file or scenario JSON text; ``generator``:
+    GeneratorConfig JSON text (a fresh scenario per reset from the lane's seed), overriding
+    ``scenario``. ``vehicle``: a preset name, ``(L, W)`` or VehicleSpec JSON text.
+    ``config_json``: EpisodeConfig JSON (missing fields default). ``action_mode``: ``"eta"``,
+    ``"delta_k"``, ``"steer"``, ``"initial_k"`` or ``"planner"`` (no action). Actions are
+    clipped into ``[action_low, action_high]`` (empty: no clipping). Output arrays are owned by
+    the batch and overwritten by every ``reset``/``step``.
+    """
+
+    def __init__(
+        self,
+        num_lanes: int,
+        scenario: str = "paper-static",
+        vehicle: VehicleLike = "i20",
+        config_json: str = "{}",
+        action_mode: str = "eta",
+        action_low: list[float] = ...,
+        action_high: list[float] = ...,
+        ticks_per_step: int = 1,
+        generator: str | None = None,
+    ) -> None: ...
+    @property
+    def num_lanes(self) -> int: ...
+    @property
+    def action_mode(self) -> str: ...
+    @property
+    def action_dim(self) -> int: ...
+    @property
+    def ticks_per_step(self) -> int: ...
+    @property
+    def config_json(self) -> str: ...
+    @property
+    def observations(self) -> npt.NDArray[np.float32]: ...
+    @property
+    def rewards(self) -> npt.NDArray[np.float32]: ...
+    @property
+    def terminated(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def truncated(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def reward_terms(self) -> npt.NDArray[np.float64]: ...
+    def reset(
+        self,
+        seeds: list[int],
+        lanes: list[int] | None = None,
+        vehicles: list[VehicleLike] | None = None,
+    ) -> npt.NDArray[np.float32]:
+        """Starts the lanes (all, or ``lanes``) with one seed each; returns the observations."""
+
+    def step(
+        self, actions: npt.NDArray[np.float32] | None = None
+    ) -> tuple[
+        npt.NDArray[np.float32],
+        npt.NDArray[np.float32],
+        npt.NDArray[np.bool_],
+        npt.NDArray[np.bool_],
+    ]:
+        """Steps every lane (GIL released): observations, rewards, terminated, truncated."""
+
+    def run_to_end(
+        self,
+    ) -> tuple[
+        npt.NDArray[np.float32],
+        npt.NDArray[np.float32],
+        npt.NDArray[np.bool_],
+        npt.NDArray[np.bool_],
+    ]:
+        """Runs every lane to its end under the configured planner (GIL released)."""
+
+    def outcomes(self) -> list[str]: ...
+    def metrics(self, lane: int) -> dict[str, Any]: ...
+    def lane_info(self, lane: int) -> dict[str, Any]: ...
+    def trace(self, lane: int) -> dict[str, npt.NDArray[Any]]: ...
+    def scenario_json(self, lane: int) -> str: ...
+    def render_rgb(
+        self, lane: int = 0, width: int = 600, height: int = 600
+    ) -> npt.NDArray[np.uint8]: ...
+    def __reduce__(self) -> tuple[Any, ...]: ...
+    def __setstate__(self, state: list[dict[str, Any]]) -> None: ...
+    def __copy__(self) -> NativeBatch: ...
+    def __deepcopy__(self, memo: Any) -> NativeBatch: ...
+
+class MamdaniSystem:
+    """A Mamdani fuzzy system built from the JSON text of its serde form."""
+
+    def __init__(self, spec_json: str) -> None: ...
+    @property
+    def num_inputs(self) -> int: ...
+    def to_json(self) -> str: ...
+    def evaluate(self, inputs: list[float]) -> tuple[float, bool, float]:
+        """Crisp output, whether a rule fired, the largest firing strength."""
+
+    def evaluate_many(self, inputs: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
+    def __reduce__(self) -> tuple[Any, ...]: ...
+
+def membership_degrees(mf_json: str, x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
+def simulate(
+    scenario: str = "paper-static",
+    vehicle: VehicleLike = "i20",
+    config_json: str = "{}",
+    seed: int = 0,
+    generator: str | None = None,
+    frame_size: tuple[int, int] | None = None,
+) -> dict[str, Any]:
+    """Runs one episode under the planner: outcome, metrics, trace, vehicle, config, scenario,
+    bodies, goal, corners, k_bounds, seed (and frame when ``frame_size`` is given)."""
+
+def vehicle_presets() -> list[dict[str, Any]]: ...
+def scenario_names() -> list[str]: ...
+def scenario_json(name_or_path: str) -> str: ...
+def generate_scenario(generator_json: str = "{}", seed: int = 0) -> str: ...
+def validate_scenario(text: str, source: str = "scenario JSON") -> str: ...
+def default_config_json() -> str: ...
+def vehicle_spec(vehicle: VehicleLike) -> dict[str, Any]: ...

@@ -1,0 +1,170 @@
+"""Turns the environments' keywords into the native batch's arguments."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from adapark import _adapark
+from adapark._adapark import InvalidConfigError, InvalidScenarioError, InvalidVehicleError
+
+#: Planner variants of the paper's experiments, as the ``planner`` keyword spells them.
+PLANNER_VARIANTS = ("adaptive", "dimension-aware", "static")
+
+#: Largest η of the ``"eta"`` action space by default: five times the paper planner's η.
+DEFAULT_ETA_MAX = 5.0 * _adapark.DEFAULT_ETA
+
+#: Bound of each ΔKi in the ``"delta_k"`` action space.
+DELTA_K_MAX = 0.05
+
+#: Range of the initial Ki in ``InitialK-v0`` (eq. 8 then clamps them per vehicle).
+INITIAL_K_RANGE = (0.2, 3.0)
+
+#: Upper bound of the K observations unless the vehicle's L/W is larger.
+K_OBS_MAX = 20.0
+
+#: Bound of the speed observation, metres per second (the core's cruise-speed limit).
+SPEED_OBS_MAX = 10.0
+
+
+@dataclass(frozen=True)
+class ScenarioArg:
+    """A resolved ``scenario`` keyword: what the native batch takes."""
+
+    scenario: str
+    generator: str | None
+    world_size_m: tuple[float, float]
+    label: str
+
+
+def resolve_scenario(scenario: Any) -> ScenarioArg:
+    """An embedded name, a path to a JSON file, a scenario dict, a generator dict or "random"."""
+    if isinstance(scenario, os.PathLike):
+        scenario = os.fspath(scenario)
+    if isinstance(scenario, str):
+        if scenario == "random":
+            return _generated({})
+        text = _adapark.scenario_json(scenario)
+        world = json.loads(text)["world"]
+        return ScenarioArg(scenario, None, (world["width_m"], world["height_m"]), scenario)
+    if isinstance(scenario, Mapping):
+        if "version" in scenario:
+            text = _adapark.validate_scenario(json.dumps(dict(scenario)), "scenario dict")
+            parsed = json.loads(text)
+            world = parsed["world"]
+            return ScenarioArg(
+                text, None, (world["width_m"], world["height_m"]), parsed.get("name", "dict")
+            )
+        return _generated(dict(scenario))
+    raise InvalidScenarioError(
+        "scenario must be an embedded name, a path to a JSON file, a scenario dict, "
+        f'a generator dict or "random", got {type(scenario).__name__}'
+    )
+
+
+def _generated(config: dict[str, Any]) -> ScenarioArg:
+    text = json.dumps(config)
+    world = json.loads(_adapark.generate_scenario(text, 0))["world"]
+    return ScenarioArg("empty", text, (world["width_m"], world["height_m"]), "random")
+
+
+@dataclass(frozen=True)
+class VehicleArg:
+    """A resolved ``vehicle`` keyword: a fixed vehicle or a set sampled at each reset."""
+
+    choices: tuple[str | tuple[float, float], ...]
+    random: bool
+    max_aspect: float
+
+    @property
+    def first(self) -> str | tuple[float, float]:
+        return self.choices[0]
+
+    def sample(self, rng: np.random.Generator) -> str | tuple[float, float]:
+        if not self.random:
+            return self.choices[0]
+        return self.choices[int(rng.integers(len(self.choices)))]
+
+
+def resolve_vehicle(vehicle: Any) -> VehicleArg:
+    """A preset name, ``(L, W)`` in metres, ``"random"`` or a sequence of those."""
+    if isinstance(vehicle, str) and vehicle == "random":
+        names = tuple(v["name"] for v in _adapark.vehicle_presets())
+        return _vehicles(names, random=True)
+    if isinstance(vehicle, str):
+        return _vehicles((vehicle,), random=False)
+    if isinstance(vehicle, Sequence) and len(vehicle) == 2 and all(_is_number(v) for v in vehicle):
+        return _vehicles(((float(vehicle[0]), float(vehicle[1])),), random=False)
+    if isinstance(vehicle, Sequence) and len(vehicle) > 0:
+        choices = tuple(
+            v if isinstance(v, str) else (float(v[0]), float(v[1]))
+            for v in vehicle
+            if isinstance(v, str) or (isinstance(v, Sequence) and len(v) == 2)
+        )
+        if len(choices) == len(vehicle):
+            return _vehicles(choices, random=True)
+    raise InvalidVehicleError(
+        'vehicle must be a preset name, (length_m, width_m), "random" or a list of those, '
+        f"got {vehicle!r}"
+    )
+
+
+def _is_number(v: Any) -> bool:
+    return isinstance(v, int | float | np.integer | np.floating) and not isinstance(v, bool)
+
+
+def _vehicles(choices: tuple[str | tuple[float, float], ...], random: bool) -> VehicleArg:
+    aspect = 0.0
+    for c in choices:
+        spec = _adapark.vehicle_spec(c)
+        aspect = max(aspect, spec["length_m"] / spec["width_m"])
+    return VehicleArg(choices, random, aspect)
+
+
+def episode_config(
+    *,
+    planner: str,
+    reverse: bool,
+    sensor_noise: float,
+    record_trace: bool,
+    config: Mapping[str, Any] | None,
+) -> dict[str, Any]:
+    """The episode configuration: defaults, then ``config`` overrides, then the keywords."""
+    if planner not in PLANNER_VARIANTS:
+        raise InvalidConfigError(f"planner must be one of {PLANNER_VARIANTS}, got {planner!r}")
+    if not (isinstance(sensor_noise, int | float) and math.isfinite(sensor_noise)):
+        raise InvalidConfigError(f"sensor_noise must be a finite number, got {sensor_noise!r}")
+    merged: dict[str, Any] = json.loads(_adapark.default_config_json())
+    for key, value in (config or {}).items():
+        if isinstance(value, Mapping) and isinstance(merged.get(key), dict):
+            merged[key] = {**merged[key], **value}
+        else:
+            merged[key] = value
+    merged["reverse"] = bool(reverse)
+    merged["record_trace"] = bool(record_trace) or bool(merged.get("record_trace", False))
+    merged["planner"]["variant"] = planner
+    merged["sensors"]["noise_std_m"] = float(sensor_noise)
+    return merged
+
+
+def observation_bounds(
+    config: Mapping[str, Any], world_size_m: tuple[float, float], max_aspect: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Lower and upper bounds of the 26 observations (see ``OBS_NAMES``)."""
+    rng = float(config["sensors"]["max_range_m"])
+    k_max = max(K_OBS_MAX, max_aspect)
+    diag = math.hypot(*world_size_m)
+    low = [0.0] * 15 + [0.0] * 3 + [0.0, -math.pi, -math.pi, -SPEED_OBS_MAX, -1.0, 0.3, 0.3, 0.0]
+    high = [rng] * 15 + [k_max] * 3 + [diag, math.pi, math.pi, SPEED_OBS_MAX, 1.0, 20.0, 4.0, 1.0]
+    return np.asarray(low, dtype=np.float32), np.asarray(high, dtype=np.float32)
+
+
+def seed_from(rng: np.random.Generator) -> int:
+    """A 63-bit episode seed drawn from the env's generator."""
+    return int(rng.integers(0, 2**63 - 1))

@@ -1,0 +1,160 @@
+"""What the single environments share: keywords, the native batch of one, rendering."""
+
+from __future__ import annotations
+
+import json
+from typing import Any, ClassVar
+
+import gymnasium as gym
+import numpy as np
+
+from adapark import _adapark, _config
+from adapark._adapark import InvalidActionError, InvalidConfigError, NativeBatch
+
+REWARD_TERM_NAMES: tuple[str, ...] = tuple(_adapark.REWARD_TERM_NAMES)
+
+
+class NativeEnv(gym.Env[np.ndarray, np.ndarray]):
+    """A Gymnasium env over a native batch of one lane (see the subclasses)."""
+
+    metadata: ClassVar[dict[str, Any]] = {"render_modes": ["human", "rgb_array"], "render_fps": 20}
+
+    def __init__(
+        self,
+        *,
+        action_mode: str,
+        action_low: np.ndarray,
+        action_high: np.ndarray,
+        scenario: Any = "paper-static",
+        vehicle: Any = "i20",
+        reverse: bool = False,
+        sensor_noise: float = 0.0,
+        ticks_per_step: int = 1,
+        planner: str = "adaptive",
+        config: dict[str, Any] | None = None,
+        render_mode: str | None = None,
+        frame_size: tuple[int, int] = (600, 600),
+    ) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise InvalidConfigError(
+                f"render_mode must be None or one of {self.metadata['render_modes']}, "
+                f"got {render_mode!r}"
+            )
+        self.render_mode = render_mode
+        self._scenario = _config.resolve_scenario(scenario)
+        self._vehicle = _config.resolve_vehicle(vehicle)
+        self._episode_config = _config.episode_config(
+            planner=planner,
+            reverse=reverse,
+            sensor_noise=sensor_noise,
+            record_trace=render_mode is not None,
+            config=config,
+        )
+        self._native = NativeBatch(
+            1,
+            scenario=self._scenario.scenario,
+            vehicle=self._vehicle.first,
+            config_json=json.dumps(self._episode_config),
+            action_mode=action_mode,
+            action_low=[float(v) for v in action_low],
+            action_high=[float(v) for v in action_high],
+            ticks_per_step=int(ticks_per_step),
+            generator=self._scenario.generator,
+        )
+        low, high = _config.observation_bounds(
+            self._episode_config, self._scenario.world_size_m, self._vehicle.max_aspect
+        )
+        self.observation_space = gym.spaces.Box(low, high, dtype=np.float32)
+        self.action_space = gym.spaces.Box(
+            np.asarray(action_low, dtype=np.float32),
+            np.asarray(action_high, dtype=np.float32),
+            dtype=np.float32,
+        )
+        self._action = np.zeros((1, self.action_space.shape[0]), dtype=np.float32)
+        self._frame_size = (int(frame_size[0]), int(frame_size[1]))
+        step_s = float(self._episode_config["dt_s"]) * int(ticks_per_step)
+        self.metadata = {**self.metadata, "render_fps": max(1, round(1.0 / step_s))}
+        self._window: Any = None
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        """Starts an episode; the same ``seed`` gives the same episode, bit for bit.
+
+        ``options`` may hold ``"vehicle"`` (any value of the ``vehicle`` keyword) for this episode.
+        """
+        super().reset(seed=seed)
+        vehicles = self._vehicle
+        if options and "vehicle" in options:
+            vehicles = _config.resolve_vehicle(options["vehicle"])
+        vehicle = vehicles.sample(self.np_random)
+        episode_seed = _config.seed_from(self.np_random)
+        obs = self._native.reset([episode_seed], vehicles=[vehicle])
+        info = self._info(ended=False)
+        info["vehicle"] = self._native.lane_info(0)["vehicle"]
+        if self.render_mode == "human":
+            self.render()
+        return obs[0].copy(), info
+
+    def _checked_action(self, action: Any) -> np.ndarray:
+        try:
+            a = np.asarray(action, dtype=np.float32)
+        except (TypeError, ValueError) as e:
+            raise InvalidActionError(f"action is not an array of numbers: {e}") from None
+        if a.shape != self.action_space.shape:
+            raise InvalidActionError(
+                f"action must have shape {self.action_space.shape}, got {a.shape}"
+            )
+        self._action[0] = a
+        return self._action
+
+    def _info(self, ended: bool) -> dict[str, Any]:
+        terms = self._native.reward_terms[0]
+        info: dict[str, Any] = {
+            "reward_terms": dict(zip(REWARD_TERM_NAMES, terms.tolist(), strict=True)),
+            "outcome": self._native.outcomes()[0],
+        }
+        if ended:
+            info["metrics"] = self._native.metrics(0)
+        return info
+
+    def _result(
+        self, arrays: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+    ) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        obs, rewards, terminated, truncated = arrays
+        term, trunc = bool(terminated[0]), bool(truncated[0])
+        info = self._info(ended=term or trunc)
+        if self.render_mode == "human":
+            self.render()
+        return obs[0].copy(), float(rewards[0]), term, trunc, info
+
+    def render(self) -> np.ndarray | None:
+        """A top-down frame (``"rgb_array"``) or that frame in a window (``"human"``)."""
+        if self.render_mode is None:
+            gym.logger.warn("render() called without a render_mode; pass render_mode to make()")
+            return None
+        width, height = self._frame_size
+        frame = self._native.render_rgb(0, width, height)
+        if self.render_mode == "rgb_array":
+            return frame
+        from adapark.rendering import Window
+
+        if self._window is None:
+            self._window = Window(self.metadata["render_fps"])
+        self._window.show(frame)
+        return None
+
+    def close(self) -> None:
+        if self._window is not None:
+            self._window.close()
+            self._window = None
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = self.__dict__.copy()
+        state["_window"] = None
+        return state
+
+    @property
+    def native(self) -> NativeBatch:
+        """The native batch of one lane under this env."""
+        return self._native

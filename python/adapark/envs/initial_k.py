@@ -1,0 +1,81 @@
+"""``adapark/InitialK-v0``: one decision per episode, the initial Ki and η."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from adapark import _config
+from adapark._adapark import InvalidConfigError
+from adapark.envs._base import NativeEnv
+
+
+class InitialKEnv(NativeEnv):
+    r"""
+    ## Description
+
+    The same parking world as ``adapark/Parking-v0``, with one decision per episode: the agent
+    picks the adaptive planner's initial dimension factors K1..K3 and its learning rates
+    η1..η3; the fuzzy planner then drives the whole episode inside one ``step``, in Rust, with
+    no Python per tick. A contextual bandit: the observation tells the vehicle (L, W), the
+    scenario's first readings and the gear.
+
+    ## Action Space
+
+    ``Box(float32, shape=(6,))``: ``[K1, K2, K3, η1, η2, η3]``, Ki in [0.2, 3.0] (then clamped
+    per vehicle into eq. (8), [W/2L, L/W]) and ηi in [0, ``eta_max``] m². Values outside are
+    clipped; NaN, infinity or a wrong shape raise ``adapark.InvalidActionError``. Only the
+    ``"adaptive"`` planner uses them (the other variants fix Ki = 1 and η = 0).
+
+    ## Observation Space
+
+    The 26 values of ``Parking-v0`` (see its table and ``adapark.OBS_NAMES``) at the start of
+    the episode after ``reset``, at its end after ``step``.
+
+    ## Rewards
+
+    The episode's shaped reward of ``Parking-v0`` summed over all its ticks: progress towards
+    the goal, penalties for clearance below the safe distances and for time, +10 when parked,
+    −10 on a collision. ``info["reward_terms"]`` holds the sums per term.
+
+    ## Starting State
+
+    As ``Parking-v0``.
+
+    ## Episode End
+
+    Every episode is one step: terminated when it ended parked or in a collision, truncated on
+    a timeout. ``info`` holds ``reward_terms``, ``outcome`` and the core's ``metrics``.
+
+    ## Arguments
+
+    ```python
+    import gymnasium as gym
+    import adapark
+
+    env = gym.make("adapark/InitialK-v0", scenario="paper-narrow", vehicle="random")
+    ```
+
+    The keywords of ``Parking-v0`` except ``action_mode`` and ``ticks_per_step``: ``scenario``,
+    ``vehicle``, ``reverse``, ``sensor_noise``, ``planner``, ``eta_max``, ``config``,
+    ``render_mode`` (the frame after the step shows the whole path).
+
+    ## Version History
+
+    - v0: initial version.
+    """
+
+    def __init__(self, *, eta_max: float = _config.DEFAULT_ETA_MAX, **kwargs: Any) -> None:
+        if not (np.isfinite(eta_max) and 0.0 < eta_max <= 10.0):
+            raise InvalidConfigError(f"eta_max must be in (0, 10], got {eta_max!r}")
+        for key in ("action_mode", "ticks_per_step"):
+            if key in kwargs:
+                raise InvalidConfigError(f"InitialK-v0 does not take {key}")
+        k_lo, k_hi = _config.INITIAL_K_RANGE
+        low = np.array([k_lo] * 3 + [0.0] * 3)
+        high = np.array([k_hi] * 3 + [eta_max] * 3)
+        super().__init__(action_mode="initial_k", action_low=low, action_high=high, **kwargs)
+
+    def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        return self._result(self._native.step(self._checked_action(action)))

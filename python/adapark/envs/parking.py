@@ -1,0 +1,149 @@
+"""``adapark/Parking-v0``: per-step control of the planner's adaptation, or of the car."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from adapark import _config
+from adapark._adapark import InvalidConfigError
+from adapark.envs._base import NativeEnv
+
+ACTION_MODES = ("eta", "delta_k", "steer")
+
+
+class ParkingEnv(NativeEnv):
+    r"""
+    ## Description
+
+    Parallel parking with obstacle avoidance, simulated in Rust: a car-like vehicle with twelve
+    ultrasonic sensors drives along a road and parks in a slot at its right, avoiding walls,
+    parked cars and obstacles that appear or move. The hybrid fuzzy planner of Nakrani & Joshi
+    (2021) drives (a parking controller, a fuzzy obstacle-avoidance controller and the decision
+    module between them); its membership functions are scaled by the adaptive dimension factors
+    K1, K2, K3 of the left, front and right sensor groups. The agent controls that adaptation
+    (``action_mode="eta"`` or ``"delta_k"``) or the car itself (``"steer"``).
+
+    ## Action Space
+
+    ``Box(float32)``; values outside the bounds are clipped, NaN, infinity or a wrong shape
+    raise ``adapark.InvalidActionError``.
+
+    | action_mode | shape | bounds | meaning |
+    |-------------|-------|--------|---------|
+    | ``"eta"`` (default) | (3,) | [0, ``eta_max``] m² | η1..η3 of eq. (12) for this step; 0 means no adaptation |
+    | ``"delta_k"`` | (3,) | [-0.05, 0.05] | ΔK1..ΔK3 added this step (eq. 12 bypassed; Ki stays within eq. 8) |
+    | ``"steer"`` | (2,) | [-1, 1] | steering as a fraction of full lock (positive left), speed as a fraction of the cruise speed (negative reverses) |
+
+    ``eta_max`` defaults to five times ``adapark.DEFAULT_ETA`` (the η of the paper's planner as
+    this project calibrated it). With η = ``DEFAULT_ETA`` every step this env *is* the paper's
+    adaptive planner; with η = 0 it is the dimension-aware planner. Adaptation only acts when
+    ``planner="adaptive"`` (the default); ``"dimension-aware"`` and ``"static"`` keep Ki = 1, and
+    ``"static"`` also fixes the memberships at the values of the Hyundai i20 (the paper's Fig. 5
+    baseline), so the baselines in ``adapark.baselines`` compare faithfully.
+
+    ## Observation Space
+
+    ``Box(float32, shape=(26,))``, names in ``adapark.OBS_NAMES``:
+
+    | index | name | unit | bounds |
+    |-------|------|------|--------|
+    | 0-2 | d1, d2, d3: left, front, right group distances (eq. 1), frame of travel | m | [0, sensor range = 5] |
+    | 3-14 | S1..S12 raw readings | m | [0, sensor range = 5] |
+    | 15-17 | K1, K2, K3 | 1 | [0, 20] (eq. 8 keeps them within [W/2L, L/W]) |
+    | 18 | distance from the body centre to the goal | m | [0, world diagonal] |
+    | 19 | bearing of the goal in the frame of travel | rad | [-π, π] |
+    | 20 | heading error to the goal heading | rad | [-π, π] |
+    | 21 | signed speed | m/s | [-10, 10] |
+    | 22 | gear: +1 forward, -1 reverse parking | 1 | [-1, 1] |
+    | 23 | vehicle length L | m | [0.3, 20] |
+    | 24 | vehicle width W | m | [0.3, 4] |
+    | 25 | planner mode: 0 parking, 1 avoiding | 1 | [0, 1] |
+
+    ## Rewards
+
+    Per control tick, summed over the ticks of a step (``info["reward_terms"]`` holds the
+    terms):
+
+    - ``progress``: metres gained towards the goal (weight 1);
+    - ``clearance``: −0.1 · Σi max(0, dis − di)/dis below the safe distances d1s = d3s = 0.5 m,
+      d2s = 1 m;
+    - ``time``: −0.01 per tick;
+    - ``success``: +10 when parked; ``collision``: −10 on a collision.
+
+    Weights come from ``config={"reward": {...}}``.
+
+    ## Starting State
+
+    The scenario's start pose (turned round when ``reverse=True``), at rest, Ki at the planner's
+    initial values (1). Sensor noise and dropout, a ``"random"`` vehicle and generated scenarios
+    are drawn from the seed given to ``reset``.
+
+    ## Episode End
+
+    - Termination: the car is parked (footprint inside the slot, aligned within 5°, stopped) or
+      it touched a wall or an obstacle.
+    - Truncation: the episode's ``max_ticks`` (1200 ticks of 0.05 s by default) elapse, or the
+      planner stopped at the goal's station without a valid pose (``metrics["stalled"]``). The
+      registration's ``max_episode_steps`` is 1200.
+
+    ``info`` holds ``reward_terms`` and ``outcome`` (``"running"``, ``"parked"``, ``"collision"``,
+    ``"timeout"``) at every step, and the core's ``metrics`` at the end.
+
+    ## Arguments
+
+    ```python
+    import gymnasium as gym
+    import adapark
+
+    env = gym.make("adapark/Parking-v0", action_mode="eta", scenario="paper-static",
+                   vehicle="range-rover")
+    ```
+
+    - ``action_mode``: ``"eta"``, ``"delta_k"`` or ``"steer"``.
+    - ``scenario``: an embedded name (``adapark.scenario_names()``), a path to a scenario JSON
+      file, a scenario dict, a ``GeneratorConfig`` dict, or ``"random"`` (a generated scenario per
+      episode, drawn from the seed).
+    - ``vehicle``: a preset name (``adapark.vehicle_presets()``), ``(L, W)`` in metres (other
+      dimensions from the nearest preset), ``"random"`` (uniform over the presets at each reset)
+      or a list to sample from uniformly.
+    - ``reverse``: reverse parking (rear sensors leading).
+    - ``sensor_noise``: standard deviation of the range noise, metres.
+    - ``ticks_per_step``: control ticks of 0.05 s per step (default 1).
+    - ``planner``: ``"adaptive"`` (default), ``"dimension-aware"`` or ``"static"``.
+    - ``eta_max``: upper bound of the ``"eta"`` actions, m².
+    - ``config``: overrides of the core's episode configuration (``dt_s``, ``max_ticks``,
+      ``sensors``, ``planner``, ``reward``...).
+    - ``render_mode``: ``None``, ``"rgb_array"`` (a top-down uint8 frame drawn in Rust) or
+      ``"human"`` (that frame in a matplotlib window).
+
+    ## Version History
+
+    - v0: initial version.
+    """
+
+    def __init__(
+        self,
+        action_mode: str = "eta",
+        *,
+        eta_max: float = _config.DEFAULT_ETA_MAX,
+        **kwargs: Any,
+    ) -> None:
+        if action_mode == "eta":
+            if not (np.isfinite(eta_max) and 0.0 < eta_max <= 10.0):
+                raise InvalidConfigError(f"eta_max must be in (0, 10], got {eta_max!r}")
+            low, high = np.zeros(3), np.full(3, eta_max)
+        elif action_mode == "delta_k":
+            low, high = np.full(3, -_config.DELTA_K_MAX), np.full(3, _config.DELTA_K_MAX)
+        elif action_mode == "steer":
+            low, high = -np.ones(2), np.ones(2)
+        else:
+            raise InvalidConfigError(
+                f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}"
+            )
+        self.action_mode = action_mode
+        super().__init__(action_mode=action_mode, action_low=low, action_high=high, **kwargs)
+
+    def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        return self._result(self._native.step(self._checked_action(action)))
