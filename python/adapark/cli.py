@@ -1,0 +1,165 @@
+"""The ``adapark`` command: ``simulate``, ``scenarios``, ``vehicles``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from typing import Any
+
+from adapark import _adapark, _config
+from adapark._adapark import AdaparkError, InvalidVehicleError
+
+
+def _vehicle(text: str) -> str | tuple[float, float]:
+    """A preset name, or ``L,W`` in metres."""
+    if "," in text:
+        parts = text.split(",")
+        try:
+            if len(parts) == 2:
+                return float(parts[0]), float(parts[1])
+        except ValueError:
+            pass
+        raise InvalidVehicleError(f"--vehicle {text!r}: give a preset name or L,W in metres")
+    return text
+
+
+def simulate_summary(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Runs the episode of ``adapark simulate``; returns the JSON summary and the full result."""
+    config = _config.episode_config(
+        planner=args.planner,
+        reverse=args.reverse,
+        sensor_noise=args.sensor_noise,
+        record_trace=True,
+        config=None,
+    )
+    if args.eta is not None:
+        config["planner"]["eta"] = [args.eta] * 3
+    scenario = _config.resolve_scenario(args.scenario)
+    result = _adapark.simulate(
+        scenario.scenario,
+        _vehicle(args.vehicle),
+        json.dumps(config),
+        args.seed,
+        scenario.generator,
+    )
+    m, v = result["metrics"], result["vehicle"]
+    summary = {
+        "outcome": result["outcome"],
+        "steps": m["steps"],
+        "min_clearance_m": m["min_clearance_m"],
+        "path_length_m": m["path_length_m"],
+        "final_k": m["final_k"],
+        "final_position_error_m": m["final_position_error_m"],
+        "final_heading_error_rad": m["final_heading_error_rad"],
+        "steering_effort_rad": m["steering_effort_rad"],
+        "avoiding_ticks": m["avoiding_ticks"],
+        "stalled": m["stalled"],
+        "collided_with": m["collided_with"],
+        "time_s": m["steps"] * config["dt_s"],
+        "scenario": result["scenario"]["name"],
+        "vehicle": {"name": v["name"], "length_m": v["length_m"], "width_m": v["width_m"]},
+        "planner": args.planner,
+        "eta": config["planner"]["eta"],
+        "reverse": args.reverse,
+        "seed": args.seed,
+    }
+    return summary, result
+
+
+def _cmd_simulate(args: argparse.Namespace) -> int:
+    summary, result = simulate_summary(args)
+    if args.plot:
+        from adapark.plot import plot_episode
+
+        plot_episode(result, args.plot)
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        k = ", ".join(f"{x:.3f}" for x in summary["final_k"])
+        print(
+            f"{summary['scenario']} · {summary['vehicle']['name']} · {args.planner}"
+            f"{' · reverse' if args.reverse else ''}: {summary['outcome']} after "
+            f"{summary['steps']} ticks ({summary['time_s']:.2f} s), path "
+            f"{summary['path_length_m']:.2f} m, min clearance {summary['min_clearance_m']:.3f} m, "
+            f"final K [{k}]"
+        )
+        if args.plot:
+            print(f"plot written to {args.plot}")
+    return 0
+
+
+def _cmd_scenarios(args: argparse.Namespace) -> int:
+    rows = []
+    for name in _adapark.scenario_names():
+        s = json.loads(_adapark.scenario_json(name))
+        rows.append(
+            {"name": name, "description": s["description"], "obstacles": len(s["obstacles"])}
+        )
+    if args.json:
+        print(json.dumps(rows))
+    else:
+        for r in rows:
+            print(f"{r['name']:16} {r['obstacles']} obstacles  {r['description']}")
+    return 0
+
+
+def _cmd_vehicles(args: argparse.Namespace) -> int:
+    presets = _adapark.vehicle_presets()
+    if args.json:
+        print(json.dumps(presets))
+    else:
+        for v in presets:
+            print(
+                f"{v['name']:12} L {v['length_m']:.3f} m  W {v['width_m']:.3f} m  "
+                f"wheelbase {v['wheelbase_m']:.3f} m  {v['source']}"
+            )
+    return 0
+
+
+def parser() -> argparse.ArgumentParser:
+    """The argument parser of ``adapark``."""
+    p = argparse.ArgumentParser(
+        prog="adapark",
+        description="Parking simulator of the vehicle-size-adaptive fuzzy planner "
+        "(Nakrani & Joshi, 2021).",
+    )
+    sub = p.add_subparsers(dest="command", required=True)
+    s = sub.add_parser("simulate", help="run one episode under a planner")
+    s.add_argument("--scenario", default="paper-static", help="embedded name, JSON file, 'random'")
+    s.add_argument(
+        "--vehicle",
+        default="i20",
+        help="preset name or L,W in metres (other dimensions from the nearest preset)",
+    )
+    s.add_argument("--planner", choices=_config.PLANNER_VARIANTS, default="adaptive")
+    s.add_argument("--eta", type=float, default=None, help="η of eq. (12), m² (all groups)")
+    s.add_argument("--seed", type=int, default=0)
+    s.add_argument("--reverse", action="store_true", help="reverse parking")
+    s.add_argument("--sensor-noise", type=float, default=0.0, help="range noise std, m")
+    s.add_argument("--json", action="store_true", help="print one JSON object")
+    s.add_argument("--plot", metavar="FILE.png", help="draw the path, footprints and K traces")
+    s.set_defaults(run=_cmd_simulate)
+    for name, fn, text in (
+        ("scenarios", _cmd_scenarios, "list the embedded scenarios"),
+        ("vehicles", _cmd_vehicles, "list the vehicle presets"),
+    ):
+        c = sub.add_parser(name, help=text)
+        c.add_argument("--json", action="store_true")
+        c.set_defaults(run=fn)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the console script."""
+    args = parser().parse_args(argv)
+    try:
+        return int(args.run(args))
+    except AdaparkError as e:
+        print(f"adapark: error: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
