@@ -424,11 +424,18 @@ impl NativeBatch {
     fn replay(&mut self, lane: usize) -> Result<()> {
         let r = self.records[lane].clone();
         let dim = self.mode.dim();
-        let mut ep = self.episode(
-            r.seed,
-            &r.vehicle,
-            (self.mode == ActionMode::InitialK && r.steps > 0).then_some(&r.actions[..dim]),
-        )?;
+        if r.actions.len() != r.steps as usize * dim {
+            return Err(Error::new(
+                ErrorKind::Config,
+                format!(
+                    "pickled lane {lane} has {} action values for {} steps of {dim}",
+                    r.actions.len(),
+                    r.steps
+                ),
+            ));
+        }
+        let initial = (self.mode == ActionMode::InitialK && r.steps > 0).then(|| &r.actions[..dim]);
+        let mut ep = self.episode(r.seed, &r.vehicle, initial)?;
         let mut last = LaneStep::default();
         for s in 0..r.steps as usize {
             let row = &r.actions[s * dim..(s + 1) * dim];

@@ -187,10 +187,9 @@ pub fn frame(ep: &Episode, path: &[[f64; 2]], width: usize, height: usize) -> Ca
     };
     let px_per_m = scale;
 
-    // Road surface: from the slot's kerb to above the lane by the same
-    // margin as the lane lies above the slot.
+    // Road surface: from the slot's kerb to as far above the lane centre.
     let slot = &scenario.slot;
-    let road_top = scenario.lane_y_m + (scenario.lane_y_m - slot.kerb_y_m - slot.depth_m) + 1.0;
+    let road_top = 2.0 * scenario.lane_y_m - slot.kerb_y_m;
     canvas.fill_polygon(
         &view.all(&[
             [0.0, slot.kerb_y_m],

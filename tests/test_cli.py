@@ -1,0 +1,86 @@
+"""The ``adapark`` command."""
+
+import json
+import subprocess
+import sys
+
+import adapark
+import pytest
+from adapark.cli import main
+
+KEYS = {"outcome", "steps", "min_clearance_m", "path_length_m", "final_k"}
+
+
+def run_json(capsys, *args):
+    assert main(["simulate", *args, "--json"]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_simulate_json_has_the_contract_keys(capsys):
+    out = run_json(capsys, "--scenario", "paper-static", "--vehicle", "i20")
+    assert KEYS <= set(out)
+    assert out["outcome"] in ("parked", "collision", "timeout")
+    assert len(out["final_k"]) == 3 and out["steps"] > 0
+
+
+@pytest.mark.parametrize("vehicle", adapark.vehicle_presets()[:7])
+def test_reverse_parking_on_empty_parks_every_preset(capsys, vehicle):
+    """The core's guarantee (crates/adapark-core/tests/parking.rs) through the CLI."""
+    out = run_json(capsys, "--scenario", "empty", "--vehicle", vehicle["name"], "--reverse")
+    assert out["outcome"] == "parked"
+    assert out["min_clearance_m"] > 0
+
+
+@pytest.mark.parametrize("planner", ["static", "dimension-aware", "adaptive"])
+@pytest.mark.parametrize("vehicle", ["city", "i20", "golf", "camry"])
+def test_forward_parking_on_empty_up_to_the_d_segment(capsys, planner, vehicle):
+    out = run_json(capsys, "--scenario", "empty", "--vehicle", vehicle, "--planner", planner)
+    assert out["outcome"] == "parked", out
+
+
+def test_cli_matches_the_python_api(capsys):
+    out = run_json(capsys, "--scenario", "paper-narrow", "--vehicle", "range-rover", "--seed", "3")
+    ref = adapark.simulate("paper-narrow", "range-rover", "{}", 3)
+    assert out["outcome"] == ref["outcome"]
+    assert out["steps"] == ref["metrics"]["steps"]
+    assert out["final_k"] == ref["metrics"]["final_k"]
+
+
+def test_static_planner_keeps_k_at_one(capsys):
+    out = run_json(capsys, "--scenario", "paper-static", "--vehicle", "van", "--planner", "static")
+    assert out["final_k"] == [1.0, 1.0, 1.0]
+    out = run_json(capsys, "--vehicle", "van", "--planner", "adaptive", "--eta", "0.01")
+    assert out["eta"] == [0.01] * 3 and out["final_k"] != [1.0, 1.0, 1.0]
+
+
+def test_custom_dimensions(capsys):
+    out = run_json(capsys, "--scenario", "empty", "--vehicle", "4.5,1.8", "--reverse")
+    assert out["vehicle"]["length_m"] == 4.5 and out["vehicle"]["width_m"] == 1.8
+
+
+def test_plot_writes_a_png(tmp_path, capsys):
+    path = tmp_path / "episode.png"
+    assert main(["simulate", "--vehicle", "range-rover", "--plot", str(path)]) == 0
+    assert "plot written" in capsys.readouterr().out
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and path.stat().st_size > 10_000
+
+
+def test_listings(capsys):
+    assert main(["scenarios", "--json"]) == 0
+    names = [s["name"] for s in json.loads(capsys.readouterr().out)]
+    assert names == adapark.scenario_names()
+    assert main(["vehicles", "--json"]) == 0
+    presets = json.loads(capsys.readouterr().out)
+    assert {"i20", "range-rover"} <= {v["name"] for v in presets}
+    assert main(["vehicles"]) == 0
+    assert "Hyundai" in capsys.readouterr().out
+
+
+def test_console_script_and_module_entry_point():
+    out = subprocess.run(
+        [sys.executable, "-m", "adapark", "simulate", "--scenario", "empty", "--json"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    assert KEYS <= set(json.loads(out.stdout))
