@@ -1,6 +1,6 @@
 //! Prints the trace of one episode.
 //!
-//! `cargo run --release -p adapark-core --example trace -- SCENARIO VEHICLE VARIANT [reverse]`
+//! `cargo run --release -p adapark-core --example trace -- SCENARIO VEHICLE VARIANT [forward|reverse] [ETA]`
 
 use std::sync::Arc;
 

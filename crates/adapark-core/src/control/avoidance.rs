@@ -19,9 +19,9 @@
 //!
 //! | front d2 | sides d1 / d3              | steering                          |
 //! |----------|----------------------------|-----------------------------------|
-//! | Far      | neither Near               | follow target (NB→NM … PB→PM), not towards a Medium side facing a Far one |
-//! | Far      | left Near, right not       | at most NS (edge right)           |
-//! | Far      | right Near, left not       | at least PS (edge left)           |
+//! | Far      | neither Near               | follow target (NB→NM … PB→PM)     |
+//! | Far      | left Near, right not       | follow target, at most PS (gentle left) |
+//! | Far      | right Near, left not       | follow target, at least NS (gentle right) |
 //! | Far      | both Near                  | Z (squeeze through)               |
 //! | Medium   | one side freer             | PM / NM towards it                |
 //! | Medium   | tie, not both Near         | PM / NM towards the target's side |
@@ -145,10 +145,8 @@ pub fn rule_consequent(d1: usize, d2: usize, d3: usize, t: usize) -> usize {
     if d2 == FAR {
         return match (d1, d3) {
             (NEAR, NEAR) => Z,
-            (NEAR, _) => follow.min(2),
-            (_, NEAR) => follow.max(4),
-            (MEDIUM, FAR) => follow.min(Z),
-            (FAR, MEDIUM) => follow.max(Z),
+            (NEAR, _) => follow.min(4),
+            (_, NEAR) => follow.max(2),
             _ => follow,
         };
     }
@@ -237,6 +235,9 @@ mod tests {
         assert_eq!(rule_consequent(NEAR, NEAR, FAR, 2), 0);
         // Clear: follow the target.
         assert_eq!(rule_consequent(FAR, FAR, FAR, 0), 1);
+        // Passing an obstacle on the right: at most a gentle turn into it.
+        assert_eq!(rule_consequent(FAR, FAR, NEAR, 0), 2);
+        assert_eq!(rule_consequent(FAR, FAR, NEAR, 4), 5);
         // Squeeze between two near sides.
         assert_eq!(rule_consequent(NEAR, MEDIUM, NEAR, 4), Z);
     }

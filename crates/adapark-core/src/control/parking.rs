@@ -32,9 +32,12 @@ pub const STANLEY_GAIN: f64 = 1.5;
 /// Forward settling run in wheelbases (see `settle`).
 pub const SETTLE_WHEELBASES: f64 = 1.0;
 /// Most back-and-forth corrections at the goal.
-pub const MAX_SHUFFLES: u32 = 3;
-/// Length of one correction run back along the goal line, metres.
-pub const SHUFFLE_M: f64 = 1.5;
+pub const MAX_SHUFFLES: u32 = 4;
+/// Longest correction run back along the goal line, metres.
+pub const SHUFFLE_M: f64 = 4.0;
+/// Largest angle at which the tracked axle approaches the reference line,
+/// radians (about 14°, so the leading corner stays clear of the kerb).
+pub const MAX_APPROACH_RAD: f64 = 0.25;
 /// Heading tolerance of the controller's own alignment test, radians.
 pub const ALIGN_TOLERANCE_RAD: f64 = 0.05;
 /// Lateral tolerance of the controller's own alignment test, metres.
@@ -106,6 +109,7 @@ pub struct ParkingController {
     lead_offset: f64,
     shuffles: u32,
     backing: bool,
+    back_station: f64,
     reverse: bool,
     wheelbase: f64,
     max_steer: f64,
@@ -125,6 +129,16 @@ impl ParkingController {
         let lead_offset = if reverse { 0.0 } else { vehicle.wheelbase_m };
         let end_x = goal.axle_x + lead_offset - settle(reverse, vehicle.wheelbase_m);
         let step_x = end_x - descent;
+        // Backing up during a correction stops with the trailing bumper
+        // 0.3 m inside the slot's start.
+        let trailing = if reverse {
+            vehicle.length_m - vehicle.rear_overhang_m
+        } else {
+            vehicle.rear_overhang_m
+        };
+        let back_station = (goal.axle_x - SHUFFLE_M)
+            .max(scenario.slot.x_min_m + 0.3 + trailing)
+            .min(goal.axle_x - 0.5);
         ParkingController {
             goal,
             lane_y: scenario.lane_y_m,
@@ -135,6 +149,7 @@ impl ParkingController {
             lead_offset,
             shuffles: 0,
             backing: false,
+            back_station,
             reverse,
             wheelbase: vehicle.wheelbase_m,
             max_steer: vehicle.max_steer_rad,
@@ -155,8 +170,13 @@ impl ParkingController {
         let lateral = (lead[1] - self.goal.center_y).abs();
         let descent =
             std::f64::consts::PI * (lateral * DESCENT_RADIUS_FACTOR * self.r_min / 2.0).sqrt();
-        self.end_x = self.goal.axle_x + self.lead_offset - settle(self.reverse, self.wheelbase);
-        self.step_x = lead[0].max(self.end_x - descent).min(self.end_x - 0.1);
+        // Keep the bend no sharper than planned: when there is not room
+        // enough, the descent runs past the goal's station and the
+        // corrections at the goal finish it.
+        let planned_end =
+            self.goal.axle_x + self.lead_offset - settle(self.reverse, self.wheelbase);
+        self.step_x = lead[0].max(planned_end - descent);
+        self.end_x = self.step_x + descent.max(0.1);
     }
 
     /// The tracked point: the front axle going forward, the rear axle in
@@ -217,7 +237,11 @@ impl ParkingController {
                 self.goal.center_y
             }
         };
-        let px = lead[0] + dir * self.lookahead_m;
+        // Far from the line, look further ahead so that the approach angle
+        // stays near MAX_APPROACH_RAD.
+        let cross = (lead[1] - y_at(lead[0])).abs();
+        let look = self.lookahead_m.max(cross / MAX_APPROACH_RAD.tan());
+        let px = lead[0] + dir * look;
         let py = y_at(px);
         let bearing = wrap_angle((py - lead[1]).atan2(px - lead[0]) - travel_heading);
         let steer = if forward_gear {
@@ -226,14 +250,17 @@ impl ParkingController {
             } else {
                 0.0
             };
+            let slope_angle = slope.atan().clamp(-MAX_APPROACH_RAD, MAX_APPROACH_RAD);
             let path_heading = if dir > 0.0 {
-                slope.atan()
+                slope_angle
             } else {
-                std::f64::consts::PI + slope.atan()
+                std::f64::consts::PI + slope_angle
             };
             let left_offset = dir * (lead[1] - y_at(lead[0]));
-            wrap_angle(path_heading - pose.heading)
-                - (STANLEY_GAIN * left_offset / (self.cruise + 0.5)).atan()
+            let approach = (STANLEY_GAIN * left_offset / (self.cruise + 0.5))
+                .atan()
+                .clamp(-MAX_APPROACH_RAD, MAX_APPROACH_RAD);
+            wrap_angle(path_heading - pose.heading) - approach
         } else {
             let dist = ((px - lead[0]).powi(2) + (py - lead[1]).powi(2))
                 .sqrt()
@@ -266,7 +293,7 @@ impl ParkingController {
             self.shuffles += 1;
         }
         if self.backing {
-            let back_remaining = pose.x - (self.goal.axle_x - SHUFFLE_M);
+            let back_remaining = pose.x - self.back_station;
             if back_remaining <= STOP_DISTANCE_M {
                 self.backing = false;
             } else {

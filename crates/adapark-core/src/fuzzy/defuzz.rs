@@ -7,7 +7,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::fuzzy::variable::clamp_to;
-use crate::fuzzy::{FuzzyError, LinguisticVariable, MembershipFunction};
+use crate::fuzzy::{FuzzyError, LinguisticVariable, MembershipFunction, Term};
 
 /// Samples used by [`Defuzzifier::CentroidExact`] when a fired output term is not piecewise
 /// linear (Gaussian, bell or sigmoid): it then falls back to
@@ -22,11 +22,11 @@ pub const EXACT_FALLBACK_RESOLUTION: usize = 10_001;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Defuzzifier {
-    /// Centre of gravity `∫y·μ / ∫μ`, exact when every fired output term is a triangle or a
-    /// trapezoid: the aggregate is then piecewise linear between the term vertices, the
-    /// clip-level corners and the crossings of the clipped terms, and is integrated piece by
-    /// piece in closed form. Other shapes fall back to sampling with
-    /// [`EXACT_FALLBACK_RESOLUTION`] points.
+    /// Centre of gravity `∫y·μ / ∫μ`, exact (up to rounding) when every fired output term is a
+    /// triangle or a trapezoid: the aggregate is then piecewise linear, with corners at the term
+    /// vertices, the clip-level corners and the crossings of clipped terms, and is integrated in
+    /// closed form without sampling. Other shapes fall back to [`Self::CentroidDiscrete`] with
+    /// [`EXACT_FALLBACK_RESOLUTION`] samples.
     #[default]
     CentroidExact,
     /// Centre of gravity of the polyline through `resolution` samples of the aggregate,
@@ -69,7 +69,7 @@ impl Defuzzifier {
     }
 
     /// Crisp value of the aggregate of `output`'s terms clipped at `strengths` (one per term, in
-    /// term order; missing entries count as 0, values above 1 as 1), in the output's unit.
+    /// term order; missing or NaN entries count as 0, values above 1 as 1), in the output's unit.
     ///
     /// `None` when the aggregate has no area inside the output universe (nothing fired). This
     /// allocates small buffers; [`MamdaniSystem::evaluate_scaled`] reuses them instead.
@@ -86,6 +86,11 @@ impl Defuzzifier {
         scratch: &mut DefuzzScratch,
     ) -> Option<f64> {
         let (lo, hi) = output.universe;
+        if let Self::CentroidExact = self {
+            if let Some(y) = centroid_exact(lo, hi, &output.terms, strengths, scratch) {
+                return y.map(|y| clamp_to(y, lo, hi));
+            }
+        }
         scratch.active.clear();
         for (term, &s) in output.terms.iter().zip(strengths) {
             if s > 0.0 {
@@ -96,7 +101,9 @@ impl Defuzzifier {
             return None;
         }
         let y = match *self {
-            Self::CentroidExact => centroid_exact(lo, hi, scratch),
+            Self::CentroidExact => {
+                centroid_sampled(lo, hi, EXACT_FALLBACK_RESOLUTION, &scratch.active)
+            }
             Self::CentroidDiscrete { resolution } => {
                 centroid_sampled(lo, hi, resolution, &scratch.active)
             }
@@ -116,8 +123,10 @@ pub(crate) struct DefuzzScratch {
     active: Vec<(MembershipFunction, f64)>,
     /// The fired terms as clipped trapezoids (exact centroid only).
     clipped: Vec<Clipped>,
-    /// Breakpoints of the aggregate (exact centroid only).
+    /// Sorted corners of the clipped terms (exact centroid only).
     points: Vec<f64>,
+    /// Lines `(value at interval start, slope)` of the terms covering one interval.
+    lines: Vec<(f64, f64)>,
 }
 
 impl DefuzzScratch {
@@ -128,9 +137,9 @@ impl DefuzzScratch {
         self.clipped.clear();
         self.clipped.reserve(terms);
         self.points.clear();
-        // Both universe ends, four corners per term, at most 3 × 3 piece crossings per pair.
-        self.points
-            .reserve(2 + 4 * terms + 9 * terms * terms.saturating_sub(1) / 2);
+        self.points.reserve(2 + 4 * terms);
+        self.lines.clear();
+        self.lines.reserve(terms);
     }
 }
 
@@ -162,7 +171,7 @@ impl Clipped {
         }
     }
 
-    /// Value at `y`; a NaN product at a vertical edge is dropped by `f64::min`.
+    /// Value at `y`; at a vertical edge the NaN product is dropped by `f64::min`.
     #[inline(always)]
     fn value(&self, y: f64) -> f64 {
         ((y - self.a) * self.rise)
@@ -171,79 +180,287 @@ impl Clipped {
             .max(0.0)
     }
 
-    /// The three linear pieces `(x0, x1, value at x0, slope)`; vertical ones have `x0 == x1`.
-    fn pieces(&self) -> [(f64, f64, f64, f64); 3] {
-        [
-            (self.a, self.b, 0.0, self.rise),
-            (self.b, self.c, self.s, 0.0),
-            (self.c, self.d, self.s, -self.fall),
-        ]
+    /// One-sided limits at `p` and `q` on an interval without corners of this term, where it is
+    /// linear. They are read off two interior points, so a vertical edge at `p` or `q` does not
+    /// matter and no branch is needed.
+    #[inline(always)]
+    fn ends_on(&self, p: f64, q: f64) -> (f64, f64) {
+        let quarter = 0.25 * (q - p);
+        let (f1, f3) = (self.value(p + quarter), self.value(q - quarter));
+        let half = 0.5 * (f3 - f1);
+        (f1 - half, f3 + half)
     }
 }
 
-/// Exact centroid of the piecewise-linear aggregate.
-fn centroid_exact(lo: f64, hi: f64, scratch: &mut DefuzzScratch) -> Option<f64> {
-    let DefuzzScratch {
-        active,
-        clipped,
-        points,
-    } = scratch;
-    clipped.clear();
-    for &(mf, s) in active.iter() {
-        let Some(v) = mf.trapezoid_vertices() else {
-            return centroid_sampled(lo, hi, EXACT_FALLBACK_RESOLUTION, active);
-        };
-        // Terms touching the universe in at most one point add no area.
-        if v[3] > lo && v[0] < hi {
-            clipped.push(Clipped::new(v, s));
-        }
-    }
-    if clipped.is_empty() {
-        return None;
-    }
+/// Adds twice the area and six times the first moment of the linear function from `(x0, f0)` to
+/// `(x1, f1)`.
+#[inline(always)]
+fn add_trapezoid(acc: &mut (f64, f64), x0: f64, x1: f64, f0: f64, f1: f64) {
+    let w = x1 - x0;
+    acc.0 += w * (f0 + f1);
+    acc.1 += w * (f0 * (2.0 * x0 + x1) + f1 * (x0 + 2.0 * x1));
+}
 
-    points.clear();
-    points.extend([lo, hi]);
-    for (i, p) in clipped.iter().enumerate() {
-        points.extend([p.a, p.b, p.c, p.d].map(|x| clamp_to(x, lo, hi)));
-        for q in &clipped[i + 1..] {
-            if p.d <= q.a || q.d <= p.a {
-                continue;
-            }
-            for (px0, px1, py0, pm) in p.pieces() {
-                for (qx0, qx1, qy0, qm) in q.pieces() {
-                    let (l, r) = (px0.max(qx0), px1.min(qx1));
-                    if l >= r || pm == qm {
-                        continue;
-                    }
-                    let gap = (qy0 + qm * (l - qx0)) - (py0 + pm * (l - px0));
-                    let x = l + gap / (pm - qm);
-                    if l < x && x < r {
-                        points.push(clamp_to(x, lo, hi));
-                    }
+/// Integrates `pick` (`f64::max` or `f64::min`) of two lines over `[p, q]`, given as their
+/// values at both ends.
+#[inline]
+fn add_two_lines(
+    acc: &mut (f64, f64),
+    p: f64,
+    q: f64,
+    (f0, f1): (f64, f64),
+    (g0, g1): (f64, f64),
+    pick: fn(f64, f64) -> f64,
+) {
+    let (h0, h1) = (f0 - g0, f1 - g1);
+    let (start, stop) = (pick(f0, g0), pick(f1, g1));
+    // Split at the crossing if the lines swap order, else at q (an empty second piece).
+    let (x, v) = if h0 * h1 < 0.0 {
+        let t = h0 / (h0 - h1);
+        (p + t * (q - p), f0 + t * (f1 - f0))
+    } else {
+        (q, stop)
+    };
+    add_trapezoid(acc, p, x, start, v);
+    add_trapezoid(acc, x, q, v, stop);
+}
+
+/// Adds the linear function from `(x0, f0)` to `(x1, f1)` restricted to `[lo, hi]`; nothing for
+/// an empty or vertical piece.
+#[inline]
+fn add_piece(acc: &mut (f64, f64), (lo, hi): (f64, f64), x0: f64, x1: f64, f0: f64, f1: f64) {
+    if x1 <= x0 {
+        return;
+    }
+    if lo <= x0 && x1 <= hi {
+        add_trapezoid(acc, x0, x1, f0, f1);
+        return;
+    }
+    let (l, r) = (x0.max(lo), x1.min(hi));
+    if r <= l {
+        return;
+    }
+    let slope = (f1 - f0) / (x1 - x0);
+    add_trapezoid(acc, l, r, f0 + slope * (l - x0), f0 + slope * (r - x0));
+}
+
+/// Integrates the upper envelope of `lines` (value at `p`, slope) over `[p, q]`: the highest line
+/// at `p` (the steepest among equals) holds until the earliest crossing by a steeper line.
+fn add_envelope(acc: &mut (f64, f64), p: f64, q: f64, lines: &[(f64, f64)]) {
+    let Some(&first) = lines.first() else {
+        return;
+    };
+    let (mut v, mut m) = lines.iter().fold(first, |best, &l| {
+        if l.0 > best.0 || (l.0 == best.0 && l.1 > best.1) {
+            l
+        } else {
+            best
+        }
+    });
+    let mut x = p;
+    loop {
+        // Earliest crossing at or after x by a steeper line (the steepest among equals).
+        let mut next: Option<(f64, f64, f64)> = None;
+        for &(vj, mj) in lines {
+            if mj > m {
+                let xc = p + (v - vj) / (mj - m);
+                let better = match next {
+                    None => true,
+                    Some((xn, _, mn)) => xc < xn || (xc == xn && mj > mn),
+                };
+                if xc >= x && xc < q && better {
+                    next = Some((xc, vj, mj));
                 }
             }
         }
+        let end = next.map_or(q, |n| n.0);
+        add_trapezoid(acc, x, end, v + m * (x - p), v + m * (end - p));
+        match next {
+            Some((xc, vj, mj)) => (x, v, m) = (xc, vj, mj),
+            None => break,
+        }
+    }
+}
+
+/// Exact centroid of the piecewise-linear aggregate; `None` (the outer `Option`) when a fired
+/// term is not piecewise linear, `Some(None)` when nothing has area inside the universe.
+fn centroid_exact(
+    lo: f64,
+    hi: f64,
+    terms: &[Term],
+    strengths: &[f64],
+    scratch: &mut DefuzzScratch,
+) -> Option<Option<f64>> {
+    let DefuzzScratch {
+        clipped,
+        points,
+        lines,
+        ..
+    } = scratch;
+    clipped.clear();
+    for (term, &s) in terms.iter().zip(strengths) {
+        if s > 0.0 {
+            let v = term.mf.trapezoid_vertices()?;
+            // Terms touching the universe in at most one point add no area.
+            if v[3] > lo && v[0] < hi {
+                clipped.push(Clipped::new(v, if s < 1.0 { s } else { 1.0 }));
+            }
+        }
+    }
+    if clipped.is_empty() {
+        return Some(None);
+    }
+    clipped.sort_unstable_by(|x, y| x.a.total_cmp(&y.a));
+    // Sorted by left foot, no point lies in three supports iff each term ends before the next
+    // but one starts: the usual fuzzy partition. Feet meaning to coincide may differ by rounding;
+    // an overlap of width `slack` changes the integral by at most `slack · s`, a 1e-12 fraction.
+    let slack = 1e-12 * (hi - lo);
+    let (area, moment) = if clipped.windows(3).all(|w| w[0].d <= w[2].a + slack) {
+        chain_integral((lo, hi), clipped)
+    } else {
+        sweep_integral((lo, hi), clipped, points, lines)
+    };
+    Some((area > 0.0).then(|| moment / (3.0 * area)))
+}
+
+/// Integral of the aggregate when only neighbours (in left-foot order) overlap: pointwise
+/// `max(f, g) = f + g - min(f, g)`, so it is `Σ ∫T_i - Σ ∫min(T_i, T_i+1)`, each in closed form.
+fn chain_integral(universe: (f64, f64), clipped: &[Clipped]) -> (f64, f64) {
+    let mut plus = (0.0, 0.0);
+    for t in clipped {
+        if universe.0 <= t.a && t.d <= universe.1 {
+            // The three pieces of `add_trapezoid` summed by hand: no branch, no division.
+            let (a, b, c, d) = (t.a, t.b, t.c, t.d);
+            plus.0 += t.s * (d + c - b - a);
+            plus.1 +=
+                t.s * ((b - a) * (a + 2.0 * b) + 3.0 * (c - b) * (b + c) + (d - c) * (2.0 * c + d));
+        } else {
+            add_piece(&mut plus, universe, t.a, t.b, 0.0, t.s);
+            add_piece(&mut plus, universe, t.b, t.c, t.s, t.s);
+            add_piece(&mut plus, universe, t.c, t.d, t.s, 0.0);
+        }
+    }
+    let mut minus = (0.0, 0.0);
+    for w in clipped.windows(2) {
+        let (t, u) = (&w[0], &w[1]);
+        if u.a >= t.d {
+            continue;
+        }
+        if t.b <= u.a && u.c >= t.d {
+            // The usual overlap: t only falls and u only rises on it.
+            add_min_of_crossing(&mut minus, universe, t, u);
+        } else {
+            add_min_of_pair(&mut minus, universe, t, u);
+        }
+    }
+    (plus.0 - minus.0, plus.1 - minus.1)
+}
+
+/// Adds `∫min(t, u)` over their overlap `[u.a, t.d]` (within the universe) when `t` is
+/// non-increasing and `u` non-decreasing there: at most three stretches, each with known pieces.
+fn add_min_of_crossing(acc: &mut (f64, f64), (lo, hi): (f64, f64), t: &Clipped, u: &Clipped) {
+    let (l, r) = (u.a.max(lo), t.d.min(hi));
+    if r <= l {
+        return;
+    }
+    let (ub, tc) = (clamp_to(u.b, l, r), clamp_to(t.c, l, r));
+    // Only evaluated on stretches of positive width, where neither edge is vertical.
+    let rise = |x: f64| (x - u.a) * u.rise;
+    let fall = |x: f64| (t.d - x) * t.fall;
+    let (m1, m2) = (ub.min(tc), ub.max(tc));
+    // [l, m1]: u rising, t on its plateau.
+    if m1 > l {
+        add_two_lines(acc, l, m1, (rise(l), rise(m1)), (t.s, t.s), f64::min);
+    }
+    // [m1, m2]: both on their plateaus, or u rising while t falls.
+    if m2 > m1 {
+        if ub <= tc {
+            let v = t.s.min(u.s);
+            add_trapezoid(acc, m1, m2, v, v);
+        } else {
+            let (f, g) = ((rise(m1), rise(m2)), (fall(m1), fall(m2)));
+            add_two_lines(acc, m1, m2, f, g, f64::min);
+        }
+    }
+    // [m2, r]: u on its plateau, t falling.
+    if r > m2 {
+        add_two_lines(acc, m2, r, (u.s, u.s), (fall(m2), fall(r)), f64::min);
+    }
+}
+
+/// Adds `∫min(t, u)` over their common support within the universe, interval by interval
+/// between the corners of both.
+fn add_min_of_pair(acc: &mut (f64, f64), (lo, hi): (f64, f64), t: &Clipped, u: &Clipped) {
+    let (l, r) = (t.a.max(u.a).max(lo), t.d.min(u.d).min(hi));
+    if r <= l {
+        return;
+    }
+    let mut xs = [l, r, t.a, t.b, t.c, t.d, u.a, u.b, u.c, u.d];
+    for x in &mut xs[2..] {
+        *x = clamp_to(*x, l, r);
+    }
+    xs.sort_unstable_by(f64::total_cmp);
+    for w in xs.windows(2) {
+        let (p, q) = (w[0], w[1]);
+        if q > p {
+            add_two_lines(acc, p, q, t.ends_on(p, q), u.ends_on(p, q), f64::min);
+        }
+    }
+}
+
+/// Integral of the aggregate for any overlap pattern: between consecutive corners every term is
+/// linear, so the aggregate is the upper envelope of the lines of the terms covering that
+/// interval, found by sweeping a window over the terms sorted by left foot.
+fn sweep_integral(
+    (lo, hi): (f64, f64),
+    clipped: &[Clipped],
+    points: &mut Vec<f64>,
+    lines: &mut Vec<(f64, f64)>,
+) -> (f64, f64) {
+    points.clear();
+    points.extend([lo, hi]);
+    for t in clipped {
+        points.extend(
+            [t.a, t.b, t.c, t.d]
+                .into_iter()
+                .filter(|&x| lo < x && x < hi),
+        );
     }
     points.sort_unstable_by(f64::total_cmp);
 
-    // Between consecutive breakpoints the aggregate is linear, so two-point Gauss-Legendre
-    // quadrature (exact up to cubics) integrates both μ and y·μ exactly. Sampling inside the
-    // interval also sidesteps the jumps at vertical edges.
-    const G: f64 = 0.288_675_134_594_812_9; // 1 / (2 √3)
-    let envelope = |y: f64| clipped.iter().fold(0.0_f64, |m, t| m.max(t.value(y)));
-    let (mut area, mut moment) = (0.0, 0.0);
+    let mut acc = (0.0, 0.0);
+    // Terms clipped[first..end] may cover the current interval: every term left of `first` has
+    // ended, none right of `end` has started.
+    let (mut first, mut end) = (0, 0);
     for w in points.windows(2) {
-        let len = w[1] - w[0];
-        if len > 0.0 {
-            let mid = 0.5 * (w[0] + w[1]);
-            let (y1, y2) = (mid - G * len, mid + G * len);
-            let (f1, f2) = (envelope(y1), envelope(y2));
-            area += len * (f1 + f2);
-            moment += len * (y1 * f1 + y2 * f2);
+        let (p, q) = (w[0], w[1]);
+        if q <= p {
+            continue;
+        }
+        while clipped.get(end).is_some_and(|t| t.a < q) {
+            end += 1;
+        }
+        while first < end && clipped.get(first).is_some_and(|t| t.d <= p) {
+            first += 1;
+        }
+        match clipped.get(first..end).unwrap_or_default() {
+            [] => {}
+            [t] => {
+                let (f0, f1) = t.ends_on(p, q);
+                add_trapezoid(&mut acc, p, q, f0, f1);
+            }
+            [t, u] => add_two_lines(&mut acc, p, q, t.ends_on(p, q), u.ends_on(p, q), f64::max),
+            window => {
+                lines.clear();
+                lines.extend(window.iter().map(|t| {
+                    let (f0, f1) = t.ends_on(p, q);
+                    (f0, (f1 - f0) / (q - p))
+                }));
+                add_envelope(&mut acc, p, q, lines);
+            }
         }
     }
-    (area > 0.0).then(|| moment / area)
+    acc
 }
 
 /// `resolution` evenly spaced points over `[lo, hi]`, computed as `numpy.linspace` does.
@@ -287,13 +504,11 @@ fn centroid_sampled(
     resolution: usize,
     active: &[(MembershipFunction, f64)],
 ) -> Option<f64> {
-    let (mut area, mut moment) = (0.0, 0.0);
+    let mut acc = (0.0, 0.0);
     for (x0, x1, m0, m1) in segments(lo, hi, resolution, active) {
-        let w = x1 - x0;
-        // Twice the trapezoid area and six times its first moment.
-        area += w * (m0 + m1);
-        moment += w * (m0 * (2.0 * x0 + x1) + m1 * (x0 + 2.0 * x1));
+        add_trapezoid(&mut acc, x0, x1, m0, m1);
     }
+    let (area, moment) = acc;
     (area > 0.0).then(|| moment / (3.0 * area))
 }
 
@@ -504,6 +719,111 @@ mod tests {
         assert_eq!(m.defuzzify(&out, &[1.0]), Some(1.0));
         // Clipped at 0.5: plateau [0.5, 1] sampled at 0.5, 0.6, ..., 1.0.
         assert!((m.defuzzify(&out, &[0.5]).unwrap() - 0.75).abs() < 1e-12);
+    }
+
+    /// Deterministic xorshift numbers in `[lo, hi)`.
+    struct Rng(u64);
+
+    impl Rng {
+        fn next(&mut self, lo: f64, hi: f64) -> f64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
+        }
+    }
+
+    /// Random clipped terms on the universe `[0, 10]`: a fuzzy partition (`nested == false`,
+    /// neighbours overlap) or arbitrary overlapping shapes; some edges vertical.
+    fn random_clipped(rng: &mut Rng, nested: bool) -> Vec<Clipped> {
+        let n = 1 + (rng.next(0.0, 5.0) as usize);
+        let step = 10.0 / n as f64;
+        let mut terms: Vec<Clipped> = (0..n)
+            .map(|i| {
+                let centre = if nested {
+                    rng.next(-1.0, 11.0)
+                } else {
+                    step * (i as f64 + rng.next(0.2, 0.8))
+                };
+                let reach = if nested { 6.0 } else { step };
+                let mut v = [
+                    centre - rng.next(0.1, 1.0) * reach,
+                    centre - rng.next(0.0, 0.3) * step,
+                    centre + rng.next(0.0, 0.3) * step,
+                    centre + rng.next(0.1, 1.0) * reach,
+                ];
+                v.sort_unstable_by(f64::total_cmp);
+                if rng.next(0.0, 1.0) < 0.2 {
+                    v[0] = v[1];
+                }
+                if rng.next(0.0, 1.0) < 0.2 {
+                    v[3] = v[2];
+                }
+                Clipped::new(v, rng.next(0.01, 1.0).min(1.0))
+            })
+            .collect();
+        terms.sort_unstable_by(|x, y| x.a.total_cmp(&y.a));
+        terms
+    }
+
+    fn close(x: (f64, f64), y: (f64, f64)) -> bool {
+        (x.0 - y.0).abs() <= 1e-11 * x.0.abs().max(1.0)
+            && (x.1 - y.1).abs() <= 1e-10 * x.1.abs().max(1.0)
+    }
+
+    #[test]
+    fn closed_form_paths_agree_with_the_sweep() {
+        let universe = (0.0, 10.0);
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        let (mut chains, mut crossings) = (0, 0);
+        for case in 0..3000 {
+            let terms = random_clipped(&mut rng, case % 3 == 0);
+            let sweep = sweep_integral(universe, &terms, &mut Vec::new(), &mut Vec::new());
+            if terms.windows(3).all(|w| w[0].d <= w[2].a) {
+                chains += 1;
+                let chain = chain_integral(universe, &terms);
+                assert!(close(chain, sweep), "case {case}: {chain:?} vs {sweep:?}");
+            }
+            for w in terms.windows(2) {
+                let (t, u) = (&w[0], &w[1]);
+                if u.a < t.d && t.b <= u.a && u.c >= t.d {
+                    crossings += 1;
+                    let (mut fast, mut general) = ((0.0, 0.0), (0.0, 0.0));
+                    add_min_of_crossing(&mut fast, universe, t, u);
+                    add_min_of_pair(&mut general, universe, t, u);
+                    assert!(close(fast, general), "case {case}: {fast:?} vs {general:?}");
+                }
+            }
+        }
+        // Both shortcuts were exercised.
+        assert!(chains > 1000 && crossings > 500, "{chains} {crossings}");
+    }
+
+    #[test]
+    fn exact_matches_fine_sampling_on_random_shapes() {
+        let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+        for case in 0..200 {
+            let clipped = random_clipped(&mut rng, case % 2 == 0);
+            let out = output(
+                (0.0, 10.0),
+                &clipped
+                    .iter()
+                    .map(|t| trap(t.a, t.a + 1.0 / t.rise, t.d - 1.0 / t.fall, t.d))
+                    .collect::<Vec<_>>(),
+            );
+            let strengths: Vec<f64> = clipped.iter().map(|t| t.s).collect();
+            let (Some(exact), Some(fine)) = (
+                EXACT.defuzzify(&out, &strengths),
+                Defuzzifier::CentroidDiscrete { resolution: 20_001 }.defuzzify(&out, &strengths),
+            ) else {
+                continue;
+            };
+            // Vertical edges make sampling O(h) accurate, h = 5e-4.
+            assert!(
+                (exact - fine).abs() < 2e-3,
+                "case {case}: {exact} vs {fine}"
+            );
+        }
     }
 
     #[test]

@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::fuzzy::defuzz::DefuzzScratch;
+use crate::fuzzy::rule::RuleIndex;
 use crate::fuzzy::variable::clamp_to;
 use crate::fuzzy::{Defuzzifier, FuzzyError, LinguisticVariable, Rule};
 
@@ -13,7 +14,8 @@ use crate::fuzzy::{Defuzzifier, FuzzyError, LinguisticVariable, Rule};
 /// largest strength among the rules concluding output term `j`; [`Defuzzifier`] turns it into a
 /// crisp value. Inputs are clamped to their universes first.
 ///
-/// Build with [`new`](Self::new) (or deserialise, which validates the same way). The fields are
+/// Build with [`new`](Self::new) or deserialise (which validates the same way; an omitted
+/// `defuzzifier` means [`Defuzzifier::CentroidExact`], a rule's omitted `weight` 1). The fields are
 /// public for inspection and tuning; after changing them call [`validate`](Self::validate) again —
 /// an invalid system never makes evaluation panic but gives unspecified results.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -62,44 +64,49 @@ pub struct Evaluation {
     pub max_strength: f64,
 }
 
-/// Preallocated buffers for [`MamdaniSystem::evaluate_scaled`].
+/// Preallocated buffers and a rule index for [`MamdaniSystem::evaluate_scaled`].
 ///
-/// Sized by [`new`](Self::new) for one system; reusing it with a larger system grows it once.
-#[derive(Debug, Clone, Default)]
+/// Built for one system by [`new`](Self::new): it indexes that system's rules (a prefix tree
+/// over the inputs, so that only rules whose antecedents all have nonzero degrees are visited)
+/// and sizes every buffer, so evaluations allocate nothing.
+///
+/// Membership parameters, universes, the defuzzifier and `no_fire_output` are read on every
+/// call, so editing them needs nothing else. After editing the rules, build a new scratch:
+/// passed a system of another shape (term counts, output terms, rule count) it rebuilds itself,
+/// allocating once, but rules edited in place without a shape change are not detected in release
+/// builds (debug builds panic on them).
+#[derive(Debug, Clone)]
 pub struct EvalScratch {
-    /// Membership degrees of all input terms, input after input.
-    degrees: Vec<f64>,
-    /// Start of each input's terms in `degrees`.
-    offsets: Vec<usize>,
+    index: RuleIndex,
+    /// One slot per input term; the nonzero `(term, degree)` pairs of every input, input after
+    /// input, come first.
+    active: Vec<(usize, f64)>,
+    /// End of each input's pairs in `active`.
+    ends: Vec<usize>,
     /// Firing strength per output term.
     strengths: Vec<f64>,
     defuzz: DefuzzScratch,
 }
 
 impl EvalScratch {
-    /// Buffers sized for `system`.
+    /// Index and buffers for `system`.
     pub fn new(system: &MamdaniSystem) -> Self {
-        let mut scratch = Self::default();
-        scratch.reserve(system);
-        scratch
+        let terms = system.inputs.iter().map(|v| v.terms.len()).sum();
+        let outputs = system.output.terms.len();
+        let mut defuzz = DefuzzScratch::default();
+        defuzz.reserve(outputs);
+        Self {
+            index: RuleIndex::new(&system.inputs, &system.output, &system.rules),
+            active: vec![(0, 0.0); terms],
+            ends: Vec::with_capacity(system.inputs.len()),
+            strengths: Vec::with_capacity(outputs),
+            defuzz,
+        }
     }
 
     /// Firing strength per output term from the last evaluation, in output term order.
     pub fn output_strengths(&self) -> &[f64] {
         &self.strengths
-    }
-
-    /// Empties the buffers and makes room for an evaluation of `system` (no-op once sized).
-    fn reserve(&mut self, system: &MamdaniSystem) {
-        let terms = system.inputs.iter().map(|v| v.terms.len()).sum();
-        self.degrees.clear();
-        self.degrees.reserve(terms);
-        self.offsets.clear();
-        self.offsets.reserve(system.inputs.len());
-        let outputs = system.output.terms.len();
-        self.strengths.clear();
-        self.strengths.reserve(outputs);
-        self.defuzz.reserve(outputs);
     }
 }
 
@@ -183,8 +190,8 @@ impl MamdaniSystem {
     /// The caller guarantees `x.len() == scales.len() == inputs.len()`, finite `x` and finite
     /// `scales > 0`; this is only `debug_assert`ed. In release builds nothing panics: mismatched
     /// lengths give the no-fire result, a NaN input acts as the universe's lower end, and other
-    /// scales give unspecified but finite results. `scratch` may come from
-    /// [`EvalScratch::new`] for any system (it grows once if too small).
+    /// scales give unspecified but finite results. `scratch` should come from
+    /// [`EvalScratch::new`] for this system (see there for what happens otherwise).
     pub fn evaluate_scaled(
         &self,
         x: &[f64],
@@ -214,30 +221,42 @@ impl MamdaniSystem {
 
     /// Core inference on unscaled input values (one per input, in order).
     fn infer(&self, values: impl Iterator<Item = f64>, scratch: &mut EvalScratch) -> Evaluation {
-        scratch.reserve(self);
+        if !scratch.index.fits(&self.inputs, &self.output, &self.rules) {
+            *scratch = EvalScratch::new(self);
+        }
         let EvalScratch {
-            degrees,
-            offsets,
+            index,
+            active,
+            ends,
             strengths,
             defuzz,
         } = scratch;
 
+        // `active` has a slot per input term; the nonzero pairs are packed to the front without
+        // branching on the degree (every slot is written, the count advances only if nonzero).
+        let mut packed = 0;
+        ends.clear();
         for (var, v) in self.inputs.iter().zip(values) {
             let u = clamp_to(v, var.universe.0, var.universe.1);
-            offsets.push(degrees.len());
-            degrees.extend(var.terms.iter().map(|t| t.mf.degree(u)));
-        }
-
-        strengths.resize(self.output.terms.len(), 0.0);
-        for rule in &self.rules {
-            let s = rule.strength(degrees, offsets);
-            if let Some(slot) = strengths.get_mut(rule.consequent) {
-                if s > *slot {
-                    *slot = s;
+            for (t, term) in var.terms.iter().enumerate() {
+                let d = term.mf.degree(u);
+                if let Some(slot) = active.get_mut(packed) {
+                    *slot = (t, d);
                 }
+                packed += usize::from(d > 0.0);
             }
+            ends.push(packed);
         }
-        let max_strength = strengths.iter().fold(0.0_f64, |m, &s| m.max(s));
+        if strengths.len() == self.output.terms.len() {
+            strengths.fill(0.0);
+        } else {
+            strengths.clear();
+            strengths.resize(self.output.terms.len(), 0.0);
+        }
+        index.fire(active, ends, strengths);
+        let max_strength = strengths
+            .iter()
+            .fold(0.0_f64, |m, &s| if s > m { s } else { m });
         if max_strength <= 0.0 {
             return self.no_fire(max_strength);
         }
@@ -396,10 +415,10 @@ mod tests {
     #[test]
     fn scratch_reports_strengths_and_survives_reuse() {
         let sys = identity_system(Defuzzifier::CentroidExact);
-        let mut scratch = EvalScratch::default();
+        let mut scratch = EvalScratch::new(&sys);
         sys.evaluate_scaled(&[0.5], &[1.0], &mut scratch);
         assert_eq!(scratch.output_strengths(), &[0.5, 0.5, 0.0]);
-        // A scratch built for a smaller system still works with a bigger one.
+        // A scratch built for a system of another shape rebuilds itself.
         let big = MamdaniSystem::new(
             vec![three("a", 1.0), three("b", 1.0)],
             three("y", 1.0),
@@ -410,6 +429,16 @@ mod tests {
         .unwrap();
         let e = big.evaluate_scaled(&[0.5, 0.5], &[1.0, 1.0], &mut scratch);
         assert!(e.fired && (e.output - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    #[cfg(debug_assertions)]
+    #[should_panic(expected = "rules changed after the EvalScratch was built")]
+    fn stale_scratch_is_caught_in_debug_builds() {
+        let mut sys = identity_system(Defuzzifier::CentroidExact);
+        let mut scratch = EvalScratch::new(&sys);
+        sys.rules[0].consequent = 2;
+        sys.evaluate_scaled(&[0.5], &[1.0], &mut scratch);
     }
 
     #[test]

@@ -79,9 +79,10 @@ impl MembershipFunction {
             Self::GeneralizedBell { a, b, c } => 1.0 / (1.0 + ((x - c) / a).abs().powf(2.0 * b)),
             Self::Sigmoid { gain, center } => 1.0 / (1.0 + (-gain * (x - center)).exp()),
         };
-        // Also maps a NaN `v` (from invalid parameters) or a NaN `x` to 0.
+        // Every shape is <= 1 by construction; this maps a NaN `v` (invalid parameters) to 0 and
+        // a NaN `x` (which makes `linear_edges` return 1) to 0 as well.
         if v > 0.0 && !x.is_nan() {
-            v.min(1.0)
+            v
         } else {
             0.0
         }
@@ -230,16 +231,18 @@ impl MembershipFunction {
     }
 }
 
-/// Trapezoid `a <= b <= c <= d` without branches on the shape.
+/// Trapezoid `a <= b <= c <= d` without branches, capped at 1 (negative below the feet).
 ///
-/// A vertical edge divides by zero: `±inf` on either side, which `min` and the caller's clamp turn
-/// into 0 or 1, and NaN exactly at the edge, which `f64::min` ignores so the other edge (or the
-/// plateau cap) decides — degree 1 there, as in scikit-fuzzy.
+/// A vertical edge divides by zero: `±inf` on either side, and NaN (0/0) exactly at the edge.
+/// The select compiles to `minsd`, which returns its second operand when the comparison fails,
+/// so a NaN rise yields the fall; a NaN fall passes through and `f64::min` (which drops NaN)
+/// turns it into the cap 1. So the degree is 1 at a vertical edge, as in scikit-fuzzy.
 #[inline(always)]
 fn linear_edges(x: f64, a: f64, b: f64, c: f64, d: f64) -> f64 {
     let rise = (x - a) / (b - a);
     let fall = (d - x) / (d - c);
-    rise.min(fall).min(1.0)
+    let edge = if rise < fall { rise } else { fall };
+    edge.min(1.0)
 }
 
 #[cfg(test)]

@@ -9,8 +9,9 @@
 //! Example (not compiled here because the crate path depends on the host crate; the same code runs
 //! as the unit test `mamdani::tests::quickstart`):
 //!
-//! ```ignore
-//! use crate::fuzzy::{
+//! ```
+//! # fn main() -> Result<(), adapark_core::fuzzy::FuzzyError> {
+//! use adapark_core::fuzzy::{
 //!     Defuzzifier, EvalScratch, LinguisticVariable, MamdaniSystem, MembershipFunction, Rule, Term,
 //! };
 //! let tri = |a, b, c| MembershipFunction::Triangle { a, b, c };
@@ -29,6 +30,8 @@
 //! let mut scratch = EvalScratch::new(&sys);
 //! let fast = sys.evaluate_scaled(&[0.5], &[2.0], &mut scratch);
 //! assert!((fast.output - e.output).abs() < 1e-12);
+//! # Ok(())
+//! # }
 //! ```
 
 mod defuzz;

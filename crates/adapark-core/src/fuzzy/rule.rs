@@ -82,27 +82,203 @@ impl Rule {
         Ok(())
     }
 
-    /// Firing strength from the flat membership table of [`EvalScratch`]: the degree of term `t`
-    /// of input `i` is `degrees[offsets[i] + t]`. Missing entries count as degree 0, so an
-    /// invalid rule can give a wrong strength but never panics.
+    /// Firing strength `weight · min` of `degree(input, term)` over the antecedents (AND = min).
     ///
-    /// [`EvalScratch`]: crate::fuzzy::EvalScratch
-    #[inline]
-    pub(crate) fn strength(&self, degrees: &[f64], offsets: &[usize]) -> f64 {
-        let mut m = 1.0_f64;
-        for (term, &offset) in self.antecedents.iter().zip(offsets) {
-            if let Some(term) = *term {
-                let d = match degrees.get(offset.wrapping_add(term)) {
-                    Some(&d) => d,
-                    None => 0.0,
+    /// `degree` returns the membership degree of term `term` of input `input`.
+    pub fn strength(&self, mut degree: impl FnMut(usize, usize) -> f64) -> f64 {
+        let m = self
+            .antecedents
+            .iter()
+            .enumerate()
+            .filter_map(|(i, t)| t.map(|t| degree(i, t)))
+            .fold(1.0_f64, f64::min);
+        m * self.weight
+    }
+}
+
+/// No child in a [`RuleIndex`] table.
+const NONE: usize = usize::MAX;
+
+/// A rule base compiled into a prefix tree over the inputs, so that evaluation only visits rules
+/// whose antecedents all have a nonzero degree.
+///
+/// A node at depth `i` is a dense table of `terms_i + 1` child links (one per term of input `i`,
+/// the last for "don't care"); links at the last depth point into `leaves`, the ranges of
+/// `(consequent, weight)` pairs of the rules ending there. It also owns the two frontier buffers
+/// of its breadth-first walk, sized to the widest level, so firing allocates nothing.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct RuleIndex {
+    term_counts: Vec<usize>,
+    /// Whether some rule has "don't care" at each depth (otherwise that link is never followed).
+    dont_cares: Vec<bool>,
+    output_terms: usize,
+    rule_count: usize,
+    tables: Vec<usize>,
+    leaves: Vec<(usize, usize)>,
+    leaf_rules: Vec<(usize, f64)>,
+    /// `(node, minimum degree along the path)` of the current and the next level.
+    frontier: Vec<(usize, f64)>,
+    next: Vec<(usize, f64)>,
+    /// The rules indexed, to catch edits after indexing in debug builds.
+    #[cfg(debug_assertions)]
+    rules: Vec<Rule>,
+}
+
+impl RuleIndex {
+    /// Indexes `rules`; rules that do not fit the inputs (invalid systems) are left out.
+    pub(crate) fn new(
+        inputs: &[LinguisticVariable],
+        output: &LinguisticVariable,
+        rules: &[Rule],
+    ) -> Self {
+        let term_counts: Vec<usize> = inputs.iter().map(|v| v.terms.len()).collect();
+        let depth_count = term_counts.len();
+        let width = |depth: usize| term_counts.get(depth).map_or(0, |n| n + 1);
+        let mut tables = vec![NONE; width(0)];
+        let mut nodes_per_depth = vec![0_usize; depth_count + 1];
+        let mut dont_cares = vec![false; depth_count];
+        nodes_per_depth[0] = 1;
+        let mut leaves: Vec<Vec<(usize, f64)>> = Vec::new();
+        'rules: for rule in rules {
+            if rule.antecedents.len() != depth_count || depth_count == 0 {
+                continue;
+            }
+            let mut node = 0;
+            for (depth, (term, &count)) in rule.antecedents.iter().zip(&term_counts).enumerate() {
+                let key = match *term {
+                    Some(t) if t < count => t,
+                    Some(_) => continue 'rules,
+                    None => {
+                        dont_cares[depth] = true;
+                        count
+                    }
                 };
-                // Degrees are never NaN, so a plain comparison is the minimum.
-                if d < m {
-                    m = d;
+                let slot = node + key;
+                if tables[slot] == NONE {
+                    tables[slot] = if depth + 1 == depth_count {
+                        leaves.push(Vec::new());
+                        leaves.len() - 1
+                    } else {
+                        let base = tables.len();
+                        tables.resize(base + width(depth + 1), NONE);
+                        base
+                    };
+                    nodes_per_depth[depth + 1] += 1;
+                }
+                node = tables[slot];
+            }
+            leaves[node].push((rule.consequent, rule.weight));
+        }
+        let mut leaf_rules = Vec::with_capacity(rules.len());
+        let leaves = leaves
+            .into_iter()
+            .map(|list| {
+                let start = leaf_rules.len();
+                leaf_rules.extend(list);
+                (start, leaf_rules.len())
+            })
+            .collect();
+        // A level never holds more entries than it has nodes; one spare slot takes the write of
+        // a missing link after a full level.
+        let widest = nodes_per_depth.iter().copied().max().unwrap_or(0) + 1;
+        Self {
+            term_counts,
+            dont_cares,
+            output_terms: output.terms.len(),
+            rule_count: rules.len(),
+            tables,
+            leaves,
+            leaf_rules,
+            frontier: vec![(0, 0.0); widest],
+            next: vec![(0, 0.0); widest],
+            #[cfg(debug_assertions)]
+            rules: rules.to_vec(),
+        }
+    }
+
+    /// Whether the index was built for variables and rules of this shape (term counts, number of
+    /// output terms and of rules). Debug builds also check that the rules are the same.
+    pub(crate) fn fits(
+        &self,
+        inputs: &[LinguisticVariable],
+        output: &LinguisticVariable,
+        rules: &[Rule],
+    ) -> bool {
+        let fits = self.rule_count == rules.len()
+            && self.output_terms == output.terms.len()
+            && self.term_counts.len() == inputs.len()
+            && inputs
+                .iter()
+                .zip(&self.term_counts)
+                .all(|(v, &n)| v.terms.len() == n);
+        #[cfg(debug_assertions)]
+        debug_assert!(
+            !fits || self.rules == rules,
+            "the rules changed after the EvalScratch was built; rebuild it with EvalScratch::new"
+        );
+        fits
+    }
+
+    /// Raises `strengths[consequent]` to each rule's firing strength. `active` lists the
+    /// `(term, degree)` pairs with a nonzero degree, input after input; input `i`'s pairs end at
+    /// `ends[i]`.
+    ///
+    /// Breadth-first, level by level: each entry of the frontier is extended by the active terms
+    /// of the next input and by "don't care"; missing links are dropped without a branch (the
+    /// slot is written, the count only advances for a real link).
+    pub(crate) fn fire(&mut self, active: &[(usize, f64)], ends: &[usize], strengths: &mut [f64]) {
+        let Self {
+            term_counts,
+            dont_cares,
+            tables,
+            leaves,
+            leaf_rules,
+            frontier,
+            next,
+            ..
+        } = self;
+        if term_counts.is_empty() || ends.len() != term_counts.len() {
+            return;
+        }
+        let link = |key: usize| tables.get(key).copied().unwrap_or(NONE);
+        if let Some(root) = frontier.first_mut() {
+            *root = (0, 1.0);
+        }
+        let (mut len, mut start) = (1, 0);
+        for ((&end, &dont_care), &any_dont_care) in
+            ends.iter().zip(term_counts.iter()).zip(dont_cares.iter())
+        {
+            let terms = active.get(start..end).unwrap_or_default();
+            let mut k = 0;
+            for &(node, m) in frontier.get(..len).unwrap_or_default() {
+                for &(term, degree) in terms {
+                    let child = link(node.wrapping_add(term));
+                    if let Some(slot) = next.get_mut(k) {
+                        // Compiles to `minsd`; degrees are never NaN.
+                        *slot = (child, if degree < m { degree } else { m });
+                    }
+                    k += usize::from(child != NONE);
+                }
+                if any_dont_care {
+                    let child = link(node.wrapping_add(dont_care));
+                    if let Some(slot) = next.get_mut(k) {
+                        *slot = (child, m);
+                    }
+                    k += usize::from(child != NONE);
+                }
+            }
+            std::mem::swap(frontier, next);
+            (len, start) = (k, end);
+        }
+        for &(leaf, m) in frontier.get(..len).unwrap_or_default() {
+            let &(first, last) = leaves.get(leaf).unwrap_or(&(0, 0));
+            for &(consequent, weight) in leaf_rules.get(first..last).unwrap_or_default() {
+                let s = m * weight;
+                if let Some(slot) = strengths.get_mut(consequent) {
+                    *slot = if s > *slot { s } else { *slot };
                 }
             }
         }
-        m * self.weight
     }
 }
 
@@ -131,35 +307,48 @@ mod tests {
     #[test]
     fn strength_is_weighted_min() {
         // Input 0 has terms with degrees [0.2, 0.9], input 1 [0.6, 0.4, 0.0].
-        let degrees = [0.2, 0.9, 0.6, 0.4, 0.0];
-        let offsets = [0, 2];
-        assert_eq!(
-            Rule::new(vec![Some(1), Some(0)], 0).strength(&degrees, &offsets),
-            0.6
-        );
-        assert_eq!(
-            Rule::new(vec![Some(0), Some(0)], 0).strength(&degrees, &offsets),
-            0.2
-        );
-        assert_eq!(
-            Rule::new(vec![Some(1), None], 0).strength(&degrees, &offsets),
-            0.9
-        );
-        assert_eq!(
-            Rule::new(vec![None, None], 0).strength(&degrees, &offsets),
-            1.0
-        );
-        assert_eq!(
-            Rule::new(vec![Some(1), Some(2)], 0).strength(&degrees, &offsets),
-            0.0
-        );
+        let degrees = [vec![0.2, 0.9], vec![0.6, 0.4, 0.0]];
+        let deg = |i: usize, t: usize| degrees[i][t];
+        assert_eq!(Rule::new(vec![Some(1), Some(0)], 0).strength(deg), 0.6);
+        assert_eq!(Rule::new(vec![Some(0), Some(0)], 0).strength(deg), 0.2);
+        assert_eq!(Rule::new(vec![Some(1), None], 0).strength(deg), 0.9);
+        assert_eq!(Rule::new(vec![None, None], 0).strength(deg), 1.0);
+        assert_eq!(Rule::new(vec![Some(1), Some(2)], 0).strength(deg), 0.0);
         let w = Rule::new(vec![Some(1), Some(0)], 0).with_weight(0.5);
-        assert_eq!(w.strength(&degrees, &offsets), 0.3);
-        // Out-of-range index: degree 0, no panic.
-        assert_eq!(
-            Rule::new(vec![Some(9), None], 0).strength(&degrees, &offsets),
-            0.0
-        );
+        assert_eq!(w.strength(deg), 0.3);
+    }
+
+    #[test]
+    fn index_fires_like_the_rules() {
+        let inputs = [var("a", 2), var("b", 3)];
+        let out = var("y", 4);
+        let rules = vec![
+            Rule::new(vec![Some(1), Some(0)], 0),
+            Rule::new(vec![Some(1), Some(0)], 2).with_weight(0.5),
+            Rule::new(vec![None, Some(1)], 1),
+            Rule::new(vec![Some(0), None], 3).with_weight(0.25),
+            Rule::new(vec![None, None], 2).with_weight(0.1),
+            Rule::new(vec![Some(0), Some(2)], 1),
+        ];
+        let mut index = RuleIndex::new(&inputs, &out, &rules);
+        assert!(index.fits(&inputs, &out, &rules));
+        let degrees = [vec![0.2, 0.9], vec![0.6, 0.4, 0.0]];
+        let mut active = Vec::new();
+        let mut ends = Vec::new();
+        for d in &degrees {
+            active.extend(d.iter().copied().enumerate().filter(|p| p.1 > 0.0));
+            ends.push(active.len());
+        }
+        let mut strengths = [0.0; 4];
+        index.fire(&active, &ends, &mut strengths);
+        let mut expected = [0.0_f64; 4];
+        for r in &rules {
+            let s = r.strength(|i, t| degrees[i][t]);
+            expected[r.consequent] = expected[r.consequent].max(s);
+        }
+        assert_eq!(strengths, expected);
+        assert_eq!(strengths, [0.6, 0.4, 0.3, 0.05]);
+        assert!(!index.fits(&inputs, &out, &rules[..3]));
     }
 
     #[test]
