@@ -8,6 +8,9 @@ parking planner of Nakrani & Joshi (2021).
 
     env = gym.make("adapark/Parking-v0", action_mode="eta", vehicle="range-rover")
     obs, info = env.reset(seed=0)
+
+    envs = gym.make_vec("adapark/Parking-v0", num_envs=256)  # native: one Rust call per step
+    obs, infos = envs.reset(seed=0)  # lane i runs the episodes of a single env seeded i
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ from adapark._adapark import (
     DEFAULT_ETA,
     OBS_NAMES,
     OBS_SIZE,
+    OUTCOME_NAMES,
     REWARD_TERM_NAMES,
     AdaparkError,
     CallOrderError,
@@ -34,22 +38,25 @@ from adapark._adapark import (
     simulate,
 )
 from adapark._adapark import vehicle_presets as _vehicle_presets
-from adapark.envs import InitialKEnv, ParkingEnv
+from adapark.envs import InitialKEnv, InitialKVectorEnv, ParkingEnv, ParkingVectorEnv
 
 __all__ = [
     "DEFAULT_ETA",
     "OBS_NAMES",
     "OBS_SIZE",
+    "OUTCOME_NAMES",
     "REWARD_TERM_NAMES",
     "AdaparkError",
     "CallOrderError",
     "InitialKEnv",
+    "InitialKVectorEnv",
     "InvalidActionError",
     "InvalidConfigError",
     "InvalidScenarioError",
     "InvalidVehicleError",
     "NativeBatch",
     "ParkingEnv",
+    "ParkingVectorEnv",
     "__version__",
     "scenario_json",
     "scenario_names",
@@ -70,6 +77,7 @@ if "adapark/Parking-v0" not in registry:
     register(
         id="adapark/Parking-v0",
         entry_point="adapark.envs.parking:ParkingEnv",
+        vector_entry_point="adapark.envs.vector:ParkingVectorEnv",
         max_episode_steps=PARKING_MAX_EPISODE_STEPS,
     )
 if "adapark/InitialK-v0" not in registry:
@@ -78,4 +86,5 @@ if "adapark/InitialK-v0" not in registry:
         # Every episode is one step by construction: no TimeLimit, so that a parked or
         # collided episode reads terminated and not also truncated.
         entry_point="adapark.envs.initial_k:InitialKEnv",
+        vector_entry_point="adapark.envs.vector:InitialKVectorEnv",
     )

@@ -9,6 +9,7 @@ __version__: Final[str]
 OBS_SIZE: Final[int]
 OBS_NAMES: Final[list[str]]
 REWARD_TERM_NAMES: Final[list[str]]
+OUTCOME_NAMES: Final[list[str]]
 DEFAULT_ETA: Final[float]
 
 VehicleLike = str | tuple[float, float]
@@ -75,6 +76,9 @@ class NativeBatch:
     def truncated(self) -> npt.NDArray[np.bool_]: ...
     @property
     def reward_terms(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def outcome_codes(self) -> npt.NDArray[np.uint8]:
+        """Outcome of each lane after the last call, an index into ``OUTCOME_NAMES``."""
     def reset(
         self,
         seeds: list[int],
@@ -84,14 +88,24 @@ class NativeBatch:
         """Starts the lanes (all, or ``lanes``) with one seed each; returns the observations."""
 
     def step(
-        self, actions: npt.NDArray[np.float32] | None = None
+        self,
+        actions: npt.NDArray[np.float32] | None = None,
+        restart: npt.NDArray[np.bool_] | None = None,
+        seeds: list[int] | None = None,
+        vehicles: list[VehicleLike] | None = None,
     ) -> tuple[
         npt.NDArray[np.float32],
         npt.NDArray[np.float32],
         npt.NDArray[np.bool_],
         npt.NDArray[np.bool_],
     ]:
-        """Steps every lane (GIL released): observations, rewards, terminated, truncated."""
+        """Steps every lane (GIL released): observations, rewards, terminated, truncated.
+
+        Lanes marked in ``restart`` (a bool mask of the lanes) start a new episode instead, with
+        one seed (and vehicle) each from ``seeds`` (``vehicles``), in lane order: their row of
+        ``actions`` is ignored, their reward is 0, their flags false and their observation the
+        new episode's first (Gymnasium's next-step autoreset in one call).
+        """
 
     def run_to_end(
         self,

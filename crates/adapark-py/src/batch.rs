@@ -5,7 +5,7 @@ use adapark_core::batch::{step_lane, Batch, LaneStep};
 use adapark_core::control::{k_bounds, Adaptation};
 use adapark_core::sim::{Control, Episode, EpisodeConfig, Outcome, RewardTerms, OBS_SIZE};
 use numpy::prelude::*;
-use numpy::{PyArray1, PyArray2, PyArray3, PyReadonlyArray2};
+use numpy::{PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple, PyType};
 
@@ -15,6 +15,19 @@ use crate::render;
 
 /// Names of the reward terms, in the column order of `reward_terms`.
 pub const REWARD_TERM_NAMES: [&str; 5] = ["progress", "clearance", "time", "success", "collision"];
+
+/// Names of the outcomes, indexed by the codes of `outcome_codes`.
+pub const OUTCOME_NAMES: [&str; 4] = ["running", "parked", "collision", "timeout"];
+
+/// The code of an outcome in `OUTCOME_NAMES`.
+fn outcome_code(outcome: Outcome) -> u8 {
+    match outcome {
+        Outcome::Running => 0,
+        Outcome::Parked => 1,
+        Outcome::Collision => 2,
+        Outcome::Timeout => 3,
+    }
+}
 
 /// What an action row means.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -126,6 +139,7 @@ pub struct NativeBatch {
     terminated: Py<PyArray1<bool>>,
     truncated: Py<PyArray1<bool>>,
     terms: Py<PyArray2<f64>>,
+    codes: Py<PyArray1<u8>>,
 }
 
 fn call_order(message: impl Into<String>) -> Error {
@@ -196,6 +210,7 @@ impl NativeBatch {
             terminated: PyArray1::zeros(py, n, false).unbind(),
             truncated: PyArray1::zeros(py, n, false).unbind(),
             terms: PyArray2::zeros(py, [n, REWARD_TERM_NAMES.len()], false).unbind(),
+            codes: PyArray1::zeros(py, n, false).unbind(),
             args,
         })
     }
@@ -264,15 +279,18 @@ impl NativeBatch {
         let terminated = self.terminated.bind(py).clone();
         let truncated = self.truncated.bind(py).clone();
         let terms = self.terms.bind(py).clone();
+        let codes = self.codes.bind(py).clone();
         let mut r = rewards.try_readwrite().map_err(borrow_error)?;
         let mut te = terminated.try_readwrite().map_err(borrow_error)?;
         let mut tr = truncated.try_readwrite().map_err(borrow_error)?;
         let mut tm = terms.try_readwrite().map_err(borrow_error)?;
-        let (r, te, tr, tm) = (
+        let mut oc = codes.try_readwrite().map_err(borrow_error)?;
+        let (r, te, tr, tm, oc) = (
             r.as_slice_mut().map_err(borrow_error)?,
             te.as_slice_mut().map_err(borrow_error)?,
             tr.as_slice_mut().map_err(borrow_error)?,
             tm.as_slice_mut().map_err(borrow_error)?,
+            oc.as_slice_mut().map_err(borrow_error)?,
         );
         let k = REWARD_TERM_NAMES.len();
         for &i in targets {
@@ -283,6 +301,11 @@ impl NativeBatch {
             };
             let t: RewardTerms = res.terms;
             r[i] = t.total() as f32;
+            oc[i] = self
+                .batch
+                .lanes
+                .get(i)
+                .map_or(0, |l| outcome_code(l.outcome));
             te[i] = res.terminated;
             tr[i] = res.truncated;
             tm[i * k..(i + 1) * k].copy_from_slice(&[
@@ -335,16 +358,15 @@ impl NativeBatch {
         Ok(out)
     }
 
-    fn check_running(&self) -> Result<()> {
+    /// Fails unless every lane not marked in `skip` is still running.
+    fn check_running(&self, skip: &[bool]) -> Result<()> {
         if self.batch.is_empty() {
             return Err(call_order("call reset() before step()"));
         }
-        if let Some((i, lane)) = self
-            .batch
-            .lanes
-            .iter()
-            .enumerate()
-            .find(|(_, l)| l.outcome != Outcome::Running)
+        if let Some((i, lane)) =
+            self.batch.lanes.iter().enumerate().find(|(i, l)| {
+                l.outcome != Outcome::Running && !skip.get(*i).copied().unwrap_or(false)
+            })
         {
             return Err(call_order(format!(
                 "lane {i} has already ended ({}); reset it before stepping again",
@@ -355,11 +377,29 @@ impl NativeBatch {
     }
 
     /// Steps every lane with these clipped rows (`InitialK`: restarts each
-    /// lane with its row and runs it to the end).
-    fn advance(&mut self, py: Python<'_>, rows: Vec<f32>, to_end: bool) -> Result<()> {
+    /// lane with its row and runs it to the end), except the lanes of
+    /// `restart`, which take their new episode instead (reward 0, flags
+    /// false, the new episode's first observation).
+    ///
+    /// The core steps whole batches, so a restarted lane is stepped as a
+    /// throw-away copy of its new episode and then replaced by the episode:
+    /// one wasted tick per restart, against a step of the core's engine
+    /// whatever lanes restart.
+    fn advance(
+        &mut self,
+        py: Python<'_>,
+        rows: Vec<f32>,
+        to_end: bool,
+        restart: Vec<(usize, Episode)>,
+    ) -> Result<()> {
         let n = self.args.num_lanes;
         let dim = self.mode.dim();
-        if self.mode == ActionMode::InitialK && !to_end {
+        let mut restarting = vec![false; n];
+        for (i, _) in &restart {
+            restarting[*i] = true;
+        }
+        let stepping = restart.len() < n;
+        if stepping && self.mode == ActionMode::InitialK && !to_end {
             let mut fresh = Vec::with_capacity(n);
             for (i, r) in self.records.iter().enumerate() {
                 if r.steps > 0 {
@@ -375,28 +415,43 @@ impl NativeBatch {
             }
             self.batch.lanes = fresh;
         }
-        let (controls, ticks): (Vec<Control>, u32) = if to_end || self.mode == ActionMode::InitialK
-        {
-            (
-                vec![Control::Planner(Adaptation::Configured); n],
-                self.config.max_ticks,
-            )
-        } else {
-            (
-                (0..n)
-                    .map(|i| self.mode.control(&rows[i * dim..(i + 1) * dim]))
-                    .collect(),
-                self.args.ticks_per_step,
-            )
-        };
+        if stepping {
+            for (i, ep) in &restart {
+                self.batch.lanes[*i] = ep.clone();
+            }
+        }
         let obs = self.obs.bind(py).clone();
         let mut rw = obs.try_readwrite().map_err(borrow_error)?;
         let out = rw.as_slice_mut().map_err(borrow_error)?;
-        let batch = &mut self.batch;
-        let results = &mut self.results;
-        py.detach(|| batch.step(&controls, ticks, out, results))?;
+        if stepping {
+            let (controls, ticks): (Vec<Control>, u32) =
+                if to_end || self.mode == ActionMode::InitialK {
+                    (
+                        vec![Control::Planner(Adaptation::Configured); n],
+                        self.config.max_ticks,
+                    )
+                } else {
+                    (
+                        (0..n)
+                            .map(|i| self.mode.control(&rows[i * dim..(i + 1) * dim]))
+                            .collect(),
+                        self.args.ticks_per_step,
+                    )
+                };
+            let batch = &mut self.batch;
+            let results = &mut self.results;
+            py.detach(|| batch.step(&controls, ticks, out, results))?;
+        }
+        for (i, ep) in restart {
+            ep.observe(&mut out[i * OBS_SIZE..(i + 1) * OBS_SIZE]);
+            self.batch.lanes[i] = ep;
+            self.results[i] = LaneStep::default();
+        }
         drop(rw);
         for (i, r) in self.records.iter_mut().enumerate() {
+            if restarting[i] {
+                continue;
+            }
             if to_end {
                 r.ran_to_end = true;
             } else {
@@ -406,6 +461,25 @@ impl NativeBatch {
         }
         let all: Vec<usize> = (0..n).collect();
         self.write_results(py, &all, false)
+    }
+
+    /// One vehicle per lane to reset: `vehicles`, or the batch's vehicle.
+    fn lane_vehicles(
+        &self,
+        count: usize,
+        vehicles: Option<Vec<VehicleArg>>,
+    ) -> Result<Vec<VehicleArg>> {
+        match vehicles {
+            Some(v) if v.len() != count => Err(Error::new(
+                ErrorKind::Vehicle,
+                format!(
+                    "one vehicle per lane reset ({count}) is needed, got {}",
+                    v.len()
+                ),
+            )),
+            Some(v) => Ok(v),
+            None => Ok(vec![self.args.vehicle.clone(); count]),
+        }
     }
 
     fn arrays<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
@@ -570,6 +644,12 @@ impl NativeBatch {
         self.terms.bind(py).clone()
     }
 
+    /// Outcome of each lane after the last call, a code of `OUTCOME_NAMES`.
+    #[getter]
+    fn outcome_codes<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u8>> {
+        self.codes.bind(py).clone()
+    }
+
     #[pyo3(signature = (seeds, lanes = None, vehicles = None))]
     fn reset<'py>(
         &mut self,
@@ -609,20 +689,7 @@ impl NativeBatch {
                 ),
             ));
         }
-        let vehicles = match vehicles {
-            Some(v) if v.len() != targets.len() => {
-                return Err(Error::new(
-                    ErrorKind::Vehicle,
-                    format!(
-                        "reset() needs one vehicle per lane reset ({}), got {}",
-                        targets.len(),
-                        v.len()
-                    ),
-                ))
-            }
-            Some(v) => v,
-            None => vec![self.args.vehicle.clone(); targets.len()],
-        };
+        let vehicles = self.lane_vehicles(targets.len(), vehicles)?;
         if self.records.len() != n {
             self.records = targets
                 .iter()
@@ -652,21 +719,64 @@ impl NativeBatch {
         Ok(self.obs.bind(py).clone())
     }
 
-    #[pyo3(signature = (actions = None))]
+    #[pyo3(signature = (actions = None, restart = None, seeds = None, vehicles = None))]
     fn step<'py>(
         &mut self,
         py: Python<'py>,
         actions: Option<PyReadonlyArray2<'py, f32>>,
+        restart: Option<PyReadonlyArray1<'py, bool>>,
+        seeds: Option<Vec<u64>>,
+        vehicles: Option<Vec<VehicleArg>>,
     ) -> Result<Bound<'py, PyTuple>> {
-        self.check_running()?;
+        let n = self.args.num_lanes;
+        let mut skip = vec![false; n];
+        if let Some(mask) = &restart {
+            let mask = mask.as_array();
+            if mask.len() != n {
+                return Err(Error::new(
+                    ErrorKind::Config,
+                    format!("restart must be a mask of {n} lanes, got {}", mask.len()),
+                ));
+            }
+            skip.iter_mut().zip(mask.iter()).for_each(|(s, m)| *s = *m);
+        }
+        let targets: Vec<usize> = (0..n).filter(|&i| skip[i]).collect();
+        let seeds = seeds.unwrap_or_default();
+        if seeds.len() != targets.len() {
+            return Err(Error::new(
+                ErrorKind::Config,
+                format!(
+                    "step() needs one seed per restarted lane ({}), got {}",
+                    targets.len(),
+                    seeds.len()
+                ),
+            ));
+        }
+        self.check_running(&skip)?;
+        let vehicles = self.lane_vehicles(targets.len(), vehicles)?;
         let rows = self.clipped_actions(actions)?;
-        self.advance(py, rows, false)?;
+        let mut restarted = Vec::with_capacity(targets.len());
+        let mut records = Vec::with_capacity(targets.len());
+        for ((&i, seed), vehicle) in targets.iter().zip(seeds).zip(vehicles) {
+            restarted.push((i, self.episode(seed, &vehicle, None)?));
+            records.push(LaneRecord {
+                seed,
+                vehicle,
+                actions: Vec::new(),
+                steps: 0,
+                ran_to_end: false,
+            });
+        }
+        for (&i, r) in targets.iter().zip(records) {
+            self.records[i] = r;
+        }
+        self.advance(py, rows, false, restarted)?;
         Ok(self.arrays(py)?)
     }
 
     fn run_to_end<'py>(&mut self, py: Python<'py>) -> Result<Bound<'py, PyTuple>> {
-        self.check_running()?;
-        self.advance(py, Vec::new(), true)?;
+        self.check_running(&[])?;
+        self.advance(py, Vec::new(), true, Vec::new())?;
         Ok(self.arrays(py)?)
     }
 
@@ -803,6 +913,7 @@ impl NativeBatch {
             terminated: copy_array(py, &self.terminated)?,
             truncated: copy_array(py, &self.truncated)?,
             terms: copy_array(py, &self.terms)?,
+            codes: copy_array(py, &self.codes)?,
         })
     }
 }

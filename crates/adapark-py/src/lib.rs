@@ -33,6 +33,7 @@ fn _adapark(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("OBS_SIZE", OBS_SIZE)?;
     m.add("OBS_NAMES", OBS_NAMES.to_vec())?;
     m.add("REWARD_TERM_NAMES", batch::REWARD_TERM_NAMES.to_vec())?;
+    m.add("OUTCOME_NAMES", batch::OUTCOME_NAMES.to_vec())?;
     m.add("DEFAULT_ETA", DEFAULT_ETA)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import gymnasium as gym
@@ -12,6 +13,100 @@ from adapark import _adapark, _config
 from adapark._adapark import InvalidActionError, InvalidConfigError, NativeBatch
 
 REWARD_TERM_NAMES: tuple[str, ...] = tuple(_adapark.REWARD_TERM_NAMES)
+OUTCOME_NAMES: tuple[str, ...] = tuple(_adapark.OUTCOME_NAMES)
+
+
+@dataclass(frozen=True)
+class NativeSpec:
+    """The environments' keywords resolved: what a native batch of any size is built from.
+
+    The single envs, the vector envs and the stable-baselines3 VecEnv all build their batches
+    and spaces from one of these, so that they simulate the same episodes.
+    """
+
+    action_mode: str
+    action_low: np.ndarray
+    action_high: np.ndarray
+    scenario: _config.ScenarioArg
+    vehicle: _config.VehicleArg
+    episode_config: dict[str, Any]
+    ticks_per_step: int
+    observation_space: gym.spaces.Box
+    action_space: gym.spaces.Box
+    render_fps: int
+
+    def batch(self, num_lanes: int) -> NativeBatch:
+        """A native batch of ``num_lanes`` lanes (not reset yet)."""
+        return NativeBatch(
+            int(num_lanes),
+            scenario=self.scenario.scenario,
+            vehicle=self.vehicle.first,
+            config_json=json.dumps(self.episode_config),
+            action_mode=self.action_mode,
+            action_low=[float(v) for v in self.action_low],
+            action_high=[float(v) for v in self.action_high],
+            ticks_per_step=self.ticks_per_step,
+            generator=self.scenario.generator,
+        )
+
+
+def native_spec(
+    *,
+    action_mode: str,
+    action_low: np.ndarray,
+    action_high: np.ndarray,
+    scenario: Any = "paper-static",
+    vehicle: Any = "i20",
+    reverse: bool = False,
+    sensor_noise: float = 0.0,
+    ticks_per_step: int = 1,
+    planner: str = "adaptive",
+    config: dict[str, Any] | None = None,
+    record_trace: bool = False,
+) -> NativeSpec:
+    """Resolves the keywords shared by every environment (see ``ParkingEnv``)."""
+    scenario_arg = _config.resolve_scenario(scenario)
+    vehicle_arg = _config.resolve_vehicle(vehicle)
+    episode_config = _config.episode_config(
+        planner=planner,
+        reverse=reverse,
+        sensor_noise=sensor_noise,
+        record_trace=record_trace,
+        config=config,
+    )
+    low, high = _config.observation_bounds(
+        episode_config, scenario_arg.world_size_m, vehicle_arg.max_aspect
+    )
+    step_s = float(episode_config["dt_s"]) * int(ticks_per_step)
+    return NativeSpec(
+        action_mode=action_mode,
+        action_low=np.asarray(action_low, dtype=np.float32),
+        action_high=np.asarray(action_high, dtype=np.float32),
+        scenario=scenario_arg,
+        vehicle=vehicle_arg,
+        episode_config=episode_config,
+        ticks_per_step=int(ticks_per_step),
+        observation_space=gym.spaces.Box(low, high, dtype=np.float32),
+        action_space=gym.spaces.Box(
+            np.asarray(action_low, dtype=np.float32),
+            np.asarray(action_high, dtype=np.float32),
+            dtype=np.float32,
+        ),
+        # A bad dt_s or ticks_per_step is reported by the native batch, built next.
+        render_fps=max(1, round(1.0 / step_s)) if step_s > 0 else 1,
+    )
+
+
+def draw_episode(
+    rng: np.random.Generator, vehicles: _config.VehicleArg
+) -> tuple[str | tuple[float, float], int]:
+    """The vehicle and the core's episode seed of the next episode, drawn from ``rng``.
+
+    Every environment starts its episodes through this, so that a lane seeded ``s`` of a
+    vector env runs the episodes a single env seeded ``s`` runs.
+    """
+    vehicle = vehicles.sample(rng)
+    return vehicle, _config.seed_from(rng)
 
 
 class NativeEnv(gym.Env[np.ndarray, np.ndarray]):
@@ -22,18 +117,9 @@ class NativeEnv(gym.Env[np.ndarray, np.ndarray]):
     def __init__(
         self,
         *,
-        action_mode: str,
-        action_low: np.ndarray,
-        action_high: np.ndarray,
-        scenario: Any = "paper-static",
-        vehicle: Any = "i20",
-        reverse: bool = False,
-        sensor_noise: float = 0.0,
-        ticks_per_step: int = 1,
-        planner: str = "adaptive",
-        config: dict[str, Any] | None = None,
         render_mode: str | None = None,
         frame_size: tuple[int, int] = (600, 600),
+        **kwargs: Any,
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise InvalidConfigError(
@@ -41,39 +127,16 @@ class NativeEnv(gym.Env[np.ndarray, np.ndarray]):
                 f"got {render_mode!r}"
             )
         self.render_mode = render_mode
-        self._scenario = _config.resolve_scenario(scenario)
-        self._vehicle = _config.resolve_vehicle(vehicle)
-        self._episode_config = _config.episode_config(
-            planner=planner,
-            reverse=reverse,
-            sensor_noise=sensor_noise,
-            record_trace=render_mode is not None,
-            config=config,
-        )
-        self._native = NativeBatch(
-            1,
-            scenario=self._scenario.scenario,
-            vehicle=self._vehicle.first,
-            config_json=json.dumps(self._episode_config),
-            action_mode=action_mode,
-            action_low=[float(v) for v in action_low],
-            action_high=[float(v) for v in action_high],
-            ticks_per_step=int(ticks_per_step),
-            generator=self._scenario.generator,
-        )
-        low, high = _config.observation_bounds(
-            self._episode_config, self._scenario.world_size_m, self._vehicle.max_aspect
-        )
-        self.observation_space = gym.spaces.Box(low, high, dtype=np.float32)
-        self.action_space = gym.spaces.Box(
-            np.asarray(action_low, dtype=np.float32),
-            np.asarray(action_high, dtype=np.float32),
-            dtype=np.float32,
-        )
+        spec = native_spec(record_trace=render_mode is not None, **kwargs)
+        self._scenario = spec.scenario
+        self._vehicle = spec.vehicle
+        self._episode_config = spec.episode_config
+        self._native = spec.batch(1)
+        self.observation_space = spec.observation_space
+        self.action_space = spec.action_space
         self._action = np.zeros((1, self.action_space.shape[0]), dtype=np.float32)
         self._frame_size = (int(frame_size[0]), int(frame_size[1]))
-        step_s = float(self._episode_config["dt_s"]) * int(ticks_per_step)
-        self.metadata = {**self.metadata, "render_fps": max(1, round(1.0 / step_s))}
+        self.metadata = {**self.metadata, "render_fps": spec.render_fps}
         self._window: Any = None
 
     def reset(
@@ -87,8 +150,7 @@ class NativeEnv(gym.Env[np.ndarray, np.ndarray]):
         vehicles = self._vehicle
         if options and "vehicle" in options:
             vehicles = _config.resolve_vehicle(options["vehicle"])
-        vehicle = vehicles.sample(self.np_random)
-        episode_seed = _config.seed_from(self.np_random)
+        vehicle, episode_seed = draw_episode(self.np_random, vehicles)
         obs = self._native.reset([episode_seed], vehicles=[vehicle])
         info = self._info(ended=False)
         info["vehicle"] = self._native.lane_info(0)["vehicle"]

@@ -11,6 +11,17 @@ from adapark._adapark import InvalidConfigError
 from adapark.envs._base import NativeEnv
 
 
+def action_bounds(eta_max: float, kwargs: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
+    """Bounds of the actions of ``InitialK-v0``; rejects the keywords it does not take."""
+    if not (np.isfinite(eta_max) and 0.0 < eta_max <= 10.0):
+        raise InvalidConfigError(f"eta_max must be in (0, 10], got {eta_max!r}")
+    for key in ("action_mode", "ticks_per_step"):
+        if key in kwargs:
+            raise InvalidConfigError(f"InitialK-v0 does not take {key}")
+    k_lo, k_hi = _config.INITIAL_K_RANGE
+    return np.array([k_lo] * 3 + [0.0] * 3), np.array([k_hi] * 3 + [eta_max] * 3)
+
+
 class InitialKEnv(NativeEnv):
     r"""
     ## Description
@@ -67,14 +78,7 @@ class InitialKEnv(NativeEnv):
     """
 
     def __init__(self, *, eta_max: float = _config.DEFAULT_ETA_MAX, **kwargs: Any) -> None:
-        if not (np.isfinite(eta_max) and 0.0 < eta_max <= 10.0):
-            raise InvalidConfigError(f"eta_max must be in (0, 10], got {eta_max!r}")
-        for key in ("action_mode", "ticks_per_step"):
-            if key in kwargs:
-                raise InvalidConfigError(f"InitialK-v0 does not take {key}")
-        k_lo, k_hi = _config.INITIAL_K_RANGE
-        low = np.array([k_lo] * 3 + [0.0] * 3)
-        high = np.array([k_hi] * 3 + [eta_max] * 3)
+        low, high = action_bounds(eta_max, kwargs)
         super().__init__(action_mode="initial_k", action_low=low, action_high=high, **kwargs)
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:

@@ -13,6 +13,19 @@ from adapark.envs._base import NativeEnv
 ACTION_MODES = ("eta", "delta_k", "steer")
 
 
+def action_bounds(action_mode: str, eta_max: float) -> tuple[np.ndarray, np.ndarray]:
+    """Bounds of the actions of ``Parking-v0`` in ``action_mode``."""
+    if action_mode == "eta":
+        if not (np.isfinite(eta_max) and 0.0 < eta_max <= 10.0):
+            raise InvalidConfigError(f"eta_max must be in (0, 10], got {eta_max!r}")
+        return np.zeros(3), np.full(3, eta_max)
+    if action_mode == "delta_k":
+        return np.full(3, -_config.DELTA_K_MAX), np.full(3, _config.DELTA_K_MAX)
+    if action_mode == "steer":
+        return -np.ones(2), np.ones(2)
+    raise InvalidConfigError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
+
+
 class ParkingEnv(NativeEnv):
     r"""
     ## Description
@@ -130,18 +143,7 @@ class ParkingEnv(NativeEnv):
         eta_max: float = _config.DEFAULT_ETA_MAX,
         **kwargs: Any,
     ) -> None:
-        if action_mode == "eta":
-            if not (np.isfinite(eta_max) and 0.0 < eta_max <= 10.0):
-                raise InvalidConfigError(f"eta_max must be in (0, 10], got {eta_max!r}")
-            low, high = np.zeros(3), np.full(3, eta_max)
-        elif action_mode == "delta_k":
-            low, high = np.full(3, -_config.DELTA_K_MAX), np.full(3, _config.DELTA_K_MAX)
-        elif action_mode == "steer":
-            low, high = -np.ones(2), np.ones(2)
-        else:
-            raise InvalidConfigError(
-                f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}"
-            )
+        low, high = action_bounds(action_mode, eta_max)
         self.action_mode = action_mode
         super().__init__(action_mode=action_mode, action_low=low, action_high=high, **kwargs)
 

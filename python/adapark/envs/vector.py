@@ -1,0 +1,453 @@
+"""The native vector environments: every lane of a ``make_vec`` stepped by one Rust call.
+
+``gymnasium.make_vec("adapark/Parking-v0", num_envs=N)`` and
+``gymnasium.make_vec("adapark/InitialK-v0", num_envs=N)`` build these through the
+registrations' ``vector_entry_point``. Each step is one call into the native batch with the GIL
+released; from 64 lanes up the core spreads the lanes over the machine's cores.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any, ClassVar
+
+import gymnasium as gym
+import numpy as np
+from gymnasium.utils import seeding
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from adapark import _config
+from adapark._adapark import CallOrderError, InvalidActionError, InvalidConfigError
+from adapark.envs import initial_k, parking
+from adapark.envs._base import REWARD_TERM_NAMES, NativeSpec, draw_episode, native_spec
+
+
+def _autoreset_mode(mode: Any) -> AutoresetMode:
+    try:
+        return mode if isinstance(mode, AutoresetMode) else AutoresetMode(mode)
+    except ValueError:
+        raise InvalidConfigError(
+            f"autoreset_mode must be one of {[m.value for m in AutoresetMode]} "
+            f"(or gymnasium.vector.AutoresetMode), got {mode!r}"
+        ) from None
+
+
+class NativeVectorEnv(VectorEnv):
+    """A Gymnasium vector env over a native batch (see the subclasses for the keywords).
+
+    Lane ``i`` keeps its own generator, seeded like a single env's: ``reset(seed=s)`` seeds lane
+    ``i`` with ``s + i`` (or takes a list of seeds, one per lane), and every later episode of
+    the lane is drawn from that generator exactly as the single env draws its episodes after
+    ``reset(seed=s + i)``. So lane ``i`` runs, bit for bit, the episodes of a single env (or of
+    lane ``i`` of a ``SyncVectorEnv``) seeded ``s + i``, whatever the number of lanes and
+    threads.
+
+    ``infos`` are dicts of arrays with ``_key`` masks (Gymnasium's convention), kept cheap:
+
+    - ``"reward_terms"``: a dict of float64 arrays, one per term of ``adapark.REWARD_TERM_NAMES``;
+    - ``"outcome"``: uint8 codes into ``adapark.OUTCOME_NAMES`` (0 running, 1 parked,
+      2 collision, 3 timeout);
+    - ``"episode_seed"`` (uint64, after a reset, masked to the lanes that started an episode): the
+      core's seed of the new episode;
+    - ``"metrics"``: the core's episode metrics, only for the lanes whose episode ended at this
+      step (masked); under ``SAME_STEP`` autoreset they are in ``"final_info"``, next to
+      ``"final_obs"``.
+    """
+
+    metadata: ClassVar[dict[str, Any]] = {
+        "render_modes": ["rgb_array"],
+        "render_fps": 20,
+        "autoreset_mode": AutoresetMode.NEXT_STEP,
+    }
+
+    def __init__(
+        self,
+        num_envs: int,
+        spec_kwargs: dict[str, Any],
+        *,
+        max_episode_steps: int | None = None,
+        autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
+        copy: bool = True,
+        render_mode: str | None = None,
+        frame_size: tuple[int, int] = (600, 600),
+    ) -> None:
+        if not isinstance(num_envs, int | np.integer) or not 1 <= num_envs <= 1_000_000:
+            raise InvalidConfigError(f"num_envs must be an int in [1, 1000000], got {num_envs!r}")
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise InvalidConfigError(
+                f"render_mode must be None or one of {self.metadata['render_modes']} for a "
+                f"vector env, got {render_mode!r}"
+            )
+        if max_episode_steps is not None and (
+            not isinstance(max_episode_steps, int | np.integer) or max_episode_steps < 1
+        ):
+            raise InvalidConfigError(
+                f"max_episode_steps must be None or a positive int, got {max_episode_steps!r}"
+            )
+        self.num_envs = int(num_envs)
+        self.render_mode = render_mode
+        self.autoreset_mode = _autoreset_mode(autoreset_mode)
+        self.max_episode_steps = None if max_episode_steps is None else int(max_episode_steps)
+        self.copy = bool(copy)
+        self._frame_size = (int(frame_size[0]), int(frame_size[1]))
+        self._spec_kwargs = dict(spec_kwargs)
+        self._pending_spec: NativeSpec | None = None
+        self._build(self._native_spec(self._spec_kwargs))
+        n = self.num_envs
+        self._rngs: list[np.random.Generator | None] = [None] * n
+        self._lane_vehicles: list[_config.VehicleArg] = [self._spec.vehicle] * n
+        self._episode_seeds = np.zeros(n, dtype=np.uint64)
+        self._elapsed = np.zeros(n, dtype=np.int64)
+        self._autoreset = np.zeros(n, dtype=np.bool_)
+        self._obs = np.zeros((n, *self.single_observation_space.shape), dtype=np.float32)
+        self._started = False
+        self._all = np.ones(n, dtype=np.bool_)
+        self._all.flags.writeable = False
+
+    # -- construction ------------------------------------------------------------------------
+
+    def _native_spec(self, kwargs: dict[str, Any]) -> NativeSpec:
+        return native_spec(record_trace=self.render_mode is not None, **kwargs)
+
+    def _build(self, spec: NativeSpec) -> None:
+        self._spec = spec
+        self._native = spec.batch(self.num_envs)
+        self.single_observation_space = spec.observation_space
+        self.single_action_space = spec.action_space
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self.metadata = {
+            **type(self).metadata,
+            "render_fps": spec.render_fps,
+            "autoreset_mode": self.autoreset_mode,
+        }
+
+    # -- lanes ------------------------------------------------------------------------------
+
+    def _lane_seeds(self, seed: int | Sequence[int | None] | None) -> list[int | None]:
+        n = self.num_envs
+        if seed is None:
+            return [None] * n
+        if isinstance(seed, int | np.integer) and not isinstance(seed, bool):
+            return [int(seed) + i for i in range(n)]
+        seeds = list(seed)
+        if len(seeds) != n:
+            raise InvalidConfigError(
+                f"seed must be None, an int or a list of {n} seeds (one per lane), "
+                f"got {len(seeds)} seeds"
+            )
+        return seeds
+
+    def _draw(
+        self, lanes: Sequence[int], vehicles: Sequence[_config.VehicleArg] | None = None
+    ) -> tuple[list[int], list[str | tuple[float, float]]]:
+        """The episode seeds and vehicles of the next episodes of ``lanes``."""
+        seeds: list[int] = []
+        chosen: list[str | tuple[float, float]] = []
+        for k, i in enumerate(lanes):
+            rng = self._rngs[i]
+            if rng is None:
+                rng, _ = seeding.np_random()
+                self._rngs[i] = rng
+            vehicle, episode_seed = draw_episode(
+                rng, self._lane_vehicles[i] if vehicles is None else vehicles[k]
+            )
+            seeds.append(episode_seed)
+            chosen.append(vehicle)
+        self._episode_seeds[list(lanes)] = seeds
+        return seeds, chosen
+
+    def _reset_lanes(
+        self,
+        lanes: np.ndarray,
+        seeds: Sequence[int | None],
+        vehicles: Sequence[_config.VehicleArg] | None = None,
+    ) -> None:
+        """Starts new episodes in ``lanes``; ``seeds[k]`` (not None) reseeds lane ``lanes[k]``."""
+        for i, s in zip(lanes, seeds, strict=True):
+            if s is not None:
+                self._rngs[i], _ = seeding.np_random(int(s))
+        lane_list = lanes.tolist()
+        episode_seeds, chosen = self._draw(lane_list, vehicles)
+        full = len(lane_list) == self.num_envs
+        obs = self._native.reset(episode_seeds, lanes=None if full else lane_list, vehicles=chosen)
+        self._obs[lanes] = obs[lanes]
+        self._elapsed[lanes] = 0
+        self._autoreset[lanes] = False
+
+    def _time_limit(self, truncated: np.ndarray) -> np.ndarray:
+        self._elapsed += 1
+        if self.max_episode_steps is not None:
+            truncated |= self._elapsed >= self.max_episode_steps
+        return truncated
+
+    def _step_info(self, infos: dict[str, Any]) -> dict[str, Any]:
+        """Reward terms and outcome codes of every lane, from the native buffers."""
+        terms = self._native.reward_terms.T.copy()
+        infos["reward_terms"] = {
+            **{name: terms[j] for j, name in enumerate(REWARD_TERM_NAMES)},
+            **{f"_{name}": self._all for name in REWARD_TERM_NAMES},
+        }
+        infos["_reward_terms"] = self._all
+        infos["outcome"] = self._native.outcome_codes.copy()
+        infos["_outcome"] = self._all
+        return infos
+
+    def _metrics(self, infos: dict[str, Any], lanes: np.ndarray) -> dict[str, Any]:
+        for i in lanes.tolist():
+            infos = self._add_info(infos, {"metrics": self._native.metrics(i)}, i)
+        return infos
+
+    # -- Gymnasium API -----------------------------------------------------------------------
+
+    def reset(
+        self,
+        *,
+        seed: int | Sequence[int | None] | None = None,
+        options: dict[str, Any] | None = None,
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        """Starts an episode in every lane (or in ``options["reset_mask"]``'s lanes).
+
+        ``seed``: None (lanes keep, or randomly create, their generators), an int ``s`` (lane
+        ``i`` seeded ``s + i``) or a list with one seed (or None) per lane. ``options`` may hold
+        ``"vehicle"`` (any value of the ``vehicle`` keyword, for the episodes started by this
+        call) and ``"reset_mask"`` (a bool array of the lanes to reset).
+        """
+        seeds = self._lane_seeds(seed)
+        options = dict(options or {})
+        mask = options.pop("reset_mask", None)
+        if self._pending_spec is not None:
+            if mask is not None and not np.all(mask):
+                raise CallOrderError(
+                    "a new planner applies to every lane: reset all lanes (no reset_mask)"
+                )
+            self._build(self._pending_spec)
+            self._pending_spec = None
+            self._started = False
+        if mask is None:
+            lanes = np.arange(self.num_envs)
+        else:
+            mask = np.asarray(mask)
+            if mask.dtype != np.bool_ or mask.shape != (self.num_envs,) or not mask.any():
+                raise InvalidConfigError(
+                    f"options['reset_mask'] must be a bool array of shape ({self.num_envs},) "
+                    "with at least one True"
+                )
+            if not self._started:
+                raise CallOrderError("the first reset() must reset every lane (no reset_mask)")
+            lanes = np.flatnonzero(mask)
+        vehicles = None
+        if "vehicle" in options:
+            vehicles = [_config.resolve_vehicle(options.pop("vehicle"))] * len(lanes)
+        if options:
+            raise InvalidConfigError(
+                f"unknown reset options {sorted(options)}; use 'vehicle' and 'reset_mask'"
+            )
+        self._reset_lanes(lanes, [seeds[i] for i in lanes], vehicles)
+        self._started = True
+        infos = self._step_info({})
+        seed_mask = np.zeros(self.num_envs, dtype=np.bool_)
+        seed_mask[lanes] = True
+        infos["episode_seed"] = self._episode_seeds.copy()
+        infos["_episode_seed"] = seed_mask
+        return (self._obs.copy() if self.copy else self._obs), infos
+
+    def _actions(self, actions: Any) -> np.ndarray:
+        try:
+            a = np.asarray(actions, dtype=np.float32)
+        except (TypeError, ValueError) as e:
+            raise InvalidActionError(f"actions are not an array of numbers: {e}") from None
+        if a.shape != self.action_space.shape:
+            raise InvalidActionError(
+                f"actions must have shape {self.action_space.shape}, got {a.shape}"
+            )
+        return a
+
+    def step(
+        self, actions: Any
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
+        """Steps every lane in one native call; see the class docstring for ``infos``."""
+        if not self._started:
+            raise CallOrderError("call reset() before step()")
+        a = self._actions(actions)
+        infos: dict[str, Any] = {}
+        if self.autoreset_mode == AutoresetMode.NEXT_STEP:
+            restart = self._autoreset
+            if restart.any():
+                lanes = np.flatnonzero(restart)
+                seeds, vehicles = self._draw(lanes.tolist())
+                obs, rewards, terminated, truncated = self._native.step(
+                    a, restart=restart, seeds=seeds, vehicles=vehicles
+                )
+                self._elapsed[lanes] = -1
+                infos["episode_seed"] = self._episode_seeds.copy()
+                infos["_episode_seed"] = restart.copy()
+            else:
+                obs, rewards, terminated, truncated = self._native.step(a)
+            np.copyto(self._obs, obs)
+            truncated = self._time_limit(truncated.copy())
+            terminated = terminated.copy()
+            done = terminated | truncated
+            self._autoreset = done
+            self._step_info(infos)
+            if done.any():
+                self._metrics(infos, np.flatnonzero(done))
+        else:
+            if self._autoreset.any():
+                lanes = np.flatnonzero(self._autoreset).tolist()
+                raise CallOrderError(
+                    f"lanes {lanes} have ended; reset them (options={{'reset_mask': ...}}) "
+                    "before stepping again (autoreset_mode is DISABLED)"
+                )
+            obs, rewards, terminated, truncated = self._native.step(a)
+            np.copyto(self._obs, obs)
+            truncated = self._time_limit(truncated.copy())
+            terminated = terminated.copy()
+            done = terminated | truncated
+            if not done.any():
+                self._step_info(infos)
+            elif self.autoreset_mode == AutoresetMode.DISABLED:
+                self._autoreset = done
+                self._metrics(self._step_info(infos), np.flatnonzero(done))
+            else:
+                lanes = np.flatnonzero(done)
+                final_obs = np.full(self.num_envs, None, dtype=object)
+                for i in lanes.tolist():
+                    final_obs[i] = self._obs[i].copy()
+                final = self._metrics(self._step_info({}), lanes)
+                final["_reward_terms"] = final["_outcome"] = done
+                rewards = rewards.copy()
+                self._reset_lanes(lanes, [None] * len(lanes))
+                self._step_info(infos)
+                infos["final_obs"], infos["_final_obs"] = final_obs, done
+                infos["final_info"], infos["_final_info"] = final, done
+                infos["episode_seed"] = self._episode_seeds.copy()
+                infos["_episode_seed"] = done
+        return (
+            self._obs.copy() if self.copy else self._obs,
+            rewards.astype(np.float64),
+            terminated,
+            truncated,
+            infos,
+        )
+
+    def render(self) -> tuple[np.ndarray, ...] | None:
+        """The frame of every lane (``render_mode="rgb_array"``), as ``SyncVectorEnv`` does."""
+        if self.render_mode is None:
+            gym.logger.warn("render() called without a render_mode; pass render_mode to make_vec()")
+            return None
+        return tuple(self.render_lane(i) for i in range(self.num_envs))
+
+    def render_lane(self, lane: int) -> np.ndarray:
+        """The frame of one lane, a height × width × 3 uint8 array."""
+        width, height = self._frame_size
+        return self._native.render_rgb(int(lane), width, height)
+
+    # -- what users set ----------------------------------------------------------------------
+
+    def lane_vehicle(self, lane: int) -> Any:
+        """The ``vehicle`` value lane ``lane`` draws its episodes' vehicles from."""
+        v = self._lane_vehicles[lane]
+        return v.choices[0] if not v.random else list(v.choices)
+
+    def set_vehicle(self, vehicle: Any, lanes: Sequence[int] | None = None) -> None:
+        """Draws the vehicles of the next episodes of ``lanes`` (all) from ``vehicle``.
+
+        ``vehicle`` is any value of the ``vehicle`` keyword; it applies from each lane's next
+        reset (automatic or not), and the observation bounds are not widened.
+        """
+        resolved = _config.resolve_vehicle(vehicle)
+        for i in range(self.num_envs) if lanes is None else lanes:
+            self._lane_vehicles[int(i)] = resolved
+
+    @property
+    def planner(self) -> str:
+        """The planner variant of the episodes (``"adaptive"``, ``"dimension-aware"``,
+        ``"static"``)."""
+        spec = self._pending_spec or self._spec
+        return str(spec.episode_config["planner"]["variant"])
+
+    def set_planner(self, planner: str) -> None:
+        """Switches the planner variant of every lane from the next ``reset()``."""
+        self._spec_kwargs["planner"] = planner
+        self._pending_spec = self._native_spec(self._spec_kwargs)
+
+    @property
+    def native(self) -> Any:
+        """The native batch under this env (``adapark.NativeBatch``)."""
+        return self._native
+
+    def close_extras(self, **kwargs: Any) -> None:
+        pass
+
+
+class ParkingVectorEnv(NativeVectorEnv):
+    """``adapark/Parking-v0`` as a native vector env: ``make_vec("adapark/Parking-v0", N)``.
+
+    Takes the keywords of ``ParkingEnv`` (``action_mode``, ``scenario``, ``vehicle``,
+    ``reverse``, ``sensor_noise``, ``ticks_per_step``, ``planner``, ``eta_max``, ``config``,
+    ``render_mode`` — ``"rgb_array"`` only — and ``frame_size``) and those of a vector env:
+    ``max_episode_steps`` (the registration's 1200 through ``make_vec``; counted per lane, as
+    ``TimeLimit`` does), ``autoreset_mode`` (``"NextStep"``, Gymnasium's default,
+    ``"SameStep"`` or ``"Disabled"``) and ``copy`` (return fresh arrays, default True).
+    """
+
+    def __init__(
+        self,
+        num_envs: int = 1,
+        action_mode: str = "eta",
+        *,
+        eta_max: float = _config.DEFAULT_ETA_MAX,
+        max_episode_steps: int | None = None,
+        autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
+        copy: bool = True,
+        render_mode: str | None = None,
+        frame_size: tuple[int, int] = (600, 600),
+        **kwargs: Any,
+    ) -> None:
+        low, high = parking.action_bounds(action_mode, eta_max)
+        self.action_mode = action_mode
+        super().__init__(
+            num_envs,
+            {"action_mode": action_mode, "action_low": low, "action_high": high, **kwargs},
+            max_episode_steps=max_episode_steps,
+            autoreset_mode=autoreset_mode,
+            copy=copy,
+            render_mode=render_mode,
+            frame_size=frame_size,
+        )
+
+
+class InitialKVectorEnv(NativeVectorEnv):
+    """``adapark/InitialK-v0`` as a native vector env: each step runs every lane's episode to
+    its end in Rust (one episode per step and lane).
+
+    Takes the keywords of ``InitialKEnv`` and ``max_episode_steps`` (None through
+    ``make_vec``), ``autoreset_mode`` and ``copy``. Under ``NEXT_STEP`` every other step only
+    resets (Gymnasium's semantics, with every episode one step long); ``SAME_STEP`` runs an
+    episode per lane at every step.
+    """
+
+    def __init__(
+        self,
+        num_envs: int = 1,
+        *,
+        eta_max: float = _config.DEFAULT_ETA_MAX,
+        max_episode_steps: int | None = None,
+        autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
+        copy: bool = True,
+        render_mode: str | None = None,
+        frame_size: tuple[int, int] = (600, 600),
+        **kwargs: Any,
+    ) -> None:
+        low, high = initial_k.action_bounds(eta_max, kwargs)
+        super().__init__(
+            num_envs,
+            {"action_mode": "initial_k", "action_low": low, "action_high": high, **kwargs},
+            max_episode_steps=max_episode_steps,
+            autoreset_mode=autoreset_mode,
+            copy=copy,
+            render_mode=render_mode,
+            frame_size=frame_size,
+        )
