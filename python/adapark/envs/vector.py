@@ -20,7 +20,15 @@ from gymnasium.vector.utils import batch_space
 from adapark import _config
 from adapark._adapark import CallOrderError, InvalidActionError, InvalidConfigError
 from adapark.envs import initial_k, parking
-from adapark.envs._base import REWARD_TERM_NAMES, NativeSpec, draw_episode, native_spec
+from adapark.envs._base import (
+    OUTCOME_NAMES,
+    REWARD_TERM_NAMES,
+    NativeSpec,
+    draw_episode,
+    native_spec,
+)
+
+_TIMEOUT = OUTCOME_NAMES.index("timeout")
 
 
 def _autoreset_mode(mode: Any) -> AutoresetMode:
@@ -47,7 +55,7 @@ class NativeVectorEnv(VectorEnv):
 
     - ``"reward_terms"``: a dict of float64 arrays, one per term of ``adapark.REWARD_TERM_NAMES``;
     - ``"outcome"``: uint8 codes into ``adapark.OUTCOME_NAMES`` (0 running, 1 parked,
-      2 collision, 3 timeout);
+      2 collision, 3 timeout, also when ``max_episode_steps`` truncated the episode);
     - ``"episode_seed"`` (uint64, after a reset, masked to the lanes that started an episode): the
       core's seed of the new episode;
     - ``"metrics"``: the core's episode metrics, only for the lanes whose episode ended at this
@@ -102,6 +110,8 @@ class NativeVectorEnv(VectorEnv):
         self._autoreset = np.zeros(n, dtype=np.bool_)
         self._obs = np.zeros((n, *self.single_observation_space.shape), dtype=np.float32)
         self._started = False
+        # The metrics of the lanes that ended at the last step, by lane (for adapark.sb3).
+        self._ended_metrics: dict[int, dict[str, Any]] = {}
         self._all = np.ones(n, dtype=np.bool_)
         self._all.flags.writeable = False
 
@@ -176,6 +186,18 @@ class NativeVectorEnv(VectorEnv):
         self._elapsed[lanes] = 0
         self._autoreset[lanes] = False
 
+    def _apply_pending(self, every_lane: bool) -> None:
+        """Rebuilds the native batch for a planner set since the last reset."""
+        if self._pending_spec is None:
+            return
+        if not every_lane:
+            raise CallOrderError(
+                "a new planner applies to every lane: reset all lanes (no reset_mask)"
+            )
+        self._build(self._pending_spec)
+        self._pending_spec = None
+        self._started = False
+
     def _time_limit(self, truncated: np.ndarray) -> np.ndarray:
         self._elapsed += 1
         if self.max_episode_steps is not None:
@@ -194,9 +216,19 @@ class NativeVectorEnv(VectorEnv):
         infos["_outcome"] = self._all
         return infos
 
+    @staticmethod
+    def _timeouts(infos: dict[str, Any], truncated: np.ndarray) -> dict[str, Any]:
+        """Marks the lanes the time limit truncated with the outcome ``"timeout"``."""
+        codes = infos["outcome"]
+        codes[truncated & (codes == 0)] = _TIMEOUT
+        return infos
+
     def _metrics(self, infos: dict[str, Any], lanes: np.ndarray) -> dict[str, Any]:
+        self._ended_metrics = {}
         for i in lanes.tolist():
-            infos = self._add_info(infos, {"metrics": self._native.metrics(i)}, i)
+            metrics = self._native.metrics(i)
+            self._ended_metrics[i] = metrics
+            infos = self._add_info(infos, {"metrics": metrics}, i)
         return infos
 
     # -- Gymnasium API -----------------------------------------------------------------------
@@ -217,14 +249,7 @@ class NativeVectorEnv(VectorEnv):
         seeds = self._lane_seeds(seed)
         options = dict(options or {})
         mask = options.pop("reset_mask", None)
-        if self._pending_spec is not None:
-            if mask is not None and not np.all(mask):
-                raise CallOrderError(
-                    "a new planner applies to every lane: reset all lanes (no reset_mask)"
-                )
-            self._build(self._pending_spec)
-            self._pending_spec = None
-            self._started = False
+        self._apply_pending(every_lane=mask is None or bool(np.all(mask)))
         if mask is None:
             lanes = np.arange(self.num_envs)
         else:
@@ -272,6 +297,7 @@ class NativeVectorEnv(VectorEnv):
             raise CallOrderError("call reset() before step()")
         a = self._actions(actions)
         infos: dict[str, Any] = {}
+        self._ended_metrics = {}
         if self.autoreset_mode == AutoresetMode.NEXT_STEP:
             restart = self._autoreset
             if restart.any():
@@ -290,7 +316,7 @@ class NativeVectorEnv(VectorEnv):
             terminated = terminated.copy()
             done = terminated | truncated
             self._autoreset = done
-            self._step_info(infos)
+            self._timeouts(self._step_info(infos), truncated)
             if done.any():
                 self._metrics(infos, np.flatnonzero(done))
         else:
@@ -309,13 +335,15 @@ class NativeVectorEnv(VectorEnv):
                 self._step_info(infos)
             elif self.autoreset_mode == AutoresetMode.DISABLED:
                 self._autoreset = done
-                self._metrics(self._step_info(infos), np.flatnonzero(done))
+                self._metrics(
+                    self._timeouts(self._step_info(infos), truncated), np.flatnonzero(done)
+                )
             else:
                 lanes = np.flatnonzero(done)
                 final_obs = np.full(self.num_envs, None, dtype=object)
                 for i in lanes.tolist():
                     final_obs[i] = self._obs[i].copy()
-                final = self._metrics(self._step_info({}), lanes)
+                final = self._metrics(self._timeouts(self._step_info({}), truncated), lanes)
                 final["_reward_terms"] = final["_outcome"] = done
                 rewards = rewards.copy()
                 self._reset_lanes(lanes, [None] * len(lanes))
