@@ -1,4 +1,4 @@
-"""The ``adapark`` command: ``simulate``, ``scenarios``, ``vehicles``."""
+"""The ``adapark`` command: ``simulate``, ``scenarios``, ``vehicles``, ``speed``."""
 
 from __future__ import annotations
 
@@ -118,6 +118,29 @@ def _cmd_vehicles(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_speed(args: argparse.Namespace) -> int:
+    import warnings
+
+    from adapark import speed
+
+    if not (args.seconds > 0):
+        raise _config.InvalidConfigError(f"--seconds must be > 0, got {args.seconds}")
+
+    def progress(label: str) -> None:
+        if not args.json:
+            print(f"measuring {label}...", file=sys.stderr, flush=True)
+
+    with warnings.catch_warnings():
+        # highway-env and the env checker warn about deprecations; they do not change speeds.
+        warnings.simplefilter("ignore")
+        report = speed.run(args.seconds, progress)
+    if args.json:
+        print(json.dumps(report))
+    else:
+        print(speed.table(report))
+    return 0
+
+
 def parser() -> argparse.ArgumentParser:
     """The argument parser of ``adapark``."""
     p = argparse.ArgumentParser(
@@ -148,6 +171,12 @@ def parser() -> argparse.ArgumentParser:
         c = sub.add_parser(name, help=text)
         c.add_argument("--json", action="store_true")
         c.set_defaults(run=fn)
+    sp = sub.add_parser("speed", help="env-steps per second of this machine, single and vectorised")
+    sp.add_argument("--json", action="store_true", help="print one JSON object")
+    sp.add_argument(
+        "--seconds", type=float, default=2.0, help="wall time per configuration (default 2)"
+    )
+    sp.set_defaults(run=_cmd_speed)
     return p
 
 

@@ -8,6 +8,7 @@ use numpy::prelude::*;
 use numpy::{PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple, PyType};
+use rayon::prelude::*;
 
 use crate::convert::{episode_config, to_py, ScenarioSource, VehicleArg};
 use crate::errors::{Error, ErrorKind, Result};
@@ -248,13 +249,24 @@ impl NativeBatch {
         )?)
     }
 
+    /// New episodes, one per `(seed, vehicle)`, built with the GIL released
+    /// and, when there are several, on rayon's pool (building an episode
+    /// costs about as much as a hundred ticks).
+    fn episodes(&self, py: Python<'_>, jobs: &[(u64, &VehicleArg)]) -> Result<Vec<Episode>> {
+        let build = |&(seed, vehicle): &(u64, &VehicleArg)| self.episode(seed, vehicle, None);
+        if jobs.len() < 2 {
+            return jobs.iter().map(build).collect();
+        }
+        py.detach(|| jobs.par_iter().map(build).collect())
+    }
+
     /// Resets lanes `targets` from their records (already in place).
     fn start_lanes(&mut self, py: Python<'_>, targets: &[usize]) -> Result<()> {
-        let mut made = Vec::with_capacity(targets.len());
-        for &i in targets {
-            let r = &self.records[i];
-            made.push(self.episode(r.seed, &r.vehicle, None)?);
-        }
+        let jobs: Vec<(u64, &VehicleArg)> = targets
+            .iter()
+            .map(|&i| (self.records[i].seed, &self.records[i].vehicle))
+            .collect();
+        let made = self.episodes(py, &jobs)?;
         if self.batch.is_empty() {
             self.batch = Batch::new(made);
         } else {
@@ -755,10 +767,14 @@ impl NativeBatch {
         self.check_running(&skip)?;
         let vehicles = self.lane_vehicles(targets.len(), vehicles)?;
         let rows = self.clipped_actions(actions)?;
-        let mut restarted = Vec::with_capacity(targets.len());
+        let jobs: Vec<(u64, &VehicleArg)> = seeds.iter().copied().zip(&vehicles).collect();
+        let restarted: Vec<(usize, Episode)> = targets
+            .iter()
+            .copied()
+            .zip(self.episodes(py, &jobs)?)
+            .collect();
         let mut records = Vec::with_capacity(targets.len());
-        for ((&i, seed), vehicle) in targets.iter().zip(seeds).zip(vehicles) {
-            restarted.push((i, self.episode(seed, &vehicle, None)?));
+        for (seed, vehicle) in seeds.into_iter().zip(vehicles) {
             records.push(LaneRecord {
                 seed,
                 vehicle,

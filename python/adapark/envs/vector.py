@@ -106,7 +106,11 @@ class NativeVectorEnv(VectorEnv):
         self._rngs: list[np.random.Generator | None] = [None] * n
         self._lane_vehicles: list[_config.VehicleArg] = [self._spec.vehicle] * n
         self._episode_seeds = np.zeros(n, dtype=np.uint64)
-        self._elapsed = np.zeros(n, dtype=np.int64)
+        # Steps are counted globally; a lane's episode started at step _start[lane]. The time
+        # limit is only evaluated from step _check_at (the earliest a lane can reach it).
+        self._t = 0
+        self._start = np.zeros(n, dtype=np.int64)
+        self._check_at = 0
         self._autoreset = np.zeros(n, dtype=np.bool_)
         self._obs = np.zeros((n, *self.single_observation_space.shape), dtype=np.float32)
         self._started = False
@@ -114,6 +118,7 @@ class NativeVectorEnv(VectorEnv):
         self._ended_metrics: dict[int, dict[str, Any]] = {}
         self._all = np.ones(n, dtype=np.bool_)
         self._all.flags.writeable = False
+        self._term_masks = {f"_{name}": self._all for name in REWARD_TERM_NAMES}
 
     # -- construction ------------------------------------------------------------------------
 
@@ -183,7 +188,7 @@ class NativeVectorEnv(VectorEnv):
         full = len(lane_list) == self.num_envs
         obs = self._native.reset(episode_seeds, lanes=None if full else lane_list, vehicles=chosen)
         self._obs[lanes] = obs[lanes]
-        self._elapsed[lanes] = 0
+        self._start[lanes] = self._t
         self._autoreset[lanes] = False
 
     def _apply_pending(self, every_lane: bool) -> None:
@@ -198,18 +203,31 @@ class NativeVectorEnv(VectorEnv):
         self._pending_spec = None
         self._started = False
 
-    def _time_limit(self, truncated: np.ndarray) -> np.ndarray:
-        self._elapsed += 1
-        if self.max_episode_steps is not None:
-            truncated |= self._elapsed >= self.max_episode_steps
-        return truncated
+    def _outputs(
+        self, arrays: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Copies a native step's results out of the native buffers, with the time limit."""
+        obs, rewards, terminated, truncated = arrays
+        if self.copy:
+            self._obs = obs.copy()
+        else:
+            np.copyto(self._obs, obs)
+        truncated = truncated.copy()
+        self._t += 1
+        limit = self.max_episode_steps
+        if limit is not None and self._t >= self._check_at:
+            self._check_at = int(self._start.min()) + limit
+            if self._t >= self._check_at:
+                truncated |= self._t - self._start >= limit
+        terminated = terminated.copy()
+        return rewards.astype(np.float64), terminated, truncated, terminated | truncated
 
     def _step_info(self, infos: dict[str, Any]) -> dict[str, Any]:
         """Reward terms and outcome codes of every lane, from the native buffers."""
         terms = self._native.reward_terms.T.copy()
         infos["reward_terms"] = {
-            **{name: terms[j] for j, name in enumerate(REWARD_TERM_NAMES)},
-            **{f"_{name}": self._all for name in REWARD_TERM_NAMES},
+            **self._term_masks,
+            **dict(zip(REWARD_TERM_NAMES, terms, strict=True)),
         }
         infos["_reward_terms"] = self._all
         infos["outcome"] = self._native.outcome_codes.copy()
@@ -269,6 +287,8 @@ class NativeVectorEnv(VectorEnv):
             raise InvalidConfigError(
                 f"unknown reset options {sorted(options)}; use 'vehicle' and 'reset_mask'"
             )
+        if self.copy:
+            self._obs = self._obs.copy()  # the last step returned the current one
         self._reset_lanes(lanes, [seeds[i] for i in lanes], vehicles)
         self._started = True
         infos = self._step_info({})
@@ -276,7 +296,7 @@ class NativeVectorEnv(VectorEnv):
         seed_mask[lanes] = True
         infos["episode_seed"] = self._episode_seeds.copy()
         infos["_episode_seed"] = seed_mask
-        return (self._obs.copy() if self.copy else self._obs), infos
+        return self._obs, infos
 
     def _actions(self, actions: Any) -> np.ndarray:
         try:
@@ -303,62 +323,43 @@ class NativeVectorEnv(VectorEnv):
             if restart.any():
                 lanes = np.flatnonzero(restart)
                 seeds, vehicles = self._draw(lanes.tolist())
-                obs, rewards, terminated, truncated = self._native.step(
-                    a, restart=restart, seeds=seeds, vehicles=vehicles
-                )
-                self._elapsed[lanes] = -1
+                arrays = self._native.step(a, restart=restart, seeds=seeds, vehicles=vehicles)
+                self._start[lanes] = self._t + 1
                 infos["episode_seed"] = self._episode_seeds.copy()
-                infos["_episode_seed"] = restart.copy()
+                infos["_episode_seed"] = restart
             else:
-                obs, rewards, terminated, truncated = self._native.step(a)
-            np.copyto(self._obs, obs)
-            truncated = self._time_limit(truncated.copy())
-            terminated = terminated.copy()
-            done = terminated | truncated
+                arrays = self._native.step(a)
+            rewards, terminated, truncated, done = self._outputs(arrays)
             self._autoreset = done
-            self._timeouts(self._step_info(infos), truncated)
+            self._step_info(infos)
             if done.any():
-                self._metrics(infos, np.flatnonzero(done))
+                self._metrics(self._timeouts(infos, truncated), np.flatnonzero(done))
+            return self._obs, rewards, terminated, truncated, infos
+        if self._autoreset.any():
+            raise CallOrderError(
+                f"lanes {np.flatnonzero(self._autoreset).tolist()} have ended; reset them "
+                "(options={'reset_mask': ...}) before stepping again (autoreset_mode is DISABLED)"
+            )
+        rewards, terminated, truncated, done = self._outputs(self._native.step(a))
+        if not done.any():
+            self._step_info(infos)
+        elif self.autoreset_mode == AutoresetMode.DISABLED:
+            self._autoreset = done
+            self._metrics(self._timeouts(self._step_info(infos), truncated), np.flatnonzero(done))
         else:
-            if self._autoreset.any():
-                lanes = np.flatnonzero(self._autoreset).tolist()
-                raise CallOrderError(
-                    f"lanes {lanes} have ended; reset them (options={{'reset_mask': ...}}) "
-                    "before stepping again (autoreset_mode is DISABLED)"
-                )
-            obs, rewards, terminated, truncated = self._native.step(a)
-            np.copyto(self._obs, obs)
-            truncated = self._time_limit(truncated.copy())
-            terminated = terminated.copy()
-            done = terminated | truncated
-            if not done.any():
-                self._step_info(infos)
-            elif self.autoreset_mode == AutoresetMode.DISABLED:
-                self._autoreset = done
-                self._metrics(
-                    self._timeouts(self._step_info(infos), truncated), np.flatnonzero(done)
-                )
-            else:
-                lanes = np.flatnonzero(done)
-                final_obs = np.full(self.num_envs, None, dtype=object)
-                for i in lanes.tolist():
-                    final_obs[i] = self._obs[i].copy()
-                final = self._metrics(self._timeouts(self._step_info({}), truncated), lanes)
-                final["_reward_terms"] = final["_outcome"] = done
-                rewards = rewards.copy()
-                self._reset_lanes(lanes, [None] * len(lanes))
-                self._step_info(infos)
-                infos["final_obs"], infos["_final_obs"] = final_obs, done
-                infos["final_info"], infos["_final_info"] = final, done
-                infos["episode_seed"] = self._episode_seeds.copy()
-                infos["_episode_seed"] = done
-        return (
-            self._obs.copy() if self.copy else self._obs,
-            rewards.astype(np.float64),
-            terminated,
-            truncated,
-            infos,
-        )
+            lanes = np.flatnonzero(done)
+            final_obs = np.full(self.num_envs, None, dtype=object)
+            for i in lanes.tolist():
+                final_obs[i] = self._obs[i].copy()
+            final = self._metrics(self._timeouts(self._step_info({}), truncated), lanes)
+            final["_reward_terms"] = final["_outcome"] = done
+            self._reset_lanes(lanes, [None] * len(lanes))
+            self._step_info(infos)
+            infos["final_obs"], infos["_final_obs"] = final_obs, done
+            infos["final_info"], infos["_final_info"] = final, done
+            infos["episode_seed"] = self._episode_seeds.copy()
+            infos["_episode_seed"] = done
+        return self._obs, rewards, terminated, truncated, infos
 
     def render(self) -> tuple[np.ndarray, ...] | None:
         """The frame of every lane (``render_mode="rgb_array"``), as ``SyncVectorEnv`` does."""

@@ -1,0 +1,260 @@
+"""``adapark speed``: env-steps per second on this machine, single and vectorised.
+
+The workload is ``adapark/Parking-v0`` in ``paper-static`` with ``action_mode="eta"`` and one
+control tick per step, under random actions of the action space sampled once before the clock
+starts. Each configuration runs for ``seconds`` of wall time after a warm-up; episodes reset as
+they end (inside the timing, as they would in training). When highway-env is importable its
+``parking-v0`` single env (default configuration) is measured in the same run for comparison.
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+ENV_ID = "adapark/Parking-v0"
+WORKLOAD: dict[str, Any] = {
+    "env_id": ENV_ID,
+    "scenario": "paper-static",
+    "action_mode": "eta",
+    "ticks_per_step": 1,
+}
+#: Action batches sampled up front and cycled through.
+ACTION_POOL = 64
+
+
+@dataclass
+class Measurement:
+    """One configuration's throughput."""
+
+    name: str
+    kind: str
+    num_envs: int
+    env_steps_per_s: float
+    calls: int
+    elapsed_s: float
+
+
+def machine() -> dict[str, Any]:
+    """CPU model, cores, platform and versions."""
+    model = platform.processor() or "unknown"
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    model = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    try:
+        usable = len(os.sched_getaffinity(0))
+    except AttributeError:
+        usable = os.cpu_count() or 1
+    import adapark
+
+    return {
+        "cpu": model,
+        "logical_cores": os.cpu_count(),
+        "usable_cores": usable,
+        "rayon_threads": os.environ.get("RAYON_NUM_THREADS", "default (one per core)"),
+        "platform": platform.platform(),
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "gymnasium": gym.__version__,
+        "adapark": adapark.__version__,
+    }
+
+
+def _timed(step: Callable[[int], None], seconds: float, warmup: int) -> tuple[int, float]:
+    """Calls ``step(i)`` for ``seconds`` after ``warmup`` calls; returns calls and time."""
+    for i in range(warmup):
+        step(i)
+    calls = 0
+    start = time.perf_counter()
+    deadline = start + seconds
+    while True:
+        step(calls)
+        calls += 1
+        if time.perf_counter() >= deadline:
+            break
+    return calls, time.perf_counter() - start
+
+
+def _pool(space: gym.spaces.Box, shape: tuple[int, ...], seed: int = 0) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    low = np.broadcast_to(space.low, shape)
+    high = np.broadcast_to(space.high, shape)
+    return rng.uniform(low, high, size=(ACTION_POOL, *shape)).astype(space.dtype)
+
+
+def single_env(env: gym.Env, name: str, kind: str, seconds: float) -> Measurement:
+    """A single Gymnasium env, reset when its episode ends."""
+    actions = _pool(env.action_space, env.action_space.shape)
+    env.reset(seed=0)
+
+    def step(i: int) -> None:
+        _, _, terminated, truncated, _ = env.step(actions[i % ACTION_POOL])
+        if terminated or truncated:
+            env.reset()
+
+    calls, elapsed = _timed(step, seconds, warmup=5)
+    env.close()
+    return Measurement(name, kind, 1, calls / elapsed, calls, elapsed)
+
+
+def vector_env(env: Any, name: str, kind: str, seconds: float) -> Measurement:
+    """A Gymnasium vector env (it resets ended lanes itself)."""
+    n = env.num_envs
+    actions = _pool(env.single_action_space, (n, *env.single_action_space.shape))
+    env.reset(seed=0)
+
+    def step(i: int) -> None:
+        env.step(actions[i % ACTION_POOL])
+
+    calls, elapsed = _timed(step, seconds, warmup=3)
+    env.close()
+    return Measurement(name, kind, n, calls * n / elapsed, calls, elapsed)
+
+
+def sb3_env(env: Any, name: str, seconds: float) -> Measurement:
+    """A stable-baselines3 VecEnv."""
+    n = env.num_envs
+    actions = _pool(env.action_space, (n, *env.action_space.shape))
+    env.seed(0)
+    env.reset()
+
+    def step(i: int) -> None:
+        env.step(actions[i % ACTION_POOL])
+
+    calls, elapsed = _timed(step, seconds, warmup=3)
+    env.close()
+    return Measurement(name, "sb3", n, calls * n / elapsed, calls, elapsed)
+
+
+def run(seconds: float = 2.0, progress: Callable[[str], None] | None = None) -> dict[str, Any]:
+    """Measures every configuration; returns the report (see ``adapark speed --json``)."""
+    import adapark  # noqa: F401  (registers the envs)
+
+    kwargs = {k: v for k, v in WORKLOAD.items() if k != "env_id"}
+    plans: list[tuple[str, Callable[[], Measurement]]] = [
+        (
+            "single",
+            lambda: single_env(gym.make(ENV_ID, **kwargs), "gymnasium.make", "single", seconds),
+        ),
+    ]
+    for n in (16, 256):
+        plans.append(
+            (
+                f"sync-{n}",
+                lambda n=n: vector_env(
+                    gym.make_vec(ENV_ID, num_envs=n, vectorization_mode="sync", **kwargs),
+                    "SyncVectorEnv",
+                    "sync",
+                    seconds,
+                ),
+            )
+        )
+    for n in (1, 16, 256, 1024):
+        plans.append(
+            (
+                f"native-{n}",
+                lambda n=n: vector_env(
+                    gym.make_vec(ENV_ID, num_envs=n, **kwargs), "native make_vec", "native", seconds
+                ),
+            )
+        )
+    try:
+        from adapark.sb3 import ParkingVecEnv
+    except ImportError:
+        ParkingVecEnv = None
+    if ParkingVecEnv is not None:
+        plans.append(
+            ("sb3-256", lambda: sb3_env(ParkingVecEnv(256, **kwargs), "adapark.sb3", seconds))
+        )
+    highway = _highway_env()
+    if highway is not None:
+        plans.append(
+            (
+                "highway",
+                lambda: single_env(
+                    gym.make("parking-v0"), "highway-env parking-v0", "highway", seconds
+                ),
+            )
+        )
+    results: list[Measurement] = []
+    for label, plan in plans:
+        if progress is not None:
+            progress(label)
+        results.append(plan())
+    by = {(m.kind, m.num_envs): m.env_steps_per_s for m in results}
+    ratios = {
+        "native_256_vs_sync_256": _ratio(by.get(("native", 256)), by.get(("sync", 256))),
+        "single_vs_highway_env": _ratio(by.get(("single", 1)), by.get(("highway", 1))),
+    }
+    return {
+        "machine": machine(),
+        "workload": {**WORKLOAD, "actions": "uniform in the action space, sampled up front"},
+        "seconds": seconds,
+        "highway_env": highway,
+        "results": [asdict(m) for m in results],
+        "ratios": ratios,
+    }
+
+
+def _ratio(a: float | None, b: float | None) -> float | None:
+    return None if a is None or b is None or b == 0 else a / b
+
+
+def _highway_env() -> str | None:
+    """highway-env's version when it is importable (it registers ``parking-v0``)."""
+    try:
+        import highway_env
+    except ImportError:
+        return None
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("highway-env")
+    except PackageNotFoundError:
+        return str(getattr(highway_env, "__version__", "unknown"))
+
+
+def table(report: dict[str, Any]) -> str:
+    """The report as a Markdown table with the machine and the ratios."""
+    m = report["machine"]
+    lines = [
+        f"Machine: {m['cpu']}, {m['usable_cores']} usable cores ({m['logical_cores']} logical), "
+        f"{m['platform']}, Python {m['python']}",
+        f"Workload: {ENV_ID}, scenario paper-static, action_mode eta, 1 tick per step, "
+        f"{report['seconds']:g} s per configuration",
+        "",
+        "| environment | lanes | env-steps/s | calls/s |",
+        "|---|---:|---:|---:|",
+    ]
+    for r in report["results"]:
+        lines.append(
+            f"| {r['name']} | {r['num_envs']} | {r['env_steps_per_s']:,.0f} | "
+            f"{r['calls'] / r['elapsed_s']:,.0f} |"
+        )
+    ratios = report["ratios"]
+    lines.append("")
+    lines.append(f"native N=256 / SyncVectorEnv N=256: {_fmt(ratios['native_256_vs_sync_256'])}")
+    if report["highway_env"] is None:
+        lines.append("single / highway-env parking-v0: highway-env not installed")
+    else:
+        lines.append(
+            f"single / highway-env {report['highway_env']} parking-v0: "
+            f"{_fmt(ratios['single_vs_highway_env'])}"
+        )
+    return "\n".join(lines)
+
+
+def _fmt(x: float | None) -> str:
+    return "n/a" if x is None else f"{x:,.1f}×"

@@ -1,0 +1,75 @@
+"""``adapark speed``: the report's schema (a benchmark, so no timed asserts)."""
+
+import importlib.util
+import json
+
+import pytest
+from adapark import speed
+from adapark.cli import main
+
+CONFIGS = [
+    ("single", 1),
+    ("sync", 16),
+    ("sync", 256),
+    ("native", 1),
+    ("native", 16),
+    ("native", 256),
+    ("native", 1024),
+    ("sb3", 256),
+]
+
+
+def test_speed_json_schema(capsys):
+    assert main(["speed", "--seconds", "0.2", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert set(report) >= {"machine", "workload", "seconds", "highway_env", "results", "ratios"}
+    assert report["seconds"] == 0.2
+    machine = report["machine"]
+    assert isinstance(machine["cpu"], str) and machine["logical_cores"] >= 1
+    assert report["workload"]["scenario"] == "paper-static"
+    assert report["workload"]["action_mode"] == "eta"
+    assert report["workload"]["ticks_per_step"] == 1
+    seen = [(r["kind"], r["num_envs"]) for r in report["results"]]
+    assert seen[: len(CONFIGS)] == CONFIGS
+    for r in report["results"]:
+        assert set(r) == {"name", "kind", "num_envs", "env_steps_per_s", "calls", "elapsed_s"}
+        assert r["env_steps_per_s"] > 0 and r["calls"] >= 1 and r["elapsed_s"] >= 0.2
+    assert report["ratios"]["native_256_vs_sync_256"] > 0
+    has_highway = importlib.util.find_spec("highway_env") is not None
+    assert (report["highway_env"] is not None) == has_highway
+    assert (("highway", 1) in seen) == has_highway
+    assert (report["ratios"]["single_vs_highway_env"] is not None) == has_highway
+
+
+def test_speed_table_names_the_machine_and_ratios():
+    results = [
+        speed.Measurement("gymnasium.make", "single", 1, 1000.0, 1000, 1.0),
+        speed.Measurement("SyncVectorEnv", "sync", 256, 500.0, 2, 1.0),
+        speed.Measurement("native make_vec", "native", 256, 50_000.0, 195, 1.0),
+    ]
+    report = {
+        "machine": speed.machine(),
+        "seconds": 1.0,
+        "highway_env": None,
+        "results": [r.__dict__ for r in results],
+        "ratios": {"native_256_vs_sync_256": 100.0, "single_vs_highway_env": None},
+    }
+    text = speed.table(report)
+    assert report["machine"]["cpu"] in text
+    assert "| native make_vec | 256 | 50,000 |" in text
+    assert "100.0×" in text and "highway-env not installed" in text
+
+
+def test_speed_rejects_a_bad_duration(capsys):
+    assert main(["speed", "--seconds", "0"]) == 2
+    assert "--seconds" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("n", [1, 3])
+def test_vector_measurement_counts_env_steps(n):
+    import gymnasium as gym
+
+    env = gym.make_vec("adapark/Parking-v0", num_envs=n)
+    m = speed.vector_env(env, "native", "native", 0.05)
+    assert m.num_envs == n
+    assert m.env_steps_per_s == pytest.approx(m.calls * n / m.elapsed_s)
