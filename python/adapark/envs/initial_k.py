@@ -72,6 +72,13 @@ class InitialKEnv(NativeEnv):
     ``vehicle``, ``reverse``, ``sensor_noise``, ``planner``, ``eta_max``, ``config``,
     ``render_mode`` (the frame after the step shows the whole path).
 
+    ## Vectorized environment
+
+    ``gymnasium.make_vec("adapark/InitialK-v0", num_envs=N)`` returns
+    ``adapark.InitialKVectorEnv``: each step runs all N episodes to their ends in one Rust call
+    (GIL released, on every core from 64 lanes). Prefer ``autoreset_mode="SameStep"``: under
+    Gymnasium's default ``"NextStep"`` every other step only resets the lanes.
+
     ## Version History
 
     - v0: initial version.

@@ -131,6 +131,15 @@ class ParkingEnv(NativeEnv):
     - ``render_mode``: ``None``, ``"rgb_array"`` (a top-down uint8 frame drawn in Rust) or
       ``"human"`` (that frame in a matplotlib window).
 
+    ## Vectorized environment
+
+    ``gymnasium.make_vec("adapark/Parking-v0", num_envs=N, ...)`` returns
+    ``adapark.ParkingVectorEnv``: all N lanes stepped by one Rust call with the GIL released
+    (on every core from 64 lanes), ``autoreset_mode`` ``"NextStep"`` (default), ``"SameStep"``
+    or ``"Disabled"``; ``reset(seed=s)`` seeds lane i with s + i, so lane i runs the episodes of
+    this env seeded s + i bit for bit. ``adapark.sb3.ParkingVecEnv`` is the same batch as a
+    stable-baselines3 ``VecEnv``.
+
     ## Version History
 
     - v0: initial version.
