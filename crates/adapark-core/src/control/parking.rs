@@ -32,12 +32,15 @@ pub const STANLEY_GAIN: f64 = 1.5;
 /// Forward settling run in wheelbases (see `settle`).
 pub const SETTLE_WHEELBASES: f64 = 1.0;
 /// Most back-and-forth corrections at the goal.
-pub const MAX_SHUFFLES: u32 = 4;
+pub const MAX_SHUFFLES: u32 = 6;
+/// Share of the lateral error removed by the line a correction backs up
+/// along.
+pub const BACK_LINE_GAIN: f64 = 0.3;
 /// Longest correction run back along the goal line, metres.
 pub const SHUFFLE_M: f64 = 4.0;
 /// Largest angle at which the tracked axle approaches the reference line,
-/// radians (about 14°, so the leading corner stays clear of the kerb).
-pub const MAX_APPROACH_RAD: f64 = 0.25;
+/// radians (about 17°, so the leading corner stays clear of the kerb).
+pub const MAX_APPROACH_RAD: f64 = 0.3;
 /// Heading tolerance of the controller's own alignment test, radians.
 pub const ALIGN_TOLERANCE_RAD: f64 = 0.05;
 /// Lateral tolerance of the controller's own alignment test, metres.
@@ -110,6 +113,7 @@ pub struct ParkingController {
     shuffles: u32,
     backing: bool,
     back_station: f64,
+    back_line_y: f64,
     reverse: bool,
     wheelbase: f64,
     max_steer: f64,
@@ -150,6 +154,7 @@ impl ParkingController {
             shuffles: 0,
             backing: false,
             back_station,
+            back_line_y: goal.center_y,
             reverse,
             wheelbase: vehicle.wheelbase_m,
             max_steer: vehicle.max_steer_rad,
@@ -221,7 +226,7 @@ impl ParkingController {
     /// of the rear axle, the sign of the steering flipped. Returns the
     /// steering (radians) and the bearing of the pursuit point in the frame
     /// of travel (radians, positive left).
-    fn track(&self, pose: Pose, forward_gear: bool, dir: f64, main_path: bool) -> (f64, f64) {
+    fn track(&self, pose: Pose, forward_gear: bool, dir: f64, line: Option<f64>) -> (f64, f64) {
         let offset = if forward_gear { self.wheelbase } else { 0.0 };
         let (s, c) = pose.heading.sin_cos();
         let lead = [pose.x + offset * c, pose.y + offset * s];
@@ -230,13 +235,7 @@ impl ParkingController {
         } else {
             wrap_angle(pose.heading + std::f64::consts::PI)
         };
-        let y_at = |x: f64| {
-            if main_path {
-                self.reference_y(x)
-            } else {
-                self.goal.center_y
-            }
-        };
+        let y_at = |x: f64| line.unwrap_or_else(|| self.reference_y(x));
         // Far from the line, look further ahead so that the approach angle
         // stays near MAX_APPROACH_RAD.
         let cross = (lead[1] - y_at(lead[0])).abs();
@@ -245,7 +244,7 @@ impl ParkingController {
         let py = y_at(px);
         let bearing = wrap_angle((py - lead[1]).atan2(px - lead[0]) - travel_heading);
         let steer = if forward_gear {
-            let slope = if main_path {
+            let slope = if line.is_none() {
                 self.reference_slope(lead[0])
             } else {
                 0.0
@@ -291,13 +290,18 @@ impl ParkingController {
         {
             self.backing = true;
             self.shuffles += 1;
+            // Back up along a line that keeps most of the lateral progress
+            // made (and a little more), so that each forward leg starts
+            // nearer the goal line.
+            self.back_line_y = pose.y + BACK_LINE_GAIN * (self.goal.center_y - pose.y);
         }
         if self.backing {
             let back_remaining = pose.x - self.back_station;
             if back_remaining <= STOP_DISTANCE_M {
                 self.backing = false;
             } else {
-                let (steer, bearing) = self.track(pose, !travel_forward, -1.0, false);
+                let (steer, bearing) =
+                    self.track(pose, !travel_forward, -1.0, Some(self.back_line_y));
                 let speed = (0.8 * back_remaining).clamp(CREEP_SPEED_M_S, self.cruise);
                 return ParkingCommand {
                     steer_rad: steer,
@@ -309,7 +313,8 @@ impl ParkingController {
         }
         let remaining = self.goal.axle_x - pose.x;
         let on_goal_line = self.shuffles > 0;
-        let (steer, bearing) = self.track(pose, travel_forward, 1.0, !on_goal_line);
+        let line = on_goal_line.then_some(self.goal.center_y);
+        let (steer, bearing) = self.track(pose, travel_forward, 1.0, line);
         let done = remaining <= STOP_DISTANCE_M;
         let speed = if done {
             0.0

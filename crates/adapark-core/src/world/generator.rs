@@ -45,7 +45,7 @@ impl Default for GeneratorConfig {
             obstacle_y_m: [6.6, 10.6],
             obstacle_x_m: [6.5, 9.0],
             slot_length_m: [9.0, 10.3],
-            start_x_m: [2.8, 3.4],
+            start_x_m: [3.1, 3.6],
             start_y_offset_m: [-0.2, 0.2],
             appear_probability: 0.3,
             moving_probability: 0.1,
