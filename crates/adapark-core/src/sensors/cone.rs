@@ -54,16 +54,18 @@ impl Beam {
         let n = vertices.len();
         let mut best = f64::INFINITY;
         let mut inside = true;
-        for i in 0..n {
-            let a = vertices[i];
-            let nrm = normals[i];
+        for (i, (&a, &nrm)) in vertices.iter().zip(normals).enumerate() {
             let rel = [a[0] - o[0], a[1] - o[1]];
             // Front-facing edges only: the sensor is on the outer side.
             if nrm[0] * rel[0] + nrm[1] * rel[1] >= 0.0 {
                 continue;
             }
             inside = false;
-            let b = vertices[(i + 1) % n];
+            let b = if i + 1 < n {
+                vertices[i + 1]
+            } else {
+                vertices[0]
+            };
             let e = [b[0] - a[0], b[1] - a[1]];
             // Constraints cross(right, p) >= 0 and cross(p, left) >= 0 with
             // p(t) = rel + t e, linear in t.

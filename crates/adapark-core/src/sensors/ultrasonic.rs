@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use super::cone::Beam;
 use crate::vehicle::VehicleSpec;
-use crate::world::World;
+use crate::world::{ConvexShape, World};
 
 /// Number of sensors on the perimeter.
 pub const SENSOR_COUNT: usize = 12;
@@ -176,6 +176,60 @@ impl SensorConfig {
     }
 }
 
+/// Margin of the exact culls, metres: a body is skipped without the exact
+/// beam test only when a lower bound of its distance exceeds the reading so
+/// far by more than this, or when all its vertices lie this far outside the
+/// wedge (by directions that may differ from the beam's exact ones in the
+/// last bits, about 1e-15 rad). Far above the rounding of either test, so a
+/// skip never changes a reading.
+const CULL_MARGIN_M: f64 = 1e-9;
+
+/// Unit vectors of a mount's beam in the body frame (axis, then the wedge's
+/// right and left edges), for the cheap culls only: the readings use the
+/// exact [`Beam`].
+#[derive(Debug, Clone, Copy)]
+struct MountDirections {
+    angle_bits: u64,
+    half_angle_bits: u64,
+    right: [f64; 2],
+    left: [f64; 2],
+}
+
+impl MountDirections {
+    fn new(angle_rad: f64, half_angle_rad: f64) -> Self {
+        let (sr, cr) = (angle_rad - half_angle_rad).sin_cos();
+        let (sl, cl) = (angle_rad + half_angle_rad).sin_cos();
+        MountDirections {
+            angle_bits: angle_rad.to_bits(),
+            half_angle_bits: half_angle_rad.to_bits(),
+            right: [cr, sr],
+            left: [cl, sl],
+        }
+    }
+}
+
+#[inline]
+fn rotate(v: [f64; 2], s: f64, c: f64) -> [f64; 2] {
+    [c * v[0] - s * v[1], s * v[0] + c * v[1]]
+}
+
+/// True when every vertex lies more than [`CULL_MARGIN_M`] outside one edge
+/// of the wedge at `origin` with edge directions `right` and `left`: the
+/// exact beam then finds nothing of the polygon (each front-facing edge has
+/// an empty clip interval).
+#[inline]
+fn outside_wedge(vertices: &[[f64; 2]], origin: [f64; 2], right: [f64; 2], left: [f64; 2]) -> bool {
+    let (mut right_of, mut left_of) = (true, true);
+    for v in vertices {
+        let rel = [v[0] - origin[0], v[1] - origin[1]];
+        // Inside the right edge: cross(right, rel) >= 0.
+        right_of &= right[0] * rel[1] - right[1] * rel[0] < -CULL_MARGIN_M;
+        // Inside the left edge: cross(rel, left) >= 0.
+        left_of &= rel[0] * left[1] - rel[1] * left[0] < -CULL_MARGIN_M;
+    }
+    right_of || left_of
+}
+
 /// The 12 sensors of one vehicle.
 #[derive(Debug, Clone)]
 pub struct UltrasonicArray {
@@ -183,6 +237,10 @@ pub struct UltrasonicArray {
     pub config: SensorConfig,
     /// Mount positions in the body frame, metres from the body centre.
     offsets: [[f64; 2]; SENSOR_COUNT],
+    /// Largest distance of a mount from the body centre, metres.
+    max_offset: f64,
+    /// Beam directions of the mounts for the culls.
+    directions: [MountDirections; SENSOR_COUNT],
 }
 
 impl UltrasonicArray {
@@ -190,7 +248,19 @@ impl UltrasonicArray {
     pub fn new(config: SensorConfig, vehicle: &VehicleSpec) -> Self {
         let (hl, hw) = (0.5 * vehicle.length_m, 0.5 * vehicle.width_m);
         let offsets = config.layout.map(|m| [m.x_frac * hl, m.y_frac * hw]);
-        UltrasonicArray { config, offsets }
+        let max_offset = offsets
+            .iter()
+            .map(|o| (o[0] * o[0] + o[1] * o[1]).sqrt())
+            .fold(0.0, f64::max);
+        let directions = config
+            .layout
+            .map(|m| MountDirections::new(m.angle_rad, config.half_angle_rad));
+        UltrasonicArray {
+            config,
+            offsets,
+            max_offset,
+            directions,
+        }
     }
 
     /// Reads all sensors for a body centred at `center` (metres) with
@@ -203,16 +273,26 @@ impl UltrasonicArray {
         rng: &mut R,
         out: &mut [f64; SENSOR_COUNT],
     ) {
+        self.read_oriented(world, center, heading, heading.sin_cos(), rng, out);
+    }
+
+    /// [`read`](Self::read) with `sin_cos` = `heading.sin_cos()` supplied by
+    /// a caller that has it already.
+    pub fn read_oriented<R: Rng>(
+        &self,
+        world: &World,
+        center: [f64; 2],
+        heading: f64,
+        sin_cos: (f64, f64),
+        rng: &mut R,
+        out: &mut [f64; SENSOR_COUNT],
+    ) {
         let cfg = &self.config;
-        let (s, c) = heading.sin_cos();
+        let (s, c) = sin_cos;
         // Candidate bodies: those whose bounding circle comes within range
-        // of the vehicle's sensor envelope.
-        let reach = cfg.max_range_m
-            + self
-                .offsets
-                .iter()
-                .map(|o| (o[0] * o[0] + o[1] * o[1]).sqrt())
-                .fold(0.0, f64::max);
+        // of the vehicle's sensor envelope and, for polygons, whose edge
+        // lines do too (every mount is within `max_offset` of the centre).
+        let reach = cfg.max_range_m + self.max_offset;
         let mut near: [usize; 64] = [0; 64];
         let mut count = 0;
         let mut overflow = false;
@@ -222,28 +302,69 @@ impl UltrasonicArray {
             }
             let (bc, br) = body.shape.bounding_circle();
             let d = ((bc[0] - center[0]).powi(2) + (bc[1] - center[1]).powi(2)).sqrt();
-            if d - br <= reach {
-                if count < near.len() {
-                    near[count] = i;
-                    count += 1;
-                } else {
-                    overflow = true;
-                }
+            let within = d - br <= reach;
+            if !within {
+                continue;
+            }
+            if matches!(body.shape, ConvexShape::Polygon { .. })
+                && body.shape.point_distance_lower_bound(center) > reach + CULL_MARGIN_M
+            {
+                continue;
+            }
+            if count < near.len() {
+                near[count] = i;
+                count += 1;
+            } else {
+                overflow = true;
             }
         }
-        for (k, (mount, off)) in cfg.layout.iter().zip(&self.offsets).enumerate() {
+        for (k, ((mount, off), dirs)) in cfg
+            .layout
+            .iter()
+            .zip(&self.offsets)
+            .zip(&self.directions)
+            .enumerate()
+        {
             let origin = [
                 center[0] + c * off[0] - s * off[1],
                 center[1] + s * off[0] + c * off[1],
             ];
-            let beam = Beam::new(origin, heading + mount.angle_rad, cfg.half_angle_rad);
+            // The culling directions hold for this mount unless the
+            // configuration was edited since.
+            let cull_dirs = (dirs.angle_bits == mount.angle_rad.to_bits()
+                && dirs.half_angle_bits == cfg.half_angle_rad.to_bits())
+            .then(|| (rotate(dirs.right, s, c), rotate(dirs.left, s, c)));
+            // Built on first use: its trigonometry is the costly part.
+            let mut beam: Option<Beam> = None;
             let mut best = f64::INFINITY;
             let mut consider = |body: &crate::world::Body| {
                 let (bc, br) = body.shape.bounding_circle();
                 let d = ((bc[0] - origin[0]).powi(2) + (bc[1] - origin[1]).powi(2)).sqrt();
-                if d - br < best.min(cfg.max_range_m) {
-                    best = best.min(beam.distance_to(&body.shape));
+                let limit = best.min(cfg.max_range_m);
+                let may_see = d - br < limit;
+                if !may_see {
+                    return;
                 }
+                if let ConvexShape::Polygon { vertices, .. } = &body.shape {
+                    // Nothing of the body can be nearer than its distance
+                    // from the sensor: a body beyond the limit cannot
+                    // change the reading.
+                    let lb = body.shape.point_distance_lower_bound(origin);
+                    if lb > limit + CULL_MARGIN_M {
+                        return;
+                    }
+                    // A body clearly outside the wedge (the sensor clearly
+                    // outside it) reads nothing.
+                    if let Some((right, left)) = cull_dirs {
+                        if lb > CULL_MARGIN_M && outside_wedge(vertices, origin, right, left) {
+                            return;
+                        }
+                    }
+                }
+                let beam = beam.get_or_insert_with(|| {
+                    Beam::new(origin, heading + mount.angle_rad, cfg.half_angle_rad)
+                });
+                best = best.min(beam.distance_to(&body.shape));
             };
             if overflow {
                 world.active().for_each(&mut consider);

@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use parry2d_f64::math::{Pose as PPose, Vector};
+use parry2d_f64::math::{Pose as PPose, Rotation, Vector};
 use parry2d_f64::query;
 use parry2d_f64::shape::Cuboid;
 use rand::SeedableRng;
@@ -13,13 +13,38 @@ use serde::{Deserialize, Serialize};
 use super::{EpisodeConfig, Metrics, RewardTerms, SimError, TraceRow};
 use crate::control::{Adaptation, Mode, Planner};
 use crate::sensors::{group_distances, UltrasonicArray, SENSOR_COUNT};
-use crate::vehicle::{advance, wrap_angle, Pose, VehicleSpec};
+use crate::vehicle::{wrap_angle, Pose, VehicleSpec};
 use crate::world::{Scenario, World};
 
 /// Largest distance any point of the car or an obstacle moves between two
 /// collision tests, metres. Half the thinnest obstacle allowed
 /// ([`crate::world::MIN_THICKNESS_M`]), so nothing can be passed through.
 pub const MAX_SUBSTEP_M: f64 = 0.05;
+
+/// A body whose separating-axis lower bound of its distance to the
+/// footprint exceeds this (metres) is not tested with parry: parry's GJK
+/// resolves contact to about 1e-15 m, so such a body can neither intersect
+/// the footprint nor be nearer than a clearance already known to within it.
+const BOUND_MARGIN_M: f64 = 1e-6;
+
+/// `sin_cos` of a heading, kept with the heading it was computed for.
+#[derive(Debug, Clone, Copy)]
+struct HeadingTrig {
+    heading_bits: u64,
+    sin: f64,
+    cos: f64,
+}
+
+impl HeadingTrig {
+    fn of(heading: f64) -> Self {
+        let (sin, cos) = heading.sin_cos();
+        HeadingTrig {
+            heading_bits: heading.to_bits(),
+            sin,
+            cos,
+        }
+    }
+}
 
 /// How an episode ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -101,6 +126,7 @@ pub struct Episode {
     footprint: Cuboid,
     max_obstacle_speed: f64,
     corner_radius: f64,
+    trig: HeadingTrig,
 }
 
 impl Episode {
@@ -163,6 +189,7 @@ impl Episode {
             footprint,
             max_obstacle_speed,
             corner_radius,
+            trig: HeadingTrig::of(pose.heading),
             config,
         };
         if let Some(i) = ep.colliding_body() {
@@ -177,12 +204,29 @@ impl Episode {
         Ok(ep)
     }
 
+    /// `self.pose.heading.sin_cos()`, from the cache when it is current
+    /// (the pose is public, so the cache is checked, not trusted).
+    #[inline]
+    fn heading_sin_cos(&self) -> (f64, f64) {
+        if self.trig.heading_bits == self.pose.heading.to_bits() {
+            (self.trig.sin, self.trig.cos)
+        } else {
+            self.pose.heading.sin_cos()
+        }
+    }
+
+    /// Body-centre position for the heading's sine `s` and cosine `c`.
+    #[inline]
+    fn center_with(&self, s: f64, c: f64) -> [f64; 2] {
+        let off = self.vehicle.center_offset_m();
+        [self.pose.x + off * c, self.pose.y + off * s]
+    }
+
     /// Body-centre position, metres.
     #[inline]
     pub fn center(&self) -> [f64; 2] {
-        let off = self.vehicle.center_offset_m();
-        let (s, c) = self.pose.heading.sin_cos();
-        [self.pose.x + off * c, self.pose.y + off * s]
+        let (s, c) = self.heading_sin_cos();
+        self.center_with(s, c)
     }
 
     /// True while driving backwards is the direction of travel.
@@ -207,40 +251,63 @@ impl Episode {
 
     /// The four corners of the footprint, metres.
     pub fn corners(&self) -> [[f64; 2]; 4] {
-        let c = self.center();
-        let (s, co) = self.pose.heading.sin_cos();
+        let (s, co) = self.heading_sin_cos();
+        let c = self.center_with(s, co);
         let (hl, hw) = (0.5 * self.vehicle.length_m, 0.5 * self.vehicle.width_m);
         [(hl, hw), (-hl, hw), (-hl, -hw), (hl, -hw)]
             .map(|(x, y)| [c[0] + co * x - s * y, c[1] + s * x + co * y])
     }
 
     fn sense(&mut self) {
-        let c = self.center();
-        self.sensors.read(
+        let (s, co) = self.heading_sin_cos();
+        let c = self.center_with(s, co);
+        self.sensors.read_oriented(
             &self.world,
             c,
             self.pose.heading,
+            (s, co),
             &mut self.rng,
             &mut self.readings,
         );
         self.groups = group_distances(&self.readings, self.config.reverse);
     }
 
-    fn footprint_pose(&self) -> PPose {
-        let c = self.center();
-        PPose::new(Vector::new(c[0], c[1]), self.pose.heading)
+    /// The footprint's parry pose, its centre and the heading's sine and
+    /// cosine.
+    #[inline]
+    fn footprint_frame(&self) -> (PPose, [f64; 2], [f64; 2]) {
+        let (s, co) = self.heading_sin_cos();
+        let c = self.center_with(s, co);
+        // Exactly `PPose::new(.., heading)`, whose rotation is the heading's
+        // `sin_cos`.
+        let pose = PPose::from_parts(
+            Vector::new(c[0], c[1]),
+            Rotation::from_cos_sin_unchecked(co, s),
+        );
+        (pose, c, [co, s])
+    }
+
+    /// Lower bound of the distance from the footprint to `body`, metres.
+    #[inline]
+    fn lower_bound(&self, body: &crate::world::Body, c: [f64; 2], axis: [f64; 2]) -> f64 {
+        let half = [0.5 * self.vehicle.length_m, 0.5 * self.vehicle.width_m];
+        body.shape.box_distance_lower_bound(c, axis, half)
     }
 
     fn colliding_body(&self) -> Option<usize> {
-        let c = self.center();
-        let r = 0.5 * self.vehicle.length_m.hypot(self.vehicle.width_m);
-        let fp = self.footprint_pose();
+        self.colliding_body_except(&[])
+    }
+
+    /// The first active body that intersects the footprint, leaving out
+    /// those whose index is flagged in `cleared` (known not to be reachable).
+    fn colliding_body_except(&self, cleared: &[bool]) -> Option<usize> {
+        let (fp, c, axis) = self.footprint_frame();
         for (i, body) in self.world.bodies.iter().enumerate() {
-            if !body.active {
+            if !body.active || cleared.get(i).copied().unwrap_or(false) {
                 continue;
             }
-            let (bc, br) = body.shape.bounding_circle();
-            if (bc[0] - c[0]).hypot(bc[1] - c[1]) > r + br {
+            // Clearly apart: parry could only agree.
+            if self.lower_bound(body, c, axis) > BOUND_MARGIN_M {
                 continue;
             }
             if query::intersection_test(&fp, &self.footprint, &body.pose(), body.parry.as_ref())
@@ -253,24 +320,104 @@ impl Episode {
         None
     }
 
-    /// Smallest distance from the footprint to any wall or obstacle, metres.
-    pub fn clearance(&self) -> f64 {
-        let c = self.center();
-        let r = 0.5 * self.vehicle.length_m.hypot(self.vehicle.width_m);
-        let fp = self.footprint_pose();
-        let mut best = f64::INFINITY;
-        for body in self.world.active() {
-            let (bc, br) = body.shape.bounding_circle();
-            let lower = (bc[0] - c[0]).hypot(bc[1] - c[1]) - r - br;
-            if lower >= best {
+    /// parry's distance from the footprint at `fp` to `body`, if parry
+    /// supports the pair.
+    #[inline]
+    fn parry_distance(&self, fp: &PPose, body: &crate::world::Body) -> Option<f64> {
+        query::distance(fp, &self.footprint, &body.pose(), body.parry.as_ref())
+            .ok()
+            .map(|d| d.distance)
+    }
+
+    /// The smaller of `known` and the clearance (see
+    /// [`clearance`](Self::clearance)), asking parry only about bodies whose
+    /// lower bound does not already exceed the smallest distance so far:
+    /// those cannot lower the result.
+    fn clearance_below(&self, known: f64) -> f64 {
+        let (fp, c, axis) = self.footprint_frame();
+        // Bounds of the first bodies, kept for the second pass.
+        let mut bounds = [f64::NEG_INFINITY; 32];
+        // The most promising body first, so that it prunes the others.
+        let mut first = None;
+        let mut first_bound = f64::INFINITY;
+        for (i, body) in self.world.bodies.iter().enumerate() {
+            if body.active {
+                let lb = self.lower_bound(body, c, axis);
+                if let Some(b) = bounds.get_mut(i) {
+                    *b = lb;
+                }
+                if lb < first_bound || first.is_none() {
+                    first_bound = lb;
+                    first = Some(i);
+                }
+            }
+        }
+        let Some(first) = first else { return known };
+        if first_bound - BOUND_MARGIN_M > known {
+            return known;
+        }
+        let mut best = known;
+        if let Some(d) = self.parry_distance(&fp, &self.world.bodies[first]) {
+            best = best.min(d);
+        }
+        for (i, body) in self.world.bodies.iter().enumerate() {
+            if i == first || !body.active {
                 continue;
             }
-            if let Ok(d) = query::distance(&fp, &self.footprint, &body.pose(), body.parry.as_ref())
-            {
-                best = best.min(d.distance);
+            let lb = match bounds.get(i) {
+                Some(&b) => b,
+                None => self.lower_bound(body, c, axis),
+            };
+            if lb - BOUND_MARGIN_M > best {
+                continue;
+            }
+            if let Some(d) = self.parry_distance(&fp, body) {
+                best = best.min(d);
             }
         }
         best
+    }
+
+    /// Smallest distance from the footprint to any wall or obstacle, metres.
+    pub fn clearance(&self) -> f64 {
+        self.clearance_below(f64::INFINITY)
+    }
+
+    /// Moves the rear axle along the arc of signed `curvature`
+    /// (`steer.tan() / wheelbase`) at `speed_m_s` for `dt_s`: exactly
+    /// [`crate::vehicle::advance`], reusing the cached sine and cosine of the heading and
+    /// caching those of the new heading.
+    #[inline]
+    fn advance_pose(&mut self, speed_m_s: f64, curvature: f64, dt_s: f64) {
+        let distance = speed_m_s * dt_s;
+        let (s0, c0) = self.heading_sin_cos();
+        let pose = self.pose;
+        if curvature.abs() < 1e-9 {
+            self.pose = Pose {
+                x: pose.x + distance * c0,
+                y: pose.y + distance * s0,
+                heading: pose.heading,
+            };
+            return;
+        }
+        let turn = distance * curvature;
+        let heading = pose.heading + turn;
+        let (s1, c1) = heading.sin_cos();
+        let wrapped = wrap_angle(heading);
+        self.pose = Pose {
+            x: pose.x + (s1 - s0) / curvature,
+            y: pose.y + (c0 - c1) / curvature,
+            heading: wrapped,
+        };
+        self.trig = if wrapped.to_bits() == heading.to_bits() {
+            HeadingTrig {
+                heading_bits: heading.to_bits(),
+                sin: s1,
+                cos: c1,
+            }
+        } else {
+            HeadingTrig::of(wrapped)
+        };
     }
 
     fn body_name(&self, i: usize) -> String {
@@ -361,25 +508,32 @@ impl Episode {
         self.steer_rad = new_steer;
         self.speed_m_s = speed;
 
-        let curvature = (self.steer_rad.tan() / self.vehicle.wheelbase_m).abs();
+        // Signed, as `advance` computes it.
+        let signed_curvature = self.steer_rad.tan() / self.vehicle.wheelbase_m;
+        let curvature = signed_curvature.abs();
         let sweep = speed.abs() * dt * (1.0 + curvature * self.corner_radius)
             + self.max_obstacle_speed * dt;
         let substeps = ((sweep / MAX_SUBSTEP_M).ceil() as u32).clamp(1, 1000);
         let sub_dt = dt / substeps as f64;
+        // No point of the footprint moves farther than `sweep` during the
+        // tick, nor any obstacle farther than its share of it: a body whose
+        // distance bound now exceeds it cannot be touched at any sub-step.
+        let mut cleared = [false; 32];
+        {
+            let (_, c, axis) = self.footprint_frame();
+            let reach = sweep + BOUND_MARGIN_M;
+            for (flag, body) in cleared.iter_mut().zip(&self.world.bodies) {
+                *flag = body.active && self.lower_bound(body, c, axis) > reach;
+            }
+        }
         let mut collided = None;
         for k in 0..substeps {
             let prev = self.pose;
-            self.pose = advance(
-                self.pose,
-                speed,
-                self.steer_rad,
-                self.vehicle.wheelbase_m,
-                sub_dt,
-            );
+            self.advance_pose(speed, signed_curvature, sub_dt);
             self.metrics.path_length_m += (self.pose.x - prev.x).hypot(self.pose.y - prev.y);
             let cx = self.center()[0];
             self.world.update(self.time_s + sub_dt * (k + 1) as f64, cx);
-            if let Some(i) = self.colliding_body() {
+            if let Some(i) = self.colliding_body_except(&cleared) {
                 collided = Some(i);
                 break;
             }
@@ -391,12 +545,11 @@ impl Episode {
             self.metrics.avoiding_ticks += 1;
         }
         self.sense();
-        let clearance = if collided.is_some() {
-            0.0
+        self.metrics.min_clearance_m = if collided.is_some() {
+            self.metrics.min_clearance_m.min(0.0)
         } else {
-            self.clearance()
+            self.clearance_below(self.metrics.min_clearance_m)
         };
-        self.metrics.min_clearance_m = self.metrics.min_clearance_m.min(clearance);
 
         let w = &self.config.reward;
         let after = self.goal_distance();
@@ -440,5 +593,105 @@ impl Episode {
         }
         self.record();
         Ok(terms)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vehicle::{advance, preset};
+
+    fn episode() -> Episode {
+        let s = Arc::new(crate::world::embedded("paper-static").unwrap());
+        Episode::new(s, preset("i20").unwrap(), EpisodeConfig::default(), 0).unwrap()
+    }
+
+    #[test]
+    fn fused_advance_is_advance_bit_for_bit() {
+        let mut ep = episode();
+        let wheelbase = ep.vehicle.wheelbase_m;
+        let mut seed = 7u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64) / ((1u64 << 53) as f64)
+        };
+        for i in 0..20_000 {
+            let steer = match i % 4 {
+                0 => 0.0,
+                1 => 1e-12,
+                _ => (rnd() - 0.5) * 1.2,
+            };
+            let speed = (rnd() - 0.5) * 4.0;
+            let dt = 0.001 + rnd() * 0.05;
+            if i % 50 == 0 {
+                // An outside edit of the pose must not leave a stale cache.
+                ep.pose.heading = (rnd() - 0.5) * 2.0 * std::f64::consts::PI;
+            }
+            let expected = advance(ep.pose, speed, steer, wheelbase, dt);
+            ep.advance_pose(speed, steer.tan() / wheelbase, dt);
+            assert_eq!(ep.pose.x.to_bits(), expected.x.to_bits());
+            assert_eq!(ep.pose.y.to_bits(), expected.y.to_bits());
+            assert_eq!(ep.pose.heading.to_bits(), expected.heading.to_bits());
+            let (s, c) = ep.pose.heading.sin_cos();
+            assert_eq!(ep.heading_sin_cos(), (s, c));
+            let center = ep.center();
+            let off = ep.vehicle.center_offset_m();
+            assert_eq!(center, [ep.pose.x + off * c, ep.pose.y + off * s]);
+        }
+    }
+
+    #[test]
+    fn pruned_clearance_and_collision_match_parry() {
+        let mut ep = episode();
+        let mut seed = 11u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64) / ((1u64 << 53) as f64)
+        };
+        let mut hits = 0;
+        for _ in 0..5_000 {
+            ep.pose = Pose {
+                x: rnd() * 20.0,
+                y: rnd() * 20.0,
+                heading: (rnd() - 0.5) * 6.0,
+            };
+            let fp = ep.footprint_pose_reference();
+            let mut all = f64::INFINITY;
+            let mut hit = None;
+            for (i, body) in ep.world.bodies.iter().enumerate().filter(|(_, b)| b.active) {
+                let d = query::distance(&fp, &ep.footprint, &body.pose(), body.parry.as_ref())
+                    .unwrap()
+                    .distance;
+                all = all.min(d);
+                let touching =
+                    query::intersection_test(&fp, &ep.footprint, &body.pose(), body.parry.as_ref())
+                        .unwrap()
+                        .intersecting;
+                if touching && hit.is_none() {
+                    hit = Some(i);
+                }
+            }
+            assert_eq!(ep.clearance().to_bits(), all.to_bits());
+            let known = rnd() * 3.0;
+            assert_eq!(
+                ep.clearance_below(known).to_bits(),
+                known.min(all).to_bits()
+            );
+            assert_eq!(ep.colliding_body(), hit);
+            hits += usize::from(hit.is_some());
+        }
+        assert!(hits > 100, "{hits}");
+    }
+
+    impl Episode {
+        /// The footprint pose as parry builds it from the heading.
+        fn footprint_pose_reference(&self) -> PPose {
+            let c = self.center();
+            PPose::new(Vector::new(c[0], c[1]), self.pose.heading)
+        }
     }
 }

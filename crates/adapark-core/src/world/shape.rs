@@ -278,6 +278,82 @@ impl ConvexShape {
         }
     }
 
+    /// A lower bound of the distance from `point` to the shape, metres:
+    /// the largest signed distance of the point beyond an edge's line for a
+    /// polygon, the distance to the disc for a circle. Zero or below when
+    /// the point is inside.
+    #[inline]
+    pub fn point_distance_lower_bound(&self, point: [f64; 2]) -> f64 {
+        match self {
+            ConvexShape::Polygon {
+                vertices, normals, ..
+            } => {
+                let mut best = f64::NEG_INFINITY;
+                for (v, n) in vertices.iter().zip(normals) {
+                    best = max(best, n[0] * (point[0] - v[0]) + n[1] * (point[1] - v[1]));
+                }
+                best
+            }
+            ConvexShape::Circle { center, radius } => {
+                let (dx, dy) = (point[0] - center[0], point[1] - center[1]);
+                (dx * dx + dy * dy).sqrt() - radius
+            }
+        }
+    }
+
+    /// A lower bound of the distance from the shape to the rectangle
+    /// centred at `center` with unit x axis `axis` (`[cos, sin]` of its
+    /// heading) and half extents `half` along its own x and y, metres; zero
+    /// or below when they may overlap.
+    ///
+    /// For a polygon it is the largest separation along the separating-axis
+    /// candidates (the polygon's edge normals and the rectangle's axes), for
+    /// a circle the distance from the centre to the rectangle less the
+    /// radius. Cheap enough to skip exact queries that cannot matter.
+    #[inline]
+    pub fn box_distance_lower_bound(
+        &self,
+        center: [f64; 2],
+        axis: [f64; 2],
+        half: [f64; 2],
+    ) -> f64 {
+        let (u, v) = (axis, [-axis[1], axis[0]]);
+        match self {
+            ConvexShape::Polygon {
+                vertices, normals, ..
+            } => {
+                let mut best = f64::NEG_INFINITY;
+                let (mut pmin, mut pmax) = (f64::INFINITY, f64::NEG_INFINITY);
+                let (mut qmin, mut qmax) = (f64::INFINITY, f64::NEG_INFINITY);
+                for (a, n) in vertices.iter().zip(normals) {
+                    let rel = [a[0] - center[0], a[1] - center[1]];
+                    // The rectangle's lowest point along the edge normal,
+                    // beyond the edge's line.
+                    let sep = -(n[0] * rel[0] + n[1] * rel[1])
+                        - half[0] * (n[0] * u[0] + n[1] * u[1]).abs()
+                        - half[1] * (n[0] * v[0] + n[1] * v[1]).abs();
+                    best = max(best, sep);
+                    // Vertex coordinates in the rectangle's frame.
+                    let p = u[0] * rel[0] + u[1] * rel[1];
+                    let q = v[0] * rel[0] + v[1] * rel[1];
+                    pmin = min(pmin, p);
+                    pmax = max(pmax, p);
+                    qmin = min(qmin, q);
+                    qmax = max(qmax, q);
+                }
+                let along = max(pmin, -pmax) - half[0];
+                let across = max(qmin, -qmax) - half[1];
+                max(best, max(along, across))
+            }
+            ConvexShape::Circle { center: c, radius } => {
+                let rel = [c[0] - center[0], c[1] - center[1]];
+                let p = max((u[0] * rel[0] + u[1] * rel[1]).abs() - half[0], 0.0);
+                let q = max((v[0] * rel[0] + v[1] * rel[1]).abs() - half[1], 0.0);
+                (p * p + q * q).sqrt() - radius
+            }
+        }
+    }
+
     /// Moves the shape by `offset`, metres.
     pub fn translate(&mut self, offset: [f64; 2]) {
         match self {
@@ -321,6 +397,26 @@ impl ConvexShape {
     }
 }
 
+/// Larger of two finite numbers (no NaN handling, unlike `f64::max`).
+#[inline]
+fn max(a: f64, b: f64) -> f64 {
+    if b > a {
+        b
+    } else {
+        a
+    }
+}
+
+/// Smaller of two finite numbers.
+#[inline]
+fn min(a: f64, b: f64) -> f64 {
+    if b < a {
+        b
+    } else {
+        a
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -347,6 +443,73 @@ mod tests {
                 assert!((radius - 1.25f64.sqrt()).abs() < 1e-12);
             }
             ConvexShape::Circle { .. } => panic!("expected polygon"),
+        }
+    }
+
+    #[test]
+    fn lower_bounds_never_exceed_the_distance() {
+        // Dense boundary sampling gives an upper bound of the true distance.
+        let mut seed = 99u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64) / ((1u64 << 53) as f64)
+        };
+        for i in 0..300 {
+            let shape = if i % 3 == 0 {
+                ConvexShape::Circle {
+                    center: [rnd() * 8.0 - 4.0, rnd() * 8.0 - 4.0],
+                    radius: 0.1 + rnd(),
+                }
+            } else {
+                ConvexShape::from_spec(&ShapeSpec::Box {
+                    center: [rnd() * 8.0 - 4.0, rnd() * 8.0 - 4.0],
+                    size: [0.2 + rnd() * 3.0, 0.2 + rnd() * 3.0],
+                    angle_rad: rnd() * 3.0,
+                })
+                .unwrap()
+            };
+            let boundary: Vec<[f64; 2]> = match &shape {
+                ConvexShape::Polygon { vertices, .. } => (0..vertices.len())
+                    .flat_map(|k| {
+                        let (a, b) = (vertices[k], vertices[(k + 1) % vertices.len()]);
+                        (0..200).map(move |j| {
+                            let t = f64::from(j) / 200.0;
+                            [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]
+                        })
+                    })
+                    .collect(),
+                ConvexShape::Circle { center, radius } => (0..800)
+                    .map(|j| {
+                        let (s, c) = (f64::from(j) * std::f64::consts::TAU / 800.0).sin_cos();
+                        [center[0] + radius * c, center[1] + radius * s]
+                    })
+                    .collect(),
+            };
+            let point = [rnd() * 10.0 - 5.0, rnd() * 10.0 - 5.0];
+            let lb = shape.point_distance_lower_bound(point);
+            let near = boundary
+                .iter()
+                .map(|p| (p[0] - point[0]).hypot(p[1] - point[1]))
+                .fold(f64::INFINITY, f64::min);
+            assert!(lb <= near + 1e-12, "point: {lb} > {near}");
+            let (angle, half) = (rnd() * 6.0, [0.2 + rnd() * 2.5, 0.2 + rnd()]);
+            let axis = [angle.cos(), angle.sin()];
+            let lb = shape.box_distance_lower_bound(point, axis, half);
+            // Distance from the rectangle to the sampled boundary.
+            let to_box = |p: &[f64; 2]| {
+                let rel = [p[0] - point[0], p[1] - point[1]];
+                let x = (axis[0] * rel[0] + axis[1] * rel[1]).abs() - half[0];
+                let y = (-axis[1] * rel[0] + axis[0] * rel[1]).abs() - half[1];
+                x.max(0.0).hypot(y.max(0.0))
+            };
+            let near = boundary.iter().map(to_box).fold(f64::INFINITY, f64::min);
+            assert!(lb <= near + 1e-12, "box: {lb} > {near}");
+            if near > 0.0 {
+                // Not everything is pruned: a far shape has a positive bound.
+                assert!(lb > 0.0 || near < 3.0, "weak bound {lb} for {near}");
+            }
         }
     }
 

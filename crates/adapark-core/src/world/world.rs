@@ -129,10 +129,10 @@ impl World {
     /// the start) with the car's body centre at `car_x_m`.
     pub fn update(&mut self, time_s: f64, car_x_m: f64) {
         self.last_max_displacement_m = 0.0;
-        let scenario = Arc::clone(&self.scenario);
+        let obstacles = &self.scenario.obstacles;
         for body in &mut self.bodies[self.first_obstacle..] {
             let Some(i) = body.obstacle else { continue };
-            let ob = &scenario.obstacles[i];
+            let ob = &obstacles[i];
             if !body.active {
                 body.active = match ob.appear {
                     Appearance::Always => true,
@@ -191,32 +191,32 @@ pub fn position_on_path(
     mut s: f64,
     looped: bool,
 ) -> [f64; 2] {
-    let mut pts = Vec::with_capacity(waypoints.len() + 2);
-    pts.push(start);
-    pts.extend_from_slice(waypoints);
-    if looped {
-        pts.push(start);
-    }
+    // The path's points without collecting them: start, the waypoints,
+    // then start again when looped.
+    let end = if looped { Some(start) } else { None };
+    let points = || {
+        std::iter::once(start)
+            .chain(waypoints.iter().copied())
+            .chain(end)
+    };
+    let segments = || points().zip(points().skip(1));
     let seg_len = |a: [f64; 2], b: [f64; 2]| ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
-    let total: f64 = pts.windows(2).map(|w| seg_len(w[0], w[1])).sum();
+    let total: f64 = segments().map(|(a, b)| seg_len(a, b)).sum();
     if total <= 0.0 {
         return start;
     }
     if looped {
         s %= total;
     }
-    for w in pts.windows(2) {
-        let l = seg_len(w[0], w[1]);
+    for (a, b) in segments() {
+        let l = seg_len(a, b);
         if s <= l {
             let f = if l > 0.0 { s / l } else { 0.0 };
-            return [
-                w[0][0] + f * (w[1][0] - w[0][0]),
-                w[0][1] + f * (w[1][1] - w[0][1]),
-            ];
+            return [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])];
         }
         s -= l;
     }
-    *pts.last().unwrap_or(&start)
+    points().last().unwrap_or(start)
 }
 
 #[cfg(test)]
