@@ -20,7 +20,7 @@ def test_is_an_sb3_vec_env_with_single_lane_spaces():
     single = gym.make("adapark/Parking-v0", action_mode="steer")
     assert env.observation_space == single.observation_space
     assert env.action_space == single.action_space
-    assert env.render_mode is None and env.venv.max_episode_steps == 1200
+    assert env.render_mode is None and env.venv.max_episode_steps == 2400
     obs = env.reset()
     assert obs.shape == (4, adapark.OBS_SIZE) and obs.dtype == np.float32
     assert all("episode_seed" in info for info in env.reset_infos)

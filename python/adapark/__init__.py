@@ -71,7 +71,7 @@ def vehicle_presets() -> list[dict[str, Any]]:
 
 
 #: Steps after which the registered envs are truncated (the core's default ``max_ticks``).
-PARKING_MAX_EPISODE_STEPS = 1200
+PARKING_MAX_EPISODE_STEPS = 2400
 
 if "adapark/Parking-v0" not in registry:
     register(

@@ -49,7 +49,7 @@ class ParkingVecEnv(VecEnv):
     Keywords are those of the env (``action_mode``, ``scenario``, ``vehicle``, ``reverse``,
     ``sensor_noise``, ``ticks_per_step``, ``planner``, ``eta_max``, ``config``, ``render_mode``
     — ``"rgb_array"`` only — and ``frame_size``), plus ``max_episode_steps`` (the
-    registration's by default: 1200 for ``Parking-v0``, none for ``InitialK-v0``).
+    registration's by default: 2400 for ``Parking-v0``, none for ``InitialK-v0``).
 
     As SB3's ``DummyVecEnv`` does, ``step_wait`` resets ended lanes itself; the info of an
     ended lane holds ``terminal_observation``, ``TimeLimit.truncated`` (truncated and not

@@ -1,7 +1,6 @@
-//! The paper's qualitative outcomes on `paper-static` (Figs. 5-7), as far as
-//! this build reproduces them. See the README's results for what is not
-//! reproduced yet (the adaptive planner does not yet finish parking the
-//! Range Rover within the time limit).
+//! The paper's qualitative outcomes on `paper-static` (Figs. 5-7) and
+//! `paper-narrow` (Fig. 9), as far as this build reproduces them (see the
+//! README's results for the rest).
 
 mod common;
 
@@ -30,6 +29,37 @@ fn every_planner_parks_the_i20_around_the_obstacle_forward_and_reverse() {
                 "the detour is driven by the avoidance controller"
             );
         }
+    }
+}
+
+#[test]
+fn static_crashes_the_range_rover_where_adaptive_parks_it() {
+    // Paper Figs. 5-7, reproduced in reverse parking (rear sensors leading).
+    let ep = common::run("paper-static", "range-rover", PlannerVariant::Static, true);
+    assert_eq!(ep.outcome, Outcome::Collision, "{:?}", ep.metrics);
+    let ep = common::run(
+        "paper-static",
+        "range-rover",
+        PlannerVariant::Adaptive,
+        true,
+    );
+    assert_eq!(ep.outcome, Outcome::Parked, "{:?}", ep.metrics);
+}
+
+#[test]
+fn adaptive_takes_the_range_rover_through_the_narrow_passage() {
+    // Paper Fig. 9: the adaptive planner parks the large car beyond the
+    // passage; the fixed-factor planners do not finish.
+    let ep = common::run(
+        "paper-narrow",
+        "range-rover",
+        PlannerVariant::Adaptive,
+        false,
+    );
+    assert_eq!(ep.outcome, Outcome::Parked, "{:?}", ep.metrics);
+    for variant in [PlannerVariant::Static, PlannerVariant::DimensionAware] {
+        let ep = common::run("paper-narrow", "range-rover", variant, false);
+        assert_ne!(ep.outcome, Outcome::Parked, "{variant:?}");
     }
 }
 

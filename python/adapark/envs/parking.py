@@ -97,9 +97,9 @@ class ParkingEnv(NativeEnv):
 
     - Termination: the car is parked (footprint inside the slot, aligned within 5°, stopped) or
       it touched a wall or an obstacle.
-    - Truncation: the episode's ``max_ticks`` (1200 ticks of 0.05 s by default) elapse, or the
+    - Truncation: the episode's ``max_ticks`` (2400 ticks of 0.05 s by default) elapse, or the
       planner stopped at the goal's station without a valid pose (``metrics["stalled"]``). The
-      registration's ``max_episode_steps`` is 1200.
+      registration's ``max_episode_steps`` is 2400.
 
     ``info`` holds ``reward_terms`` and ``outcome`` (``"running"``, ``"parked"``, ``"collision"``,
     ``"timeout"``) at every step, and the core's ``metrics`` at the end.

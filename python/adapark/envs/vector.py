@@ -417,7 +417,7 @@ class ParkingVectorEnv(NativeVectorEnv):
     Takes the keywords of ``ParkingEnv`` (``action_mode``, ``scenario``, ``vehicle``,
     ``reverse``, ``sensor_noise``, ``ticks_per_step``, ``planner``, ``eta_max``, ``config``,
     ``render_mode`` — ``"rgb_array"`` only — and ``frame_size``) and those of a vector env:
-    ``max_episode_steps`` (the registration's 1200 through ``make_vec``; counted per lane, as
+    ``max_episode_steps`` (the registration's 2400 through ``make_vec``; counted per lane, as
     ``TimeLimit`` does), ``autoreset_mode`` (``"NextStep"``, Gymnasium's default,
     ``"SameStep"`` or ``"Disabled"``) and ``copy`` (return fresh arrays, default True).
     """

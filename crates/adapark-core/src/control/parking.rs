@@ -32,10 +32,7 @@ pub const STANLEY_GAIN: f64 = 1.5;
 /// Forward settling run in wheelbases (see `settle`).
 pub const SETTLE_WHEELBASES: f64 = 1.0;
 /// Most back-and-forth corrections at the goal.
-pub const MAX_SHUFFLES: u32 = 6;
-/// Share of the lateral error removed by the line a correction backs up
-/// along.
-pub const BACK_LINE_GAIN: f64 = 0.3;
+pub const MAX_SHUFFLES: u32 = 12;
 /// Longest correction run back along the goal line, metres.
 pub const SHUFFLE_M: f64 = 4.0;
 /// Largest angle at which the tracked axle approaches the reference line,
@@ -45,6 +42,12 @@ pub const MAX_APPROACH_RAD: f64 = 0.3;
 pub const ALIGN_TOLERANCE_RAD: f64 = 0.05;
 /// Lateral tolerance of the controller's own alignment test, metres.
 pub const ALIGN_TOLERANCE_M: f64 = 0.2;
+/// Radius of the bends of a correction leg as a multiple of the smallest
+/// turning radius.
+pub const CORRECTION_RADIUS_FACTOR: f64 = 1.1;
+/// Deceleration gain towards a stop: speed = gain × remaining distance,
+/// per second.
+pub const STOP_GAIN: f64 = 1.5;
 /// Straight run on the goal line before the goal, metres.
 pub const SETTLE_M: f64 = 0.5;
 /// Distance to the goal below which the controller stops, metres.
@@ -95,6 +98,49 @@ pub struct ParkingCommand {
     pub done: bool,
 }
 
+/// A half-cosine reference from (x0, y0) to (x1, y1) for the tracked axle,
+/// flat before and after; x1 may be below x0 (driving towards −x).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Leg {
+    /// Start x, metres.
+    pub x0: f64,
+    /// End x, metres.
+    pub x1: f64,
+    /// y before the start, metres.
+    pub y0: f64,
+    /// y after the end, metres.
+    pub y1: f64,
+}
+
+impl Leg {
+    #[inline]
+    fn u(&self, x: f64) -> f64 {
+        let span = self.x1 - self.x0;
+        if span.abs() < 1e-9 {
+            return 1.0;
+        }
+        ((x - self.x0) / span).clamp(0.0, 1.0)
+    }
+
+    /// y of the reference at `x`, metres.
+    #[inline]
+    pub fn y(&self, x: f64) -> f64 {
+        let blend = 0.5 * (1.0 - (std::f64::consts::PI * self.u(x)).cos());
+        self.y0 + blend * (self.y1 - self.y0)
+    }
+
+    /// Slope dy/dx of the reference at `x`.
+    #[inline]
+    pub fn slope(&self, x: f64) -> f64 {
+        let span = self.x1 - self.x0;
+        let u = self.u(x);
+        if span.abs() < 1e-9 || u <= 0.0 || u >= 1.0 {
+            return 0.0;
+        }
+        0.5 * std::f64::consts::PI / span * (std::f64::consts::PI * u).sin() * (self.y1 - self.y0)
+    }
+}
+
 /// Pure-pursuit parking controller.
 #[derive(Debug, Clone)]
 pub struct ParkingController {
@@ -113,7 +159,7 @@ pub struct ParkingController {
     shuffles: u32,
     backing: bool,
     back_station: f64,
-    back_line_y: f64,
+    leg: Leg,
     reverse: bool,
     wheelbase: f64,
     max_steer: f64,
@@ -154,7 +200,12 @@ impl ParkingController {
             shuffles: 0,
             backing: false,
             back_station,
-            back_line_y: goal.center_y,
+            leg: Leg {
+                x0: 0.0,
+                x1: 0.0,
+                y0: goal.center_y,
+                y1: goal.center_y,
+            },
             reverse,
             wheelbase: vehicle.wheelbase_m,
             max_steer: vehicle.max_steer_rad,
@@ -192,32 +243,21 @@ impl ParkingController {
         [pose.x + self.lead_offset * c, pose.y + self.lead_offset * s]
     }
 
-    /// Slope dy/dx of the reference line at `x`.
+    /// The main reference: along the lane, down to the goal line.
     #[inline]
-    fn reference_slope(&self, x: f64) -> f64 {
-        if x <= self.step_x || x >= self.end_x {
-            0.0
-        } else {
-            let span = self.end_x - self.step_x;
-            let u = (x - self.step_x) / span;
-            0.5 * std::f64::consts::PI / span
-                * (std::f64::consts::PI * u).sin()
-                * (self.goal.center_y - self.lane_y)
+    pub fn main_leg(&self) -> Leg {
+        Leg {
+            x0: self.step_x,
+            x1: self.end_x,
+            y0: self.lane_y,
+            y1: self.goal.center_y,
         }
     }
 
     /// y of the reference line at `x`, metres.
     #[inline]
     pub fn reference_y(&self, x: f64) -> f64 {
-        if x <= self.step_x {
-            self.lane_y
-        } else if x >= self.end_x {
-            self.goal.center_y
-        } else {
-            let u = (x - self.step_x) / (self.end_x - self.step_x);
-            let blend = 0.5 * (1.0 - (std::f64::consts::PI * u).cos());
-            self.lane_y + blend * (self.goal.center_y - self.lane_y)
-        }
+        self.main_leg().y(x)
     }
 
     /// Steering that tracks the line `y = reference(x)` (slope `slope(x)`)
@@ -226,7 +266,7 @@ impl ParkingController {
     /// of the rear axle, the sign of the steering flipped. Returns the
     /// steering (radians) and the bearing of the pursuit point in the frame
     /// of travel (radians, positive left).
-    fn track(&self, pose: Pose, forward_gear: bool, dir: f64, line: Option<f64>) -> (f64, f64) {
+    fn track(&self, pose: Pose, forward_gear: bool, dir: f64, leg: Leg) -> (f64, f64) {
         let offset = if forward_gear { self.wheelbase } else { 0.0 };
         let (s, c) = pose.heading.sin_cos();
         let lead = [pose.x + offset * c, pose.y + offset * s];
@@ -235,7 +275,7 @@ impl ParkingController {
         } else {
             wrap_angle(pose.heading + std::f64::consts::PI)
         };
-        let y_at = |x: f64| line.unwrap_or_else(|| self.reference_y(x));
+        let y_at = |x: f64| leg.y(x);
         // Far from the line, look further ahead so that the approach angle
         // stays near MAX_APPROACH_RAD.
         let cross = (lead[1] - y_at(lead[0])).abs();
@@ -244,17 +284,8 @@ impl ParkingController {
         let py = y_at(px);
         let bearing = wrap_angle((py - lead[1]).atan2(px - lead[0]) - travel_heading);
         let steer = if forward_gear {
-            let slope = if line.is_none() {
-                self.reference_slope(lead[0])
-            } else {
-                0.0
-            };
-            let slope_angle = slope.atan().clamp(-MAX_APPROACH_RAD, MAX_APPROACH_RAD);
-            let path_heading = if dir > 0.0 {
-                slope_angle
-            } else {
-                std::f64::consts::PI + slope_angle
-            };
+            let slope = leg.slope(lead[0]);
+            let path_heading = (slope * dir).atan2(dir);
             let left_offset = dir * (lead[1] - y_at(lead[0]));
             let approach = (STANLEY_GAIN * left_offset / (self.cruise + 0.5))
                 .atan()
@@ -290,19 +321,16 @@ impl ParkingController {
         {
             self.backing = true;
             self.shuffles += 1;
-            // Back up along a line that keeps most of the lateral progress
-            // made (and a little more), so that each forward leg starts
-            // nearer the goal line.
-            self.back_line_y = pose.y + BACK_LINE_GAIN * (self.goal.center_y - pose.y);
+            self.leg = self.correction_leg(pose, !travel_forward, self.back_station);
         }
         if self.backing {
             let back_remaining = pose.x - self.back_station;
             if back_remaining <= STOP_DISTANCE_M {
                 self.backing = false;
+                self.leg = self.correction_leg(pose, travel_forward, self.goal.axle_x);
             } else {
-                let (steer, bearing) =
-                    self.track(pose, !travel_forward, -1.0, Some(self.back_line_y));
-                let speed = (0.8 * back_remaining).clamp(CREEP_SPEED_M_S, self.cruise);
+                let (steer, bearing) = self.track(pose, !travel_forward, -1.0, self.leg);
+                let speed = (STOP_GAIN * back_remaining).clamp(CREEP_SPEED_M_S, self.cruise);
                 return ParkingCommand {
                     steer_rad: steer,
                     speed_m_s: if travel_forward { -speed } else { speed },
@@ -312,20 +340,50 @@ impl ParkingController {
             }
         }
         let remaining = self.goal.axle_x - pose.x;
-        let on_goal_line = self.shuffles > 0;
-        let line = on_goal_line.then_some(self.goal.center_y);
-        let (steer, bearing) = self.track(pose, travel_forward, 1.0, line);
+        let leg = if self.shuffles > 0 {
+            self.leg
+        } else {
+            self.main_leg()
+        };
+        let (steer, bearing) = self.track(pose, travel_forward, 1.0, leg);
         let done = remaining <= STOP_DISTANCE_M;
         let speed = if done {
             0.0
         } else {
-            (0.8 * remaining).clamp(CREEP_SPEED_M_S, self.cruise)
+            (STOP_GAIN * remaining).clamp(CREEP_SPEED_M_S, self.cruise)
         };
         ParkingCommand {
             steer_rad: steer,
             speed_m_s: if travel_forward { speed } else { -speed },
             target_bearing_rad: bearing,
             done,
+        }
+    }
+
+    /// The S-shaped leg of a correction from `pose` to the rear-axle station
+    /// `station_x`, in the given gear: a lateral shift towards the goal line
+    /// as large as a bend of [`CORRECTION_RADIUS_FACTOR`] × R_min allows over
+    /// the leg, for the axle that gear tracks.
+    fn correction_leg(&self, pose: Pose, forward_gear: bool, station_x: f64) -> Leg {
+        let offset = if forward_gear { self.wheelbase } else { 0.0 };
+        let (s, c) = pose.heading.sin_cos();
+        let lead = [pose.x + offset * c, pose.y + offset * s];
+        let end_x = station_x + offset * self.goal.heading.cos();
+        let half = 0.5 * (end_x - lead[0]).abs();
+        let radius = CORRECTION_RADIUS_FACTOR * self.r_min;
+        // Two arcs of this radius over 2·half shift by 2R(1 − cos θ),
+        // sin θ = half / R.
+        let max_shift = if half >= radius {
+            2.0 * radius
+        } else {
+            2.0 * radius * (1.0 - (1.0 - (half / radius).powi(2)).sqrt())
+        };
+        let shift = (self.goal.center_y - lead[1]).clamp(-max_shift, max_shift);
+        Leg {
+            x0: lead[0],
+            x1: end_x,
+            y0: lead[1],
+            y1: lead[1] + shift,
         }
     }
 }

@@ -34,7 +34,7 @@ impl Default for EpisodeConfig {
     fn default() -> Self {
         EpisodeConfig {
             dt_s: 0.05,
-            max_ticks: 1200,
+            max_ticks: 2400,
             reverse: false,
             heading_tolerance_rad: 5f64.to_radians(),
             sensors: SensorConfig::default(),
