@@ -287,11 +287,24 @@ impl Episode {
         (pose, c, [co, s])
     }
 
-    /// Lower bound of the distance from the footprint to `body`, metres.
+    /// A lower bound of the distance from the footprint (centre `c`, unit
+    /// axis `axis`) to `body`, metres: the cheap one from the centre and the
+    /// footprint's circumradius when it already exceeds `threshold`, else
+    /// the separating-axis one.
     #[inline]
-    fn lower_bound(&self, body: &crate::world::Body, c: [f64; 2], axis: [f64; 2]) -> f64 {
-        let half = [0.5 * self.vehicle.length_m, 0.5 * self.vehicle.width_m];
-        body.shape.box_distance_lower_bound(c, axis, half)
+    fn lower_bound(
+        &self,
+        body: &crate::world::Body,
+        c: [f64; 2],
+        axis: [f64; 2],
+        threshold: f64,
+    ) -> f64 {
+        let (hl, hw) = (0.5 * self.vehicle.length_m, 0.5 * self.vehicle.width_m);
+        let quick = body.shape.point_distance_lower_bound(c) - (hl * hl + hw * hw).sqrt();
+        if quick > threshold {
+            return quick;
+        }
+        body.shape.box_distance_lower_bound(c, axis, [hl, hw])
     }
 
     fn colliding_body(&self) -> Option<usize> {
@@ -307,7 +320,7 @@ impl Episode {
                 continue;
             }
             // Clearly apart: parry could only agree.
-            if self.lower_bound(body, c, axis) > BOUND_MARGIN_M {
+            if self.lower_bound(body, c, axis, BOUND_MARGIN_M) > BOUND_MARGIN_M {
                 continue;
             }
             if query::intersection_test(&fp, &self.footprint, &body.pose(), body.parry.as_ref())
@@ -342,7 +355,7 @@ impl Episode {
         let mut first_bound = f64::INFINITY;
         for (i, body) in self.world.bodies.iter().enumerate() {
             if body.active {
-                let lb = self.lower_bound(body, c, axis);
+                let lb = self.lower_bound(body, c, axis, known + BOUND_MARGIN_M);
                 if let Some(b) = bounds.get_mut(i) {
                     *b = lb;
                 }
@@ -366,7 +379,7 @@ impl Episode {
             }
             let lb = match bounds.get(i) {
                 Some(&b) => b,
-                None => self.lower_bound(body, c, axis),
+                None => self.lower_bound(body, c, axis, known + BOUND_MARGIN_M),
             };
             if lb - BOUND_MARGIN_M > best {
                 continue;
@@ -523,7 +536,7 @@ impl Episode {
             let (_, c, axis) = self.footprint_frame();
             let reach = sweep + BOUND_MARGIN_M;
             for (flag, body) in cleared.iter_mut().zip(&self.world.bodies) {
-                *flag = body.active && self.lower_bound(body, c, axis) > reach;
+                *flag = body.active && self.lower_bound(body, c, axis, reach) > reach;
             }
         }
         let mut collided = None;
