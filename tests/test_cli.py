@@ -84,3 +84,27 @@ def test_console_script_and_module_entry_point():
         check=True,
     )
     assert KEYS <= set(json.loads(out.stdout))
+
+
+@pytest.mark.parametrize(
+    ("vehicle", "planner", "outcome"),
+    [
+        ("i20", "static", "parked"),
+        ("i20", "adaptive", "parked"),
+        ("range-rover", "static", "collision"),
+        ("range-rover", "adaptive", "parked"),
+    ],
+)
+def test_paper_static_outcomes_in_reverse(capsys, vehicle, planner, outcome):
+    """Paper Figs. 5-7 through the CLI: i20-tuned memberships crash the Range Rover."""
+    args = ["--scenario", "paper-static", "--vehicle", vehicle, "--planner", planner]
+    out = run_json(capsys, *args, "--reverse")
+    assert out["outcome"] == outcome, out
+
+
+def test_paper_narrow_adaptive_takes_the_range_rover_through(capsys):
+    """Paper Fig. 9 through the CLI."""
+    out = run_json(
+        capsys, "--scenario", "paper-narrow", "--vehicle", "range-rover", "--planner", "adaptive"
+    )
+    assert out["outcome"] == "parked", out

@@ -224,3 +224,27 @@ def test_run_to_end_and_trace():
     trace = batch.trace(0)
     assert trace["k"].shape == (len(trace["x_m"]), 3)
     assert batch.metrics(0)["steps"] == len(trace["x_m"]) - 1
+
+
+def test_paper_outcomes_through_gymnasium():
+    """Paper Figs. 5-7 through gymnasium.make with the baselines' planners."""
+
+    def outcome(planner, eta):
+        env = gym.make(
+            "adapark/Parking-v0",
+            scenario="paper-static",
+            vehicle="range-rover",
+            reverse=True,
+            planner=planner,
+        )
+        env.reset(seed=0)
+        done = False
+        info = {}
+        while not done:
+            _, _, terminated, truncated, info = env.step(np.full(3, eta, dtype=np.float32))
+            done = terminated or truncated
+        env.close()
+        return info["outcome"]
+
+    assert outcome("static", 0.0) == "collision"
+    assert outcome("adaptive", adapark.DEFAULT_ETA) == "parked"
