@@ -1,4 +1,5 @@
-"""The ``adapark`` command: ``simulate``, ``scenarios``, ``vehicles``, ``speed``."""
+"""The ``adapark`` command: ``bench``, ``train``, ``simulate``, ``scenarios``, ``vehicles``,
+``speed``."""
 
 from __future__ import annotations
 
@@ -141,6 +142,22 @@ def _cmd_speed(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_bench(args: argparse.Namespace) -> int:
+    from adapark import bench
+
+    return bench.run_cli(args)
+
+
+def _cmd_train(args: argparse.Namespace) -> int:
+    try:
+        from adapark import train
+    except ImportError as e:
+        raise _config.InvalidConfigError(
+            f"adapark train needs stable-baselines3 ({e}): pip install 'adapark[sb3]'"
+        ) from None
+    return train.run_cli(args)
+
+
 def parser() -> argparse.ArgumentParser:
     """The argument parser of ``adapark``."""
     p = argparse.ArgumentParser(
@@ -149,6 +166,16 @@ def parser() -> argparse.ArgumentParser:
         "(Nakrani & Joshi, 2021).",
     )
     sub = p.add_subparsers(dest="command", required=True)
+    from adapark import bench
+
+    b = sub.add_parser(
+        "bench", help="learned vs heuristic planners over scenarios × vehicles × seeds"
+    )
+    bench.add_arguments(b)
+    b.set_defaults(run=_cmd_bench)
+    t = sub.add_parser("train", help="train a stable-baselines3 agent (PPO or SAC)")
+    _train_arguments(t)
+    t.set_defaults(run=_cmd_train)
     s = sub.add_parser("simulate", help="run one episode under a planner")
     s.add_argument("--scenario", default="paper-static", help="embedded name, JSON file, 'random'")
     s.add_argument(
@@ -178,6 +205,24 @@ def parser() -> argparse.ArgumentParser:
     )
     sp.set_defaults(run=_cmd_speed)
     return p
+
+
+def _train_arguments(p: argparse.ArgumentParser) -> None:
+    """The options of ``adapark train`` (see :class:`adapark.train.TrainConfig`)."""
+    p.add_argument("--config", help="JSON or TOML file of TrainConfig fields (training/*.json)")
+    p.add_argument("--name", help="run name (model file stem)")
+    p.add_argument(
+        "--kind", choices=("eta", "delta_k", "steer", "initial_k"), help="what the agent controls"
+    )
+    p.add_argument("--algo", choices=("ppo", "sac"))
+    p.add_argument("--timesteps", type=int, help="environment steps")
+    p.add_argument("--num-envs", type=int, dest="num_envs", help="training lanes in all")
+    p.add_argument("--seed", type=int)
+    p.add_argument("--torch-threads", type=int, dest="torch_threads", help="default 1")
+    p.add_argument("--eval-freq", type=int, dest="eval_freq", help="steps between evaluations")
+    p.add_argument("--checkpoint-freq", type=int, dest="checkpoint_freq")
+    p.add_argument("--out", dest="out_dir", help="directory of the run's files")
+    p.add_argument("--no-progress", dest="progress_bar", action="store_const", const=False)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

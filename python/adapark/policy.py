@@ -1,0 +1,207 @@
+"""Trained stable-baselines3 policies as planners: load, normalise, rescale, ``predict``.
+
+A model saved by ``adapark train`` is three files side by side::
+
+    NAME.zip                 the SB3 model (PPO or SAC)
+    NAME.vecnormalize.pkl    VecNormalize's observation statistics (if it was trained with them)
+    NAME.json                what it was trained on and how (the run's config and provenance)
+
+:func:`load_policy` reads them into a :class:`LearnedPolicy`, whose ``predict`` takes raw
+observations of the env named in the JSON and returns actions in that env's action space, so a
+learned planner and the baselines of :mod:`adapark.baselines` go through one benchmark loop.
+The package ships one such model: :data:`SHIPPED_MODELS` (``learned-eta``).
+
+Needs stable-baselines3 (``pip install adapark[sb3]``).
+"""
+
+from __future__ import annotations
+
+import json
+import pickle
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from adapark._adapark import OBS_SIZE, InvalidActionError, InvalidConfigError
+
+#: Directory of the models that ship with the package.
+MODELS_DIR = Path(__file__).parent / "models"
+
+#: Planner names of ``adapark bench`` with the model that ships for them (stem in MODELS_DIR).
+SHIPPED_MODELS: dict[str, str] = {
+    "learned-eta": "learned_eta",
+    "learned-initial-k": "learned_initial_k",
+}
+
+#: What a model's ``kind`` (from its JSON) means: env id and action mode.
+KINDS: dict[str, tuple[str, str]] = {
+    "eta": ("adapark/Parking-v0", "eta"),
+    "delta_k": ("adapark/Parking-v0", "delta_k"),
+    "steer": ("adapark/Parking-v0", "steer"),
+    "initial_k": ("adapark/InitialK-v0", "initial_k"),
+}
+
+
+def sidecar(model_path: Path, suffix: str) -> Path:
+    """The file beside ``NAME.zip`` with ``suffix`` (``".json"``, ``".vecnormalize.pkl"``)."""
+    name = model_path.name
+    stem = name[: -len(".zip")] if name.endswith(".zip") else name
+    return model_path.with_name(stem + suffix)
+
+
+def shipped_model(planner: str) -> Path | None:
+    """The shipped model of ``planner`` (``"learned-eta"``...), or None if none ships."""
+    stem = SHIPPED_MODELS.get(planner)
+    if stem is None:
+        return None
+    path = MODELS_DIR / f"{stem}.zip"
+    return path if path.is_file() else None
+
+
+@dataclass
+class LearnedPolicy:
+    """A trained SB3 model with the normalisation and action scaling it was trained under.
+
+    ``predict(obs)`` takes raw observations (26,) or (n, 26) of ``env_kwargs``'s env and
+    returns actions in its action space (``rescale``: the model acts in [-1, 1], mapped
+    affinely onto ``[action_low, action_high]``).
+    """
+
+    model: Any
+    kind: str
+    env_kwargs: dict[str, Any]
+    action_low: np.ndarray
+    action_high: np.ndarray
+    rescale: bool
+    obs_mean: np.ndarray | None = None
+    obs_var: np.ndarray | None = None
+    clip_obs: float = 10.0
+    epsilon: float = 1e-8
+    provenance: dict[str, Any] = field(default_factory=dict)
+    path: Path | None = None
+
+    @property
+    def env_id(self) -> str:
+        return KINDS[self.kind][0]
+
+    @property
+    def action_mode(self) -> str:
+        return KINDS[self.kind][1]
+
+    def normalize(self, obs: np.ndarray) -> np.ndarray:
+        """Observations as the model saw them in training (VecNormalize's statistics)."""
+        if self.obs_mean is None or self.obs_var is None:
+            return obs.astype(np.float32)
+        z = (obs - self.obs_mean) / np.sqrt(self.obs_var + self.epsilon)
+        return np.clip(z, -self.clip_obs, self.clip_obs).astype(np.float32)
+
+    def predict(
+        self,
+        observation: np.ndarray,
+        state: Any = None,
+        episode_start: np.ndarray | None = None,
+        deterministic: bool = True,
+    ) -> tuple[np.ndarray, None]:
+        """Actions for one observation (26,) or a batch (n, 26), and no recurrent state."""
+        obs = np.asarray(observation, dtype=np.float64)
+        single = obs.shape == (OBS_SIZE,)
+        if not single and not (obs.ndim == 2 and obs.shape[1] == OBS_SIZE):
+            raise InvalidActionError(
+                f"observation must have shape ({OBS_SIZE},) or (n, {OBS_SIZE}), got {obs.shape}"
+            )
+        batch = obs[None] if single else obs
+        raw, _ = self.model.predict(self.normalize(batch), deterministic=deterministic)
+        raw = np.asarray(raw, dtype=np.float32).reshape(len(batch), -1)
+        if self.rescale:
+            raw = np.clip(raw, -1.0, 1.0)
+            raw = self.action_low + (raw + 1.0) * 0.5 * (self.action_high - self.action_low)
+        actions = np.clip(raw, self.action_low, self.action_high).astype(np.float32)
+        return (actions[0] if single else actions), None
+
+    def __repr__(self) -> str:
+        return f"LearnedPolicy(kind={self.kind!r}, path={str(self.path)!r})"
+
+
+def load_policy(path: str | Path, device: str = "cpu") -> LearnedPolicy:
+    """Loads ``NAME.zip`` with its ``NAME.json`` and ``NAME.vecnormalize.pkl`` (if present)."""
+    model_path = Path(path)
+    if not model_path.is_file():
+        raise InvalidConfigError(f"model {str(model_path)!r}: no such file")
+    meta_path = sidecar(model_path, ".json")
+    meta: dict[str, Any] = {}
+    if meta_path.is_file():
+        try:
+            meta = json.loads(meta_path.read_text())
+        except json.JSONDecodeError as e:
+            raise InvalidConfigError(f"{meta_path}: not valid JSON ({e})") from None
+    try:
+        from stable_baselines3 import PPO, SAC
+    except ImportError as e:  # pragma: no cover - exercised only without the extra
+        raise InvalidConfigError(
+            "learned planners need stable-baselines3: pip install 'adapark[sb3]'"
+        ) from e
+    algo = str(meta.get("algo", "ppo")).lower()
+    cls = {"ppo": PPO, "sac": SAC}.get(algo)
+    if cls is None:
+        raise InvalidConfigError(f"{meta_path}: algo must be 'ppo' or 'sac', got {algo!r}")
+    try:
+        model = cls.load(str(model_path), device=device)
+    except Exception as e:
+        raise InvalidConfigError(f"model {str(model_path)!r} cannot be loaded: {e}") from e
+    kind = meta.get("kind") or _kind_from_space(model.action_space)
+    if kind not in KINDS:
+        raise InvalidConfigError(f"{meta_path}: kind must be one of {sorted(KINDS)}, got {kind!r}")
+    env_kwargs = dict(meta.get("env_kwargs", {}))
+    low, high = _env_action_bounds(kind, env_kwargs)
+    rescale = bool(meta.get("rescale_actions", False))
+    if not rescale and model.action_space.shape != low.shape:
+        raise InvalidConfigError(
+            f"model {str(model_path)!r}: action shape {model.action_space.shape} does not fit "
+            f"kind {kind!r} {low.shape}"
+        )
+    policy = LearnedPolicy(
+        model=model,
+        kind=kind,
+        env_kwargs=env_kwargs,
+        action_low=low,
+        action_high=high,
+        rescale=rescale,
+        provenance=meta,
+        path=model_path,
+    )
+    norm_path = sidecar(model_path, ".vecnormalize.pkl")
+    if norm_path.is_file():
+        with norm_path.open("rb") as f:
+            norm = pickle.load(f)
+        if getattr(norm, "norm_obs", False):
+            policy.obs_mean = np.asarray(norm.obs_rms.mean, dtype=np.float64)
+            policy.obs_var = np.asarray(norm.obs_rms.var, dtype=np.float64)
+            policy.clip_obs = float(norm.clip_obs)
+            policy.epsilon = float(norm.epsilon)
+    return policy
+
+
+def _kind_from_space(space: Any) -> str:
+    """The kind of a model without a JSON, from its action space."""
+    shape = tuple(space.shape)
+    if shape == (6,):
+        return "initial_k"
+    if shape == (2,):
+        return "steer"
+    if shape == (3,):
+        return "delta_k" if float(np.min(space.low)) < 0.0 else "eta"
+    raise InvalidConfigError(f"cannot tell what a model with action shape {shape} controls")
+
+
+def _env_action_bounds(kind: str, env_kwargs: dict[str, Any]) -> tuple[np.ndarray, np.ndarray]:
+    from adapark import _config
+    from adapark.envs import initial_k, parking
+
+    eta_max = float(env_kwargs.get("eta_max", _config.DEFAULT_ETA_MAX))
+    if kind == "initial_k":
+        low, high = initial_k.action_bounds(eta_max, {})
+    else:
+        low, high = parking.action_bounds(kind, eta_max)
+    return np.asarray(low, dtype=np.float32), np.asarray(high, dtype=np.float32)
