@@ -600,7 +600,7 @@ def run_cli(args: argparse.Namespace) -> int:
         )
     }
     config = load_config(args.config, overrides)
-    provenance = train(config, command=["adapark", *sys.argv[1:]])
+    provenance = train(config, command=["adapark", *getattr(args, "argv", sys.argv[1:])])
     stem = Path(config.out_dir) / config.name
     last = provenance["curve"][-1] if provenance["curve"] else {}
     print(

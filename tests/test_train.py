@@ -1,0 +1,158 @@
+"""``adapark train``: configs, the concatenated VecEnv, and a run end to end."""
+
+import json
+
+import numpy as np
+import pytest
+from adapark import InvalidConfigError, policy, train
+from adapark.cli import main
+from adapark.sb3 import ParkingVecEnv
+
+PNG = b"\x89PNG\r\n\x1a\n"
+
+
+def test_config_from_json_and_toml_with_overrides(tmp_path):
+    j = tmp_path / "run.json"
+    j.write_text(json.dumps({"name": "a", "timesteps": 1000, "num_envs": 8}))
+    c = train.load_config(j, {"seed": 3})
+    assert (c.name, c.timesteps, c.num_envs, c.seed) == ("a", 1000, 8, 3)
+    assert c.out_dir.endswith("a")
+    t = tmp_path / "run.toml"
+    t.write_text('name = "b"\nkind = "initial_k"\nnum_envs = 12\n')
+    assert train.load_config(t).kind == "initial_k"
+
+
+@pytest.mark.parametrize(
+    ("fields", "message"),
+    [
+        ({"kind": "fly"}, "kind"),
+        ({"algo": "dqn"}, "algo"),
+        ({"timesteps": 0}, "timesteps"),
+        ({"num_envs": 1}, "num_envs"),
+        ({"directions": ["up"]}, "directions"),
+        ({"sensor_noise": -1.0}, "sensor_noise"),
+        ({"whatever": 1}, "unknown fields"),
+    ],
+)
+def test_bad_configs_name_the_field(fields, message):
+    with pytest.raises(InvalidConfigError, match=message):
+        train.load_config(None, fields)
+
+
+def test_unreadable_config_file_is_an_error(tmp_path):
+    with pytest.raises(InvalidConfigError, match="no-such"):
+        train.load_config(tmp_path / "no-such.json")
+    bad = tmp_path / "bad.json"
+    bad.write_text("{")
+    with pytest.raises(InvalidConfigError, match=r"bad\.json"):
+        train.load_config(bad)
+
+
+def test_concat_vec_env_lanes_are_the_lanes_of_its_parts():
+    kw = {"scenario": "paper-static", "vehicle": "random"}
+    whole = ParkingVecEnv(5, **kw)
+    parts = train.ConcatVecEnv([ParkingVecEnv(2, **kw), ParkingVecEnv(3, **kw)])
+    assert parts.num_envs == 5
+    whole.seed(7)
+    parts.seed(7)
+    a, b = whole.reset(), parts.reset()
+    np.testing.assert_array_equal(a, b)
+    rng = np.random.default_rng(0)
+    for _ in range(30):
+        act = rng.uniform(0, 0.01, (5, 3)).astype(np.float32)
+        whole.step_async(act)
+        parts.step_async(act)
+        (o1, r1, d1, _), (o2, r2, d2, _) = whole.step_wait(), parts.step_wait()
+        np.testing.assert_array_equal(o1, o2)
+        np.testing.assert_array_equal(r1, r2)
+        np.testing.assert_array_equal(d1, d2)
+    assert parts.get_attr("vehicle", [1, 3]) == [whole.get_attr("vehicle", [1])[0]] * 2
+    with pytest.raises(InvalidConfigError, match="action spaces differ"):
+        train.ConcatVecEnv([ParkingVecEnv(1), ParkingVecEnv(1, action_mode="steer")])
+
+
+def test_unit_actions_map_onto_the_box():
+    venv = train.UnitActionVecEnv(ParkingVecEnv(2))
+    assert venv.action_space.low.tolist() == [-1.0] * 3
+    np.testing.assert_allclose(venv.low, 0.0)
+    venv.reset()
+    venv.step_async(np.array([[-1, 0, 1], [5, -5, 0]], dtype=np.float32))
+    sent = venv.venv._actions
+    np.testing.assert_allclose(sent[0], [0.0, venv.high[1] / 2, venv.high[2]], rtol=1e-6)
+    np.testing.assert_allclose(sent[1], [venv.high[0], 0.0, venv.high[2] / 2], rtol=1e-6)
+
+
+def test_train_save_load_and_bench_the_model(tmp_path, capsys):
+    """The issue's end-to-end: train → save → load → bench --quick on the saved model."""
+    out = tmp_path / "run"
+    args = [
+        "train",
+        "--kind",
+        "eta",
+        "--timesteps",
+        "1024",
+        "--num-envs",
+        "8",
+        "--eval-freq",
+        "512",
+        "--checkpoint-freq",
+        "512",
+        "--out",
+        str(out),
+        "--name",
+        "tiny",
+        "--no-progress",
+    ]
+    assert main(args) == 0
+    assert "tiny.zip" in capsys.readouterr().out
+    for suffix in (".zip", ".vecnormalize.pkl", ".json", ".curve.csv"):
+        assert (out / f"tiny{suffix}").stat().st_size > 0
+    meta = json.loads((out / "tiny.json").read_text())
+    assert meta["kind"] == "eta" and meta["seed"] == 0 and meta["timesteps"] >= 1024
+    assert meta["command"].startswith("adapark train") and meta["curve"]
+    assert list((out / "checkpoints").glob("*.zip"))
+    pol = policy.load_policy(out / "tiny.zip")
+    obs = np.zeros((4, 26), dtype=np.float32)
+    actions, _ = pol.predict(obs)
+    assert actions.shape == (4, 3)
+    assert np.all(actions >= pol.action_low) and np.all(actions <= pol.action_high)
+    bench_out = tmp_path / "bench"
+    args = [
+        "bench",
+        "--quick",
+        "--suites",
+        "paper",
+        "--planners",
+        f"static,tiny={out / 'tiny.zip'}",
+        "--out",
+        str(bench_out),
+        "--no-progress",
+        "--json",
+    ]
+    assert main(args) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert {r["planner"] for r in report["rows"]} == {"static", "tiny"}
+    assert (bench_out / "training_curves.png").read_bytes()[:8] == PNG
+
+
+def test_initial_k_training_run(tmp_path):
+    cfg = train.load_config(
+        None,
+        {
+            "kind": "initial_k",
+            "timesteps": 96,
+            "num_envs": 8,
+            "eval_freq": 0,
+            "checkpoint_freq": 0,
+            "name": "ik",
+            "out_dir": str(tmp_path),
+            "progress_bar": False,
+            "hyperparams": {"n_steps": 4, "batch_size": 32},
+        },
+    )
+    meta = train.train(cfg)
+    assert meta["env_id"] == "adapark/InitialK-v0"
+    pol = policy.load_policy(tmp_path / "ik.zip")
+    assert pol.action_mode == "initial_k"
+    a, _ = pol.predict(np.zeros(26, dtype=np.float32))
+    assert a.shape == (6,)
