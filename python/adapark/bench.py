@@ -5,9 +5,10 @@ Planners (any can also be a path to an SB3 zip saved by ``adapark train``):
 - ``static``: memberships of the Hyundai i20, Ki = 1 (the paper's Fig. 5 baseline);
 - ``dimension-aware``: memberships from the car's L and W, Ki = 1;
 - ``paper-adaptive``: the paper's algorithm, eq. (12) with ``DEFAULT_ETA``;
-- ``tuned-adaptive``: the same with the best η of the sweep :data:`ETA_SWEEP`, chosen by
-  success rate on tuning seeds of the randomised suite (never the evaluation seeds), so the
-  heuristic gets its best chance;
+- ``tuned-adaptive``: the same with the best η of the sweep :data:`ETA_SWEEP` for each
+  preset, chosen by success rate on tuning seeds of the randomised suite (never the
+  evaluation seeds; sizes between presets take the η of the preset nearest in length), so
+  the heuristic gets its best chance;
 - ``learned-eta``, ``learned-initial-k``: the models shipped in ``adapark/models`` (or given);
 - ``rl-steer`` and others: a model given as ``NAME=PATH.zip``.
 
@@ -115,10 +116,29 @@ class Planner:
     eta: float = 0.0
     policy: Any = None
     model_path: str | None = None
+    #: η per preset (m²), overriding ``eta``; other sizes take the η of the preset nearest in
+    #: length.
+    eta_by_vehicle: dict[str, float] | None = None
 
     @property
     def learned(self) -> bool:
         return self.policy is not None
+
+    def eta_for(self, vehicle: Any) -> float:
+        """The η this heuristic uses for ``vehicle`` (a preset name or (L, W))."""
+        table = self.eta_by_vehicle
+        if not table:
+            return self.eta
+        if isinstance(vehicle, str) and vehicle in table:
+            return table[vehicle]
+        length = (
+            vehicle[0] if isinstance(vehicle, tuple) else _adapark.vehicle_spec(vehicle)["length_m"]
+        )
+        lengths = {
+            v["name"]: v["length_m"] for v in _adapark.vehicle_presets() if v["name"] in table
+        }
+        nearest = min(lengths, key=lambda n: abs(lengths[n] - length))
+        return table[nearest]
 
     def describe(self) -> dict[str, Any]:
         if self.learned:
@@ -132,6 +152,8 @@ class Planner:
                     for k in ("command", "seed", "commit", "timesteps", "wall_time_s")
                 },
             }
+        if self.eta_by_vehicle:
+            return {"name": self.name, "variant": self.variant, "eta_m2": self.eta_by_vehicle}
         return {"name": self.name, "variant": self.variant, "eta_m2": self.eta}
 
 
@@ -245,7 +267,9 @@ def build_suites(config: BenchConfig) -> list[Group]:
 # -- running ---------------------------------------------------------------------------------
 
 
-def _batch(group: Group, planner: Planner, sensor_noise: float, trace: bool = False) -> Any:
+def _batch(
+    group: Group, planner: Planner, sensor_noise: float, trace: bool = False, eta: float = 0.0
+) -> Any:
     scen = _config.resolve_scenario(group.scenario)
     cfg = _config.episode_config(
         planner=planner.variant if not planner.learned else "adaptive",
@@ -255,7 +279,7 @@ def _batch(group: Group, planner: Planner, sensor_noise: float, trace: bool = Fa
         config=None,
     )
     if not planner.learned:
-        cfg["planner"]["eta"] = [planner.eta] * 3
+        cfg["planner"]["eta"] = [eta] * 3
         mode, low, high, ticks = "planner", [], [], 1
     else:
         pol = planner.policy
@@ -279,20 +303,32 @@ def run_group(
     group: Group, planner: Planner, sensor_noise: float = 0.0, trace: bool = False
 ) -> tuple[list[str], list[dict[str, Any]], Any]:
     """Runs the group's episodes under ``planner``: outcomes, metrics per lane, the batch."""
-    batch = _batch(group, planner, sensor_noise, trace)
     seeds, vehicles = list(group.seeds), list(group.vehicles)
-    obs = batch.reset(seeds, vehicles=vehicles)
     n = len(seeds)
     if not planner.learned:
-        batch.run_to_end()
-        return batch.outcomes(), [batch.metrics(i) for i in range(n)], batch
+        etas = [planner.eta_for(v) for v in vehicles]
+        outcomes: list[str | None] = [None] * n
+        metrics: list[dict[str, Any] | None] = [None] * n
+        batch = None
+        for eta in sorted(set(etas)):
+            lanes = [i for i in range(n) if etas[i] == eta]
+            batch = _batch(_subgroup(group, lanes), planner, sensor_noise, trace, eta)
+            batch.reset([seeds[i] for i in lanes], vehicles=[vehicles[i] for i in lanes])
+            batch.run_to_end()
+            names = batch.outcomes()
+            for j, i in enumerate(lanes):
+                outcomes[i] = names[j]
+                metrics[i] = batch.metrics(j)
+        return [str(o) for o in outcomes], [m for m in metrics if m is not None], batch
+    batch = _batch(group, planner, sensor_noise, trace)
+    obs = batch.reset(seeds, vehicles=vehicles)
     policy = planner.policy
     if policy.action_mode == "initial_k":
         actions, _ = policy.predict(obs)
         batch.step(np.ascontiguousarray(actions, dtype=np.float32))
         return batch.outcomes(), [batch.metrics(i) for i in range(n)], batch
-    outcomes: list[str | None] = [None] * n
-    metrics: list[dict[str, Any] | None] = [None] * n
+    outcomes = [None] * n
+    metrics = [None] * n
     restart = np.zeros(n, dtype=bool)
     while any(o is None for o in outcomes):
         actions, _ = policy.predict(obs)
@@ -312,6 +348,18 @@ def run_group(
         # Lanes that ended restart (and are ignored) so that the batch can keep stepping.
         restart = ended
     return [str(o) for o in outcomes], [m for m in metrics if m is not None], batch
+
+
+def _subgroup(group: Group, lanes: Sequence[int]) -> Group:
+    return Group(
+        group.suite,
+        group.scenario,
+        group.scenario_label,
+        group.reverse,
+        tuple(group.vehicles[i] for i in lanes),
+        tuple(group.labels[i] for i in lanes),
+        tuple(group.seeds[i] for i in lanes),
+    )
 
 
 def episode_rows(
@@ -400,21 +448,34 @@ def tune_eta(config: BenchConfig, tick: Callable[[], None] | None = None) -> dic
         )
         for rev in (False, True)
     ]
-    rates = {}
+    per_eta: dict[float, dict[str, list[int]]] = {}
     for eta in ETA_SWEEP:
-        parked = total = 0
+        counts = {v: [0, 0] for v in names}
         for g in groups:
             outcomes, _, _ = run_group(g, Planner("sweep", "adaptive", eta), config.sensor_noise)
-            parked += sum(o == "parked" for o in outcomes)
-            total += len(outcomes)
-        rates[eta] = parked / total
+            for v, o in zip(g.vehicles, outcomes, strict=True):
+                counts[v][0] += o == "parked"
+                counts[v][1] += 1
+        per_eta[eta] = counts
         if tick:
             tick()
-    # Ties go to the η nearest the paper's.
-    best = max(ETA_SWEEP, key=lambda e: (rates[e], -abs(e - DEFAULT_ETA)))
+
+    def best(rate: Callable[[float], float]) -> float:
+        # Ties go to the η nearest the paper's.
+        return max(ETA_SWEEP, key=lambda e: (rate(e), -abs(e - DEFAULT_ETA)))
+
+    def overall(e: float) -> float:
+        return sum(c[0] for c in per_eta[e].values()) / sum(c[1] for c in per_eta[e].values())
+
     return {
-        "eta_m2": best,
-        "success_by_eta": {str(e): r for e, r in rates.items()},
+        "eta_m2": best(overall),
+        "eta_by_vehicle": {
+            v: best(lambda e, v=v: per_eta[e][v][0] / per_eta[e][v][1]) for v in names
+        },
+        "success_by_eta": {str(e): overall(e) for e in ETA_SWEEP},
+        "success_by_vehicle_and_eta": {
+            v: {str(e): per_eta[e][v][0] / per_eta[e][v][1] for e in ETA_SWEEP} for v in names
+        },
         "episodes": sum(len(g.seeds) for g in groups),
     }
 
@@ -423,7 +484,7 @@ def tune_eta(config: BenchConfig, tick: Callable[[], None] | None = None) -> dic
 
 
 def resolve_planners(
-    config: BenchConfig, best_eta: float | None
+    config: BenchConfig, tuning: dict[str, Any] | None
 ) -> tuple[list[Planner], list[str]]:
     """The planners to run and notes on those skipped (a shipped model that is missing)."""
     from adapark import policy as policy_mod
@@ -437,9 +498,11 @@ def resolve_planners(
             variant, eta = HEURISTICS[name]
             planners.append(Planner(name, variant, eta))
         elif path is None and name == "tuned-adaptive":
-            if best_eta is None:
+            if tuning is None:
                 raise InvalidConfigError("tuned-adaptive needs the η sweep")
-            planners.append(Planner(name, "adaptive", best_eta))
+            planners.append(
+                Planner(name, "adaptive", tuning["eta_m2"], eta_by_vehicle=tuning["eta_by_vehicle"])
+            )
         else:
             if path is None:
                 if name not in policy_mod.SHIPPED_MODELS:
@@ -482,7 +545,7 @@ def run(config: BenchConfig, log: Callable[[str], None] | None = None) -> dict[s
     if need_tuning:
         bar.reset(total=len(ETA_SWEEP), desc="η sweep")
         tuning = tune_eta(config, bar.tick)
-    planners, notes = resolve_planners(config, tuning["eta_m2"] if tuning else None)
+    planners, notes = resolve_planners(config, tuning)
     for note in notes:
         if log:
             log(note)
@@ -668,9 +731,11 @@ def markdown_report(report: dict[str, Any]) -> str:
     if report["tuning"]:
         t = report["tuning"]
         sweep = ", ".join(f"{float(e):g}: {100 * r:.1f} %" for e, r in t["success_by_eta"].items())
+        per = ", ".join(f"{v} {e:g}" for v, e in t["eta_by_vehicle"].items())
         parts += [
-            f"tuned-adaptive: η = {t['eta_m2']:g} m² (sweep on {t['episodes']} tuning "
-            f"episodes, success by η: {sweep})",
+            f"tuned-adaptive: the best η per preset of a sweep on {t['episodes']} tuning "
+            f"episodes (m²: {per}; sizes between presets take the η of the nearest length). "
+            f"Success over all presets by η: {sweep}.",
             "",
         ]
     for suite in SUITES:
@@ -685,7 +750,8 @@ def terminal_table(report: dict[str, Any]) -> str:
     """What ``adapark bench`` prints: the summary and where the files went."""
     lines = [summary_table(report["rows"]), ""]
     if report["tuning"]:
-        lines.append(f"tuned-adaptive η = {report['tuning']['eta_m2']:g} m²")
+        per = ", ".join(f"{v} {e:g}" for v, e in report["tuning"]["eta_by_vehicle"].items())
+        lines.append(f"tuned-adaptive η per preset (m²): {per}")
     for note in report["skipped"]:
         lines.append(note)
     lines.append(
