@@ -58,12 +58,13 @@ SUITES = ("paper", "random", "held-out")
 #: η of the sweep behind ``tuned-adaptive``, m² (multiples of DEFAULT_ETA, and 0).
 ETA_SWEEP = tuple(round(f * DEFAULT_ETA, 6) for f in (0.0, 0.25, 0.5, 1.0, 2.0, 3.0, 5.0))
 
-#: Generator of the held-out suite: more, larger obstacles and a wider start band than the
-#: training generator (GeneratorConfig fields).
+#: Generator of the held-out suite: more and longer obstacles, a narrower free corridor
+#: (2.8 m instead of 3 m) and a wider start band than the training generator (GeneratorConfig
+#: fields).
 HELD_OUT_GENERATOR: dict[str, Any] = {
     "obstacle_count": [2, 3],
     "obstacle_length_m": [0.6, 1.5],
-    "obstacle_x_m": [7.4, 9.0],
+    "corridor_width_m": 2.8,
     "start_y_offset_m": [-0.4, 0.4],
 }
 
@@ -163,12 +164,12 @@ class BenchConfig:
 
     planners: tuple[str, ...] = DEFAULT_PLANNERS
     suites: tuple[str, ...] = SUITES
-    #: Seeds per preset vehicle and direction in the randomised suites.
-    episodes: int = 100
+    #: Seeds per preset vehicle and direction in the ``random`` suite.
+    episodes: int = 50
     #: Random vehicle sizes per direction in the randomised suites (one seed each).
-    random_vehicles: int = 200
+    random_vehicles: int = 100
     #: Tuning seeds per preset and direction of the η sweep.
-    tuning_episodes: int = 40
+    tuning_episodes: int = 20
     #: Seed of the random vehicle sizes.
     seed: int = 0
     sensor_noise: float = 0.0
@@ -179,7 +180,7 @@ class BenchConfig:
 
     @classmethod
     def quick(cls, **kw: Any) -> BenchConfig:
-        base = {"episodes": 12, "random_vehicles": 24, "tuning_episodes": 8}
+        base = {"episodes": 6, "random_vehicles": 12, "tuning_episodes": 4}
         base.update(kw)
         return cls(**base)
 
@@ -845,12 +846,12 @@ def add_arguments(p: Any) -> None:
         f"(default {','.join(DEFAULT_PLANNERS)})",
     )
     p.add_argument("--suites", default=",".join(SUITES), help=f"comma-separated of {SUITES}")
-    p.add_argument("--episodes", type=int, help="seeds per preset and direction (default 100)")
+    p.add_argument("--episodes", type=int, help="seeds per preset and direction (default 50)")
     p.add_argument(
         "--random-vehicles",
         type=int,
         dest="random_vehicles",
-        help="random sizes per direction (default 200)",
+        help="random sizes per direction (default 100)",
     )
     p.add_argument("--seed", type=int, default=0, help="seed of the random vehicle sizes")
     p.add_argument("--sensor-noise", type=float, default=0.0, dest="sensor_noise")
@@ -872,6 +873,8 @@ def config_from_args(args: Any) -> BenchConfig:
             extra[name] = path
         else:
             planners.append(entry)
+    if not planners and not extra:
+        raise InvalidConfigError("--planners names no planner")
     kw: dict[str, Any] = {
         "planners": tuple(planners),
         "suites": tuple(s.strip() for s in args.suites.split(",") if s.strip()),

@@ -60,9 +60,9 @@ from adapark._adapark import InvalidConfigError
 from adapark.sb3 import ParkingVecEnv
 
 #: Scenario generator of the training suite (and of ``adapark bench``'s "random" suite):
-#: the core's GeneratorConfig defaults, with obstacles starting far enough down the road that
-#: the longest preset (the van, 5.93 m) starts clear of them.
-TRAIN_GENERATOR: dict[str, Any] = {"obstacle_x_m": [7.2, 9.0]}
+#: the core's GeneratorConfig defaults (solvable by construction: a 3 m corridor past every
+#: obstacle, the start and the slot's approach clear).
+TRAIN_GENERATOR: dict[str, Any] = {}
 
 #: Hyperparameters per algorithm unless the config says otherwise.
 DEFAULT_HYPERPARAMS: dict[str, dict[str, Any]] = {
@@ -165,8 +165,13 @@ class TrainConfig:
             value = getattr(self, name)
             if not isinstance(value, int) or isinstance(value, bool) or value < 0:
                 raise bad(name, f"must be an integer >= 0, got {value!r}")
-        if not self.scenarios:
-            raise bad("scenarios", "must name at least one scenario")
+        if not isinstance(self.scenarios, list) or not self.scenarios:
+            raise bad("scenarios", f"must be a non-empty list, got {self.scenarios!r}")
+        for name in ("generator", "hyperparams"):
+            if not isinstance(getattr(self, name), dict):
+                raise bad(name, f"must be a table/object, got {getattr(self, name)!r}")
+        if not isinstance(self.directions, list):
+            raise bad("directions", f"must be a list, got {self.directions!r}")
         if not self.directions or any(d not in ("forward", "reverse") for d in self.directions):
             raise bad("directions", f"must be 'forward' and/or 'reverse', got {self.directions!r}")
         groups = len(self.scenarios) * len(self.directions)
