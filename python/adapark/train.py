@@ -457,6 +457,7 @@ def _git_commit() -> str | None:
 def train(config: TrainConfig, command: Sequence[str] | None = None) -> dict[str, Any]:
     """Trains as ``config`` says; returns the provenance written to ``NAME.json``."""
     config.validate()
+    commit = _git_commit()
     torch.set_num_threads(config.torch_threads)
     out = Path(config.out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -536,7 +537,7 @@ def train(config: TrainConfig, command: Sequence[str] | None = None) -> dict[str
         "hyperparams": hyper,
         "command": shlex.join(command) if command is not None else None,
         "seed": config.seed,
-        "commit": _git_commit(),
+        "commit": commit,
         "timesteps": int(model.num_timesteps),
         "wall_time_s": round(wall_s, 1),
         "timesteps_per_s": round(model.num_timesteps / wall_s, 1) if wall_s > 0 else None,
