@@ -18,7 +18,17 @@ fn main() {
         .and_then(|a| a.parse().ok())
         .unwrap_or(200);
     let reverse = std::env::args().nth(2).is_some_and(|a| a == "reverse");
-    let generator = GeneratorConfig::default();
+    // GENERATOR: a GeneratorConfig JSON replacing the defaults.
+    let generator: GeneratorConfig = match std::env::var("GENERATOR") {
+        Ok(text) => serde_json::from_str(&text).expect("GENERATOR is a GeneratorConfig JSON"),
+        Err(_) => GeneratorConfig::default(),
+    };
+    // PLANNER: a PlannerConfig JSON whose fields (but the variant) replace
+    // the defaults, for experiments.
+    let base: PlannerConfig = match std::env::var("PLANNER") {
+        Ok(text) => serde_json::from_str(&text).expect("PLANNER is a PlannerConfig JSON"),
+        Err(_) => PlannerConfig::default(),
+    };
     let scenarios: Vec<_> = (0..n)
         .map(|s| Arc::new(generator.generate(s).expect("generated scenario")))
         .collect();
@@ -32,14 +42,18 @@ fn main() {
         ] {
             let config = EpisodeConfig {
                 reverse,
-                planner: PlannerConfig::variant(variant),
+                planner: PlannerConfig {
+                    variant,
+                    ..base.clone()
+                },
                 ..Default::default()
             };
             let lanes = scenarios
                 .iter()
                 .enumerate()
-                .filter_map(|(i, sc)| {
-                    Episode::new(Arc::clone(sc), v.clone(), config.clone(), i as u64).ok()
+                .map(|(i, sc)| {
+                    Episode::new(Arc::clone(sc), v.clone(), config.clone(), i as u64)
+                        .expect("generated scenarios start clear for every preset")
                 })
                 .collect::<Vec<_>>();
             let started = lanes.len() as f64;
@@ -48,6 +62,33 @@ fn main() {
             let rate = |o: Outcome| {
                 batch.lanes.iter().filter(|l| l.outcome == o).count() as f64 / started * 100.0
             };
+            if std::env::var("DETAIL").is_ok() {
+                let seeds = |o: Outcome| {
+                    batch
+                        .lanes
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, l)| l.outcome == o)
+                        .map(|(i, _)| i.to_string())
+                        .collect::<Vec<_>>()
+                        .join(",")
+                };
+                let walls = batch
+                    .lanes
+                    .iter()
+                    .filter(|l| {
+                        l.outcome == Outcome::Collision
+                            && l.metrics.collided_with.as_deref() == Some("a wall")
+                    })
+                    .count();
+                let stalled = batch.lanes.iter().filter(|l| l.metrics.stalled).count();
+                eprintln!(
+                    "{} {variant:?} collision [{}] ({walls} with a wall) timeout [{}] ({stalled} stalled)",
+                    v.name,
+                    seeds(Outcome::Collision),
+                    seeds(Outcome::Timeout)
+                );
+            }
             println!(
                 "| {} | {} | {:.1}% | {:.1}% | {:.1}% |",
                 v.name,

@@ -1,19 +1,25 @@
 //! Prints the trace of one episode.
 //!
 //! `cargo run --release -p adapark-core --example trace -- SCENARIO VEHICLE VARIANT [forward|reverse] [ETA]`
+//! (SCENARIO: an embedded name, a JSON path, or `random-SEED` for a generated one)
 
 use std::sync::Arc;
 
 use adapark_core::control::{PlannerConfig, PlannerVariant};
 use adapark_core::sim::{Control, Episode, EpisodeConfig, Outcome};
 use adapark_core::vehicle::preset;
-use adapark_core::world::load;
+use adapark_core::world::{load, GeneratorConfig};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let scenario = Arc::new(
-        load(args.get(1).map(String::as_str).unwrap_or("paper-static")).expect("scenario"),
-    );
+    let name = args.get(1).map(String::as_str).unwrap_or("paper-static");
+    // `random-SEED` is the generated scenario of that seed.
+    let scenario = Arc::new(match name.strip_prefix("random-").map(str::parse::<u64>) {
+        Some(Ok(seed)) => GeneratorConfig::default()
+            .generate(seed)
+            .expect("generated scenario"),
+        _ => load(name).expect("scenario"),
+    });
     let vehicle = preset(args.get(2).map(String::as_str).unwrap_or("i20")).expect("vehicle");
     let variant = match args.get(3).map(String::as_str).unwrap_or("adaptive") {
         "static" => PlannerVariant::Static,
@@ -24,7 +30,13 @@ fn main() {
     let config = EpisodeConfig {
         reverse,
         record_trace: true,
-        planner: PlannerConfig::variant(variant),
+        planner: PlannerConfig {
+            eta: match args.get(5).and_then(|a| a.parse::<f64>().ok()) {
+                Some(eta) => [eta; 3],
+                None => PlannerConfig::default().eta,
+            },
+            ..PlannerConfig::variant(variant)
+        },
         ..Default::default()
     };
     let mut ep = Episode::new(scenario, vehicle, config, 0).expect("episode");

@@ -35,8 +35,9 @@ pub const MOVING_SPEED_M_S: f64 = 0.6;
 /// are moved (and, if they must, made shorter or thinner) until they keep it:
 ///
 /// 1. **Corridor**: the band `y ∈ [c − w/2, c + w/2]` with `w` =
-///    `corridor_width_m` (default 3.0 m: the widest preset plus 0.39 m on
-///    each side) and `c` drawn from `corridor_center_y_m` (default 8.6 to
+///    `corridor_width_m` (default 3.5 m: the widest preset, 2.22 m, plus
+///    the paper's side safe distance d1s = d3s = 0.5 m on each side and
+///    0.14 m to spare) and `c` drawn from `corridor_center_y_m` (default 8.6 to
 ///    9.4 m) is free of every obstacle over the whole road, moving ones over
 ///    their whole path. An obstacle whose drawn centre lies above `c` is put
 ///    above the band, else below it (the other side when its own has no
@@ -90,7 +91,7 @@ pub struct GeneratorConfig {
 }
 
 fn default_corridor_width() -> f64 {
-    3.0
+    3.5
 }
 fn default_corridor_center() -> [f64; 2] {
     [8.6, 9.4]
@@ -452,7 +453,7 @@ mod tests {
     #[test]
     fn new_fields_default_when_absent_and_unknown_fields_are_refused() {
         let g: GeneratorConfig = serde_json::from_str(r#"{"obstacle_count": [2, 2]}"#).unwrap();
-        assert_eq!(g.corridor_width_m, 3.0);
+        assert_eq!(g.corridor_width_m, 3.5);
         assert_eq!(g.corridor_center_y_m, [8.6, 9.4]);
         assert_eq!(g.start_clearance_m, 4.0);
         assert_eq!(g.slot_clearance_m, 1.0);
@@ -474,7 +475,7 @@ mod tests {
             y_m: LANE_Y_M,
             heading_rad: 0.0,
         };
-        let corridor = [7.4, 10.4];
+        let corridor = [7.4, 10.9];
         // Drawn across the lane centre, just below the corridor's middle:
         // pushed below the corridor, thinned to the room, moved clear of
         // the start and of the slot's approach.
@@ -484,8 +485,8 @@ mod tests {
         assert!((p.center[0] - 0.5 * p.size[0] - 7.6).abs() < 1e-12);
         assert!(p.center[0] + 0.5 * p.size[0] <= 8.5 + 1e-12);
         // Drawn above the middle: above the corridor, anywhere along x.
-        let p = g.place([12.0, 9.0], [1.0, 1.0], corridor, &slot, &start);
-        assert!(p.center[1] - 0.5 * p.size[1] >= 10.4 - 1e-12);
+        let p = g.place([12.0, 9.5], [1.0, 1.0], corridor, &slot, &start);
+        assert!(p.center[1] - 0.5 * p.size[1] >= 10.9 - 1e-12);
         assert_eq!(p.center[0], 12.0);
         assert!(p.band[1] + 0.5 * p.size[1] <= ROAD_WALL_Y_M + 1e-12);
     }
