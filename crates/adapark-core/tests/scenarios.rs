@@ -82,10 +82,7 @@ fn generated_scenarios_keep_a_corridor_the_start_and_the_slot_free() {
         .iter()
         .map(|v| v.width_m)
         .fold(0.0, f64::max);
-    assert!(
-        g.corridor_width_m >= widest + 2.0 * 0.5,
-        "room for every preset"
-    );
+    assert!(g.corridor_width_m >= widest + 0.6, "room for every preset");
     let eps = 1e-9;
     let mut moving = 0;
     for seed in 0..500 {

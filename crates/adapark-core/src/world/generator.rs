@@ -35,9 +35,9 @@ pub const MOVING_SPEED_M_S: f64 = 0.6;
 /// are moved (and, if they must, made shorter or thinner) until they keep it:
 ///
 /// 1. **Corridor**: the band `y ∈ [c − w/2, c + w/2]` with `w` =
-///    `corridor_width_m` (default 3.5 m: the widest preset, 2.22 m, plus
-///    the paper's side safe distance d1s = d3s = 0.5 m on each side and
-///    0.14 m to spare) and `c` drawn from `corridor_center_y_m` (default 8.6 to
+///    `corridor_width_m` (default 3.0 m: the widest preset, 2.22 m, plus
+///    0.39 m on each side; 3.5 m would also keep the paper's side safe
+///    distance d1s = d3s = 0.5 m free on each side) and `c` drawn from `corridor_center_y_m` (default 8.6 to
 ///    9.4 m) is free of every obstacle over the whole road, moving ones over
 ///    their whole path. An obstacle whose drawn centre lies above `c` is put
 ///    above the band, else below it (the other side when its own has no
@@ -91,7 +91,7 @@ pub struct GeneratorConfig {
 }
 
 fn default_corridor_width() -> f64 {
-    3.5
+    3.0
 }
 fn default_corridor_center() -> [f64; 2] {
     [8.6, 9.4]
@@ -453,7 +453,7 @@ mod tests {
     #[test]
     fn new_fields_default_when_absent_and_unknown_fields_are_refused() {
         let g: GeneratorConfig = serde_json::from_str(r#"{"obstacle_count": [2, 2]}"#).unwrap();
-        assert_eq!(g.corridor_width_m, 3.5);
+        assert_eq!(g.corridor_width_m, 3.0);
         assert_eq!(g.corridor_center_y_m, [8.6, 9.4]);
         assert_eq!(g.start_clearance_m, 4.0);
         assert_eq!(g.slot_clearance_m, 1.0);
