@@ -37,9 +37,9 @@ pub const MOVING_SPEED_M_S: f64 = 0.6;
 /// 1. **Corridor**: the band `y ∈ [c − w/2, c + w/2]` with `w` =
 ///    `corridor_width_m` (default 3.0 m: the widest preset, 2.22 m, plus
 ///    0.39 m on each side; 3.5 m would also keep the paper's side safe
-///    distance d1s = d3s = 0.5 m free on each side) and `c` drawn from `corridor_center_y_m` (default 8.6 to
-///    9.4 m) is free of every obstacle over the whole road, moving ones over
-///    their whole path. An obstacle whose drawn centre lies above `c` is put
+///    distance d1s = d3s = 0.5 m free on each side) and `c` drawn from
+///    `corridor_center_y_m` (default 8.6 to 9.4 m) is free of every
+///    obstacle over the whole road, moving ones over their whole path. An obstacle whose drawn centre lies above `c` is put
 ///    above the band, else below it (the other side when its own has no
 ///    room for `obstacle_width_m[0]`), and thinned to the room there.
 /// 2. **Start**: no obstacle begins less than `start_clearance_m` (default
