@@ -26,14 +26,11 @@ impl Beam {
     /// opening `half_angle_rad` (radians, below π/2).
     #[inline]
     pub fn new(origin: [f64; 2], angle_rad: f64, half_angle_rad: f64) -> Beam {
-        let (s, c) = angle_rad.sin_cos();
-        let (sr, cr) = (angle_rad - half_angle_rad).sin_cos();
-        let (sl, cl) = (angle_rad + half_angle_rad).sin_cos();
         Beam {
             origin,
-            right: [cr, sr],
-            left: [cl, sl],
-            axis: [c, s],
+            right: right_edge(angle_rad, half_angle_rad),
+            left: left_edge(angle_rad, half_angle_rad),
+            axis: unit(angle_rad),
         }
     }
 
@@ -67,50 +64,60 @@ impl Beam {
                 vertices[0]
             };
             let e = [b[0] - a[0], b[1] - a[1]];
-            // Constraints cross(right, p) >= 0 and cross(p, left) >= 0 with
-            // p(t) = rel + t e, linear in t.
-            let (mut t0, mut t1) = (0.0f64, 1.0f64);
-            for (c0, c1) in [
-                (cross(self.right, rel), cross(self.right, e)),
-                (-cross(self.left, rel), -cross(self.left, e)),
-            ] {
-                // c0 + c1 t >= 0
-                if c1.abs() < 1e-15 {
-                    if c0 < 0.0 {
-                        t0 = 1.0;
-                        t1 = 0.0;
-                    }
-                } else {
-                    let t = -c0 / c1;
-                    if c1 > 0.0 {
-                        t0 = t0.max(t);
-                    } else {
-                        t1 = t1.min(t);
-                    }
-                }
+            if let Some(d) = self.edge_distance(rel, e) {
+                best = best.min(d);
             }
-            if t0 > t1 {
-                continue;
-            }
-            let ee = e[0] * e[0] + e[1] * e[1];
-            let t_star = if ee > 0.0 {
-                (-(rel[0] * e[0] + rel[1] * e[1]) / ee).clamp(t0, t1)
-            } else {
-                t0
-            };
-            let p = [rel[0] + t_star * e[0], rel[1] + t_star * e[1]];
-            // The wedge test above also admits the opposite wedge only when
-            // β >= 90°; ahead-of-sensor check for safety.
-            if p[0] * self.axis[0] + p[1] * self.axis[1] < 0.0 {
-                continue;
-            }
-            best = best.min((p[0] * p[0] + p[1] * p[1]).sqrt());
         }
         if inside {
             0.0
         } else {
             best
         }
+    }
+
+    /// Distance to the nearest point inside the wedge of the front-facing
+    /// edge from `rel` (its first vertex relative to the origin, metres)
+    /// along `e` (metres), or `None` when no point of it is inside.
+    #[inline]
+    fn edge_distance(&self, rel: [f64; 2], e: [f64; 2]) -> Option<f64> {
+        // Constraints cross(right, p) >= 0 and cross(p, left) >= 0 with
+        // p(t) = rel + t e, linear in t.
+        let (mut t0, mut t1) = (0.0f64, 1.0f64);
+        for (c0, c1) in [
+            right_terms(self.right, rel, e),
+            left_terms(self.left, rel, e),
+        ] {
+            // c0 + c1 t >= 0
+            if c1.abs() < PARALLEL {
+                if c0 < 0.0 {
+                    t0 = 1.0;
+                    t1 = 0.0;
+                }
+            } else {
+                let t = -c0 / c1;
+                if c1 > 0.0 {
+                    t0 = t0.max(t);
+                } else {
+                    t1 = t1.min(t);
+                }
+            }
+        }
+        if t0 > t1 {
+            return None;
+        }
+        let ee = e[0] * e[0] + e[1] * e[1];
+        let t_star = if ee > 0.0 {
+            projection(rel, e, ee).clamp(t0, t1)
+        } else {
+            t0
+        };
+        let p = [rel[0] + t_star * e[0], rel[1] + t_star * e[1]];
+        // The wedge test above also admits the opposite wedge only when
+        // β >= 90°; ahead-of-sensor check for safety.
+        if dot(p, self.axis) < 0.0 {
+            return None;
+        }
+        Some(norm(p))
     }
 
     fn distance_to_circle(&self, c: [f64; 2], r: f64) -> f64 {
@@ -135,9 +142,372 @@ impl Beam {
     }
 }
 
+/// Relative error bound, per metre of the vectors involved, of the cheap
+/// direction vectors of a [`SensorBeam`] against the exact ones of a
+/// [`Beam`]. They differ by a few 1e-15 (a handful of roundings of angles
+/// below 25 rad and of unit vectors); this is a thousand times that.
+const DIRECTION_TOLERANCE: f64 = 1e-12;
+
+/// Largest |angle| (radians) of a heading or a mount for which a
+/// [`SensorBeam`] uses its cheap directions (within [`DIRECTION_TOLERANCE`]).
+pub(crate) const CHEAP_ANGLE_LIMIT: f64 = 10.0;
+
+/// Margin of the culls, metres: a polygon is skipped only when a lower bound
+/// of its distance exceeds the limit by more than this, or all its vertices
+/// lie this far outside one edge of the wedge by the cheap directions.
+pub(crate) const CULL_MARGIN_M: f64 = 1e-9;
+
+/// Outcome of the cheap evaluation of one edge.
+enum Cheap {
+    /// Certainly no point of the edge is inside the wedge.
+    Skip,
+    /// The exact distance, computed with the very operations of
+    /// [`Beam::edge_distance`].
+    Distance(f64),
+    /// Too close to call: evaluate with the exact directions.
+    Unsure,
+}
+
+/// A clip bound of the parameter t on an edge: a constant (0 or 1, or the
+/// empty interval's) or the root of a wedge-edge constraint.
+#[derive(Clone, Copy)]
+struct TBound {
+    /// The value by the cheap directions.
+    value: f64,
+    /// Bound of its difference from the exact value.
+    slack: f64,
+    /// 0: constant (exact), 1: right edge, 2: left edge.
+    source: u8,
+}
+
+impl TBound {
+    const fn constant(value: f64) -> Self {
+        TBound {
+            value,
+            slack: 0.0,
+            source: 0,
+        }
+    }
+    fn lo(&self) -> f64 {
+        self.value - self.slack
+    }
+    fn hi(&self) -> f64 {
+        self.value + self.slack
+    }
+}
+
+/// The beam of one sensor for one reading, giving exactly the distances of
+/// [`Beam::new`]`(origin, angle_rad, half_angle_rad)` at a fraction of the
+/// cost: its wedge directions come from the mount's directions in the body
+/// frame rotated by the heading (a few multiplications), and every decision
+/// of the exact algorithm is taken with them only when the tolerance
+/// [`DIRECTION_TOLERANCE`] cannot change it; a distance that depends on a
+/// wedge edge (the nearest point lies on it) is computed with that edge's
+/// exact direction, built on first use. Anything too close to call falls
+/// back to the exact beam.
+#[derive(Debug, Clone)]
+pub(crate) struct SensorBeam {
+    origin: [f64; 2],
+    angle_rad: f64,
+    half_angle_rad: f64,
+    /// The cheap directions (right, left, axis) are within tolerance.
+    cheap_ok: bool,
+    cheap: [[f64; 2]; 3],
+    exact: [Option<[f64; 2]>; 3],
+}
+
+impl SensorBeam {
+    /// The beam at `origin` (metres) along `angle_rad` with half opening
+    /// `half_angle_rad`; `cheap` holds its right edge, left edge and axis by
+    /// another computation, within [`DIRECTION_TOLERANCE`] of the exact ones
+    /// (ignored, and the exact beam used throughout, when `None`).
+    #[inline]
+    pub(crate) fn new(
+        origin: [f64; 2],
+        angle_rad: f64,
+        half_angle_rad: f64,
+        cheap: Option<[[f64; 2]; 3]>,
+    ) -> Self {
+        SensorBeam {
+            origin,
+            angle_rad,
+            half_angle_rad,
+            cheap_ok: cheap.is_some(),
+            cheap: cheap.unwrap_or([[0.0; 2]; 3]),
+            exact: [None; 3],
+        }
+    }
+
+    /// The exact direction `which` (0 right, 1 left, 2 axis), as [`Beam::new`]
+    /// computes it.
+    #[inline]
+    fn exact_direction(&mut self, which: usize) -> [f64; 2] {
+        let (angle, half) = (self.angle_rad, self.half_angle_rad);
+        *self.exact[which].get_or_insert_with(|| match which {
+            0 => right_edge(angle, half),
+            1 => left_edge(angle, half),
+            _ => unit(angle),
+        })
+    }
+
+    /// The exact beam.
+    fn beam(&mut self) -> Beam {
+        Beam {
+            origin: self.origin,
+            right: self.exact_direction(0),
+            left: self.exact_direction(1),
+            axis: self.exact_direction(2),
+        }
+    }
+
+    /// Exactly [`Beam::distance_to`], or `f64::INFINITY` for a polygon
+    /// whose distance certainly exceeds `limit` (metres) or that certainly
+    /// lies outside the wedge: such a body cannot lower a reading that is
+    /// already `limit` or clamped to it.
+    #[inline]
+    pub(crate) fn distance_to(&mut self, shape: &ConvexShape, limit: f64) -> f64 {
+        match shape {
+            ConvexShape::Polygon {
+                vertices, normals, ..
+            } => self.distance_to_polygon(vertices, normals, limit),
+            ConvexShape::Circle { center, radius } => self.distance_to_circle(*center, *radius),
+        }
+    }
+
+    fn distance_to_polygon(
+        &mut self,
+        vertices: &[[f64; 2]],
+        normals: &[[f64; 2]],
+        limit: f64,
+    ) -> f64 {
+        let o = self.origin;
+        // Culls: the signed distance beyond any edge line bounds the
+        // distance from below (their largest is `point_distance_lower_bound`),
+        // and a polygon with every vertex beyond one wedge edge reads nothing.
+        let cutoff = limit + CULL_MARGIN_M;
+        let mut lb = f64::NEG_INFINITY;
+        for (a, nrm) in vertices.iter().zip(normals) {
+            let beyond = -(nrm[0] * (a[0] - o[0]) + nrm[1] * (a[1] - o[1]));
+            if beyond > cutoff {
+                return f64::INFINITY;
+            }
+            lb = lb.max(beyond);
+        }
+        if self.cheap_ok && lb > CULL_MARGIN_M {
+            let [right, left, _] = self.cheap;
+            let (mut right_of, mut left_of) = (true, true);
+            for a in vertices {
+                let rel = [a[0] - o[0], a[1] - o[1]];
+                right_of &= cross(right, rel) < -CULL_MARGIN_M;
+                left_of &= cross(rel, left) < -CULL_MARGIN_M;
+                if !(right_of || left_of) {
+                    break;
+                }
+            }
+            if right_of || left_of {
+                return f64::INFINITY;
+            }
+        }
+        // As `Beam::distance_to_polygon`, edge by edge.
+        let n = vertices.len();
+        let mut best = f64::INFINITY;
+        let mut inside = true;
+        for (i, (&a, &nrm)) in vertices.iter().zip(normals).enumerate() {
+            let rel = [a[0] - o[0], a[1] - o[1]];
+            if nrm[0] * rel[0] + nrm[1] * rel[1] >= 0.0 {
+                continue;
+            }
+            inside = false;
+            let b = if i + 1 < n {
+                vertices[i + 1]
+            } else {
+                vertices[0]
+            };
+            let e = [b[0] - a[0], b[1] - a[1]];
+            let d = match self.cheap_edge(rel, e) {
+                Cheap::Skip => None,
+                Cheap::Distance(d) => Some(d),
+                Cheap::Unsure => self.beam().edge_distance(rel, e),
+            };
+            if let Some(d) = d {
+                best = best.min(d);
+            }
+        }
+        if inside {
+            0.0
+        } else {
+            best
+        }
+    }
+
+    /// [`Beam::edge_distance`] by the cheap directions where they certainly
+    /// agree with the exact ones.
+    #[inline]
+    fn cheap_edge(&mut self, rel: [f64; 2], e: [f64; 2]) -> Cheap {
+        if !self.cheap_ok {
+            return Cheap::Unsure;
+        }
+        let tol_rel = DIRECTION_TOLERANCE * (rel[0].abs() + rel[1].abs());
+        let tol_e = DIRECTION_TOLERANCE * (e[0].abs() + e[1].abs());
+        // t0 = max(0, roots of lower bounds), t1 = min(1, roots of upper
+        // bounds), each kept only when it is the extreme whatever the exact
+        // roots within their slack.
+        let mut t0 = TBound::constant(0.0);
+        let mut t1 = TBound::constant(1.0);
+        for source in [1u8, 2] {
+            let (c0, c1) = if source == 1 {
+                right_terms(self.cheap[0], rel, e)
+            } else {
+                left_terms(self.cheap[1], rel, e)
+            };
+            let a1 = c1.abs();
+            if a1 - tol_e >= PARALLEL {
+                let t = -c0 / c1;
+                let b = TBound {
+                    value: t,
+                    slack: 2.0 * ((tol_rel + t.abs() * tol_e) / (a1 - tol_e) + 1e-15 * t.abs()),
+                    source,
+                };
+                if c1 > 0.0 {
+                    if b.lo() > t0.hi() {
+                        t0 = b;
+                    } else if b.hi() >= t0.lo() {
+                        return Cheap::Unsure;
+                    }
+                } else if b.hi() < t1.lo() {
+                    t1 = b;
+                } else if b.lo() <= t1.hi() {
+                    return Cheap::Unsure;
+                }
+            } else if a1 + tol_e < PARALLEL {
+                // Parallel: the interval empties when the edge is outside.
+                if c0 < -tol_rel {
+                    return Cheap::Skip;
+                }
+                if c0 <= tol_rel {
+                    return Cheap::Unsure;
+                }
+            } else {
+                return Cheap::Unsure;
+            }
+        }
+        if t0.lo() > t1.hi() {
+            return Cheap::Skip;
+        }
+        if t0.hi() > t1.lo() {
+            return Cheap::Unsure;
+        }
+        let ee = e[0] * e[0] + e[1] * e[1];
+        if !(ee > 0.0) {
+            return Cheap::Unsure;
+        }
+        // `clamp(proj, t0, t1)` as `f64::clamp` takes it.
+        let proj = projection(rel, e, ee);
+        let chosen = if proj < t0.lo() {
+            t0
+        } else if proj >= t0.hi() && proj <= t1.lo() {
+            TBound::constant(proj)
+        } else if proj > t1.hi() {
+            t1
+        } else {
+            return Cheap::Unsure;
+        };
+        let t_star = match chosen.source {
+            0 => chosen.value,
+            1 => {
+                let (c0, c1) = right_terms(self.exact_direction(0), rel, e);
+                -c0 / c1
+            }
+            _ => {
+                let (c0, c1) = left_terms(self.exact_direction(1), rel, e);
+                -c0 / c1
+            }
+        };
+        let p = [rel[0] + t_star * e[0], rel[1] + t_star * e[1]];
+        let ahead = dot(p, self.cheap[2]);
+        let tol_p = DIRECTION_TOLERANCE * (p[0].abs() + p[1].abs());
+        let behind = if ahead >= tol_p {
+            false
+        } else if ahead < -tol_p {
+            true
+        } else {
+            dot(p, self.exact_direction(2)) < 0.0
+        };
+        if behind {
+            Cheap::Skip
+        } else {
+            Cheap::Distance(norm(p))
+        }
+    }
+
+    fn distance_to_circle(&mut self, c: [f64; 2], r: f64) -> f64 {
+        let rel = [c[0] - self.origin[0], c[1] - self.origin[1]];
+        let d = (rel[0] * rel[0] + rel[1] * rel[1]).sqrt();
+        if d <= r {
+            return 0.0;
+        }
+        let tol = DIRECTION_TOLERANCE * (rel[0].abs() + rel[1].abs());
+        if self.cheap_ok && cross(self.cheap[0], rel) > tol && cross(rel, self.cheap[1]) > tol {
+            return d - r;
+        }
+        self.beam().distance_to_circle(c, r)
+    }
+}
+
 #[inline]
 fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
     a[0] * b[1] - a[1] * b[0]
+}
+
+#[inline]
+fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[0] + a[1] * b[1]
+}
+
+#[inline]
+fn norm(p: [f64; 2]) -> f64 {
+    (p[0] * p[0] + p[1] * p[1]).sqrt()
+}
+
+/// `|c1|` below this counts as an edge parallel to a wedge edge.
+const PARALLEL: f64 = 1e-15;
+
+/// The unit vector at `angle_rad`.
+#[inline]
+fn unit(angle_rad: f64) -> [f64; 2] {
+    let (s, c) = angle_rad.sin_cos();
+    [c, s]
+}
+
+/// The right edge of the wedge at `angle_rad` (axis rotated by −β).
+#[inline]
+fn right_edge(angle_rad: f64, half_angle_rad: f64) -> [f64; 2] {
+    unit(angle_rad - half_angle_rad)
+}
+
+/// The left edge of the wedge at `angle_rad` (axis rotated by +β).
+#[inline]
+fn left_edge(angle_rad: f64, half_angle_rad: f64) -> [f64; 2] {
+    unit(angle_rad + half_angle_rad)
+}
+
+/// `(c0, c1)` of the right-edge constraint `c0 + c1 t >= 0` on
+/// `rel + t e`.
+#[inline]
+fn right_terms(right: [f64; 2], rel: [f64; 2], e: [f64; 2]) -> (f64, f64) {
+    (cross(right, rel), cross(right, e))
+}
+
+/// `(c0, c1)` of the left-edge constraint.
+#[inline]
+fn left_terms(left: [f64; 2], rel: [f64; 2], e: [f64; 2]) -> (f64, f64) {
+    (-cross(left, rel), -cross(left, e))
+}
+
+/// Parameter of the point of the line `rel + t e` nearest the origin.
+#[inline]
+fn projection(rel: [f64; 2], e: [f64; 2], ee: f64) -> f64 {
+    -(rel[0] * e[0] + rel[1] * e[1]) / ee
 }
 
 #[cfg(test)]

@@ -3,7 +3,9 @@
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
 
+#[cfg(doc)]
 use super::cone::Beam;
+use super::cone::{SensorBeam, CHEAP_ANGLE_LIMIT, CULL_MARGIN_M};
 use crate::vehicle::VehicleSpec;
 use crate::world::{ConvexShape, World};
 
@@ -176,34 +178,31 @@ impl SensorConfig {
     }
 }
 
-/// Margin of the exact culls, metres: a body is skipped without the exact
-/// beam test only when a lower bound of its distance exceeds the reading so
-/// far by more than this, or when all its vertices lie this far outside the
-/// wedge (by directions that may differ from the beam's exact ones in the
-/// last bits, about 1e-15 rad). Far above the rounding of either test, so a
-/// skip never changes a reading.
-const CULL_MARGIN_M: f64 = 1e-9;
-
-/// Unit vectors of a mount's beam in the body frame (axis, then the wedge's
-/// right and left edges), for the cheap culls only: the readings use the
-/// exact [`Beam`].
+/// Unit vectors of a mount's beam in the body frame (the wedge's right and
+/// left edges, then the axis), kept with the angles they were computed for.
+/// Rotated by the heading they are within a few 1e-15 of the exact
+/// directions of [`Beam`], close enough for [`SensorBeam`] to take every
+/// decision with them that they cannot change.
 #[derive(Debug, Clone, Copy)]
 struct MountDirections {
     angle_bits: u64,
     half_angle_bits: u64,
     right: [f64; 2],
     left: [f64; 2],
+    axis: [f64; 2],
 }
 
 impl MountDirections {
     fn new(angle_rad: f64, half_angle_rad: f64) -> Self {
         let (sr, cr) = (angle_rad - half_angle_rad).sin_cos();
         let (sl, cl) = (angle_rad + half_angle_rad).sin_cos();
+        let (sa, ca) = angle_rad.sin_cos();
         MountDirections {
             angle_bits: angle_rad.to_bits(),
             half_angle_bits: half_angle_rad.to_bits(),
             right: [cr, sr],
             left: [cl, sl],
+            axis: [ca, sa],
         }
     }
 }
@@ -213,22 +212,9 @@ fn rotate(v: [f64; 2], s: f64, c: f64) -> [f64; 2] {
     [c * v[0] - s * v[1], s * v[0] + c * v[1]]
 }
 
-/// True when every vertex lies more than [`CULL_MARGIN_M`] outside one edge
-/// of the wedge at `origin` with edge directions `right` and `left`: the
-/// exact beam then finds nothing of the polygon (each front-facing edge has
-/// an empty clip interval).
-#[inline]
-fn outside_wedge(vertices: &[[f64; 2]], origin: [f64; 2], right: [f64; 2], left: [f64; 2]) -> bool {
-    let (mut right_of, mut left_of) = (true, true);
-    for v in vertices {
-        let rel = [v[0] - origin[0], v[1] - origin[1]];
-        // Inside the right edge: cross(right, rel) >= 0.
-        right_of &= right[0] * rel[1] - right[1] * rel[0] < -CULL_MARGIN_M;
-        // Inside the left edge: cross(rel, left) >= 0.
-        left_of &= rel[0] * left[1] - rel[1] * left[0] < -CULL_MARGIN_M;
-    }
-    right_of || left_of
-}
+/// Bodies near enough to be seen that a reading sorts by distance; beyond
+/// that many, every active body is considered in index order.
+const NEAR_CAPACITY: usize = 32;
 
 /// The 12 sensors of one vehicle.
 #[derive(Debug, Clone)]
@@ -239,7 +225,10 @@ pub struct UltrasonicArray {
     offsets: [[f64; 2]; SENSOR_COUNT],
     /// Largest distance of a mount from the body centre, metres.
     max_offset: f64,
-    /// Beam directions of the mounts for the culls.
+    /// Distance of each mount from the body centre plus a margin far above
+    /// rounding, metres.
+    reaches: [f64; SENSOR_COUNT],
+    /// Beam directions of the mounts in the body frame.
     directions: [MountDirections; SENSOR_COUNT],
 }
 
@@ -252,6 +241,7 @@ impl UltrasonicArray {
             .iter()
             .map(|o| (o[0] * o[0] + o[1] * o[1]).sqrt())
             .fold(0.0, f64::max);
+        let reaches = offsets.map(|o| o[0].hypot(o[1]) + 1e-6);
         let directions = config
             .layout
             .map(|m| MountDirections::new(m.angle_rad, config.half_angle_rad));
@@ -259,6 +249,7 @@ impl UltrasonicArray {
             config,
             offsets,
             max_offset,
+            reaches,
             directions,
         }
     }
@@ -293,7 +284,11 @@ impl UltrasonicArray {
         // of the vehicle's sensor envelope and, for polygons, whose edge
         // lines do too (every mount is within `max_offset` of the centre).
         let reach = cfg.max_range_m + self.max_offset;
-        let mut near: [usize; 64] = [0; 64];
+        // With a lower bound of their distance from the centre, nearest
+        // first: a body whose bound, less the mount's distance from the
+        // centre, exceeds the reading so far cannot lower it, nor can any
+        // after it.
+        let mut near = [(0.0f64, 0usize); NEAR_CAPACITY];
         let mut count = 0;
         let mut overflow = false;
         for (i, body) in world.bodies.iter().enumerate() {
@@ -302,76 +297,78 @@ impl UltrasonicArray {
             }
             let (bc, br) = body.shape.bounding_circle();
             let d = ((bc[0] - center[0]).powi(2) + (bc[1] - center[1]).powi(2)).sqrt();
-            let within = d - br <= reach;
-            if !within {
+            let mut bound = d - br;
+            if bound > reach {
                 continue;
             }
-            if matches!(body.shape, ConvexShape::Polygon { .. })
-                && body.shape.point_distance_lower_bound(center) > reach + CULL_MARGIN_M
-            {
-                continue;
+            if matches!(body.shape, ConvexShape::Polygon { .. }) {
+                let edges = body.shape.point_distance_lower_bound(center);
+                if edges > reach + CULL_MARGIN_M {
+                    continue;
+                }
+                bound = bound.max(edges);
             }
             if count < near.len() {
-                near[count] = i;
+                let mut j = count;
+                while j > 0 && near[j - 1].0 > bound {
+                    near[j] = near[j - 1];
+                    j -= 1;
+                }
+                near[j] = (bound, i);
                 count += 1;
             } else {
                 overflow = true;
             }
         }
-        for (k, ((mount, off), dirs)) in cfg
+        for (k, (((mount, off), dirs), reach_k)) in cfg
             .layout
             .iter()
             .zip(&self.offsets)
             .zip(&self.directions)
+            .zip(&self.reaches)
             .enumerate()
         {
             let origin = [
                 center[0] + c * off[0] - s * off[1],
                 center[1] + s * off[0] + c * off[1],
             ];
-            // The culling directions hold for this mount unless the
-            // configuration was edited since.
-            let cull_dirs = (dirs.angle_bits == mount.angle_rad.to_bits()
-                && dirs.half_angle_bits == cfg.half_angle_rad.to_bits())
-            .then(|| (rotate(dirs.right, s, c), rotate(dirs.left, s, c)));
-            // Built on first use: its trigonometry is the costly part.
-            let mut beam: Option<Beam> = None;
+            // The body-frame directions hold for this mount unless the
+            // configuration was edited since, and are close to the exact
+            // ones for angles of a sane size.
+            let cheap = (dirs.angle_bits == mount.angle_rad.to_bits()
+                && dirs.half_angle_bits == cfg.half_angle_rad.to_bits()
+                && heading.abs() <= CHEAP_ANGLE_LIMIT
+                && mount.angle_rad.abs() <= CHEAP_ANGLE_LIMIT)
+                .then(|| {
+                    [
+                        rotate(dirs.right, s, c),
+                        rotate(dirs.left, s, c),
+                        rotate(dirs.axis, s, c),
+                    ]
+                });
+            // Every point is within the mount's distance from the centre of
+            // its distance from the sensor (plus rounding, far below 1e-6 m).
+            let reach_k = *reach_k;
+            let mut beam =
+                SensorBeam::new(origin, heading + mount.angle_rad, cfg.half_angle_rad, cheap);
             let mut best = f64::INFINITY;
-            let mut consider = |body: &crate::world::Body| {
+            let mut consider = |best: &mut f64, body: &crate::world::Body| {
                 let (bc, br) = body.shape.bounding_circle();
                 let d = ((bc[0] - origin[0]).powi(2) + (bc[1] - origin[1]).powi(2)).sqrt();
                 let limit = best.min(cfg.max_range_m);
-                let may_see = d - br < limit;
-                if !may_see {
-                    return;
+                if d - br < limit {
+                    *best = best.min(beam.distance_to(&body.shape, limit));
                 }
-                if let ConvexShape::Polygon { vertices, .. } = &body.shape {
-                    // Nothing of the body can be nearer than its distance
-                    // from the sensor: a body beyond the limit cannot
-                    // change the reading.
-                    let lb = body.shape.point_distance_lower_bound(origin);
-                    if lb > limit + CULL_MARGIN_M {
-                        return;
-                    }
-                    // A body clearly outside the wedge (the sensor clearly
-                    // outside it) reads nothing.
-                    if let Some((right, left)) = cull_dirs {
-                        if lb > CULL_MARGIN_M && outside_wedge(vertices, origin, right, left) {
-                            return;
-                        }
-                    }
-                }
-                let beam = beam.get_or_insert_with(|| {
-                    Beam::new(origin, heading + mount.angle_rad, cfg.half_angle_rad)
-                });
-                best = best.min(beam.distance_to(&body.shape));
             };
             if overflow {
-                world.active().for_each(&mut consider);
+                world.active().for_each(|body| consider(&mut best, body));
             } else {
-                near[..count]
-                    .iter()
-                    .for_each(|&i| consider(&world.bodies[i]));
+                for &(bound, i) in &near[..count] {
+                    if bound - reach_k > best.min(cfg.max_range_m) + CULL_MARGIN_M {
+                        break;
+                    }
+                    consider(&mut best, &world.bodies[i]);
+                }
             }
             let mut reading = best.clamp(cfg.min_range_m, cfg.max_range_m);
             if cfg.noise_std_m > 0.0 && reading < cfg.max_range_m {
