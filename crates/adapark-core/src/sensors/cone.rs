@@ -594,6 +594,78 @@ mod tests {
         }
     }
 
+    /// The cheap directions as the sensor array makes them: body-frame
+    /// directions rotated by the heading.
+    fn cheap_directions(heading: f64, mount: f64, half: f64) -> [[f64; 2]; 3] {
+        let (s, c) = heading.sin_cos();
+        let rot = |a: f64| {
+            let (sa, ca) = a.sin_cos();
+            [c * ca - s * sa, s * ca + c * sa]
+        };
+        [rot(mount - half), rot(mount + half), rot(mount)]
+    }
+
+    #[test]
+    fn sensor_beam_is_the_exact_beam_bit_for_bit() {
+        let mut seed = 424242u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64) / ((1u64 << 53) as f64)
+        };
+        let mounts = [0.0, 0.5, -1.0, 1.5, 3.0, -2.6];
+        let (mut finite, mut on_edge) = (0, 0);
+        for i in 0..40_000 {
+            let heading = (rnd() - 0.5) * 2.0 * std::f64::consts::PI;
+            let mount = mounts[i % mounts.len()];
+            let half = 0.05 + rnd() * 0.5;
+            let origin = [rnd() * 10.0, rnd() * 10.0];
+            let angle = heading + mount;
+            let exact = Beam::new(origin, angle, half);
+            // Boxes placed along the wedge edges and the axis, some of them
+            // aligned with an edge, so that nearest points often lie on a
+            // wedge edge or close to the decisions' thresholds.
+            let along = [angle - half, angle + half, angle][i % 3];
+            let r = 0.3 + rnd() * 6.0;
+            let center = [origin[0] + r * along.cos(), origin[1] + r * along.sin()];
+            let box_angle = if i % 4 == 0 { along } else { rnd() * 3.0 };
+            let shape = if i % 7 == 0 {
+                ConvexShape::Circle {
+                    center,
+                    radius: 0.05 + rnd(),
+                }
+            } else {
+                ConvexShape::from_spec(&ShapeSpec::Box {
+                    center,
+                    size: [0.1 + rnd() * 4.0, 0.1 + rnd() * 2.0],
+                    angle_rad: box_angle,
+                })
+                .unwrap()
+            };
+            let want = exact.distance_to(&shape);
+            let cheap = Some(cheap_directions(heading, mount, half));
+            let mut beam = SensorBeam::new(origin, angle, half, cheap);
+            let limit = if i % 2 == 0 { f64::INFINITY } else { r };
+            let got = beam.distance_to(&shape, limit);
+            if want < limit {
+                assert_eq!(got.to_bits(), want.to_bits(), "case {i}: {got} vs {want}");
+            } else {
+                assert!(got >= limit, "case {i}: {got} below the limit {limit}");
+            }
+            // Without cheap directions it is the exact beam throughout.
+            let mut plain = SensorBeam::new(origin, angle, half, None);
+            let got = plain.distance_to(&shape, f64::INFINITY);
+            assert_eq!(got.to_bits(), want.to_bits(), "case {i} (exact)");
+            if want.is_finite() {
+                finite += 1;
+                on_edge += usize::from(beam.exact[0].is_some() || beam.exact[1].is_some());
+            }
+        }
+        // The cases do exercise both kinds of nearest point.
+        assert!(finite > 10_000 && on_edge > 2_000, "{finite} {on_edge}");
+    }
+
     #[test]
     fn circle_inside_and_beside_the_beam() {
         let beam = Beam::new([0.0, 0.0], 0.0, 0.3);
