@@ -133,6 +133,10 @@ pub struct NativeBatch {
     low: Vec<f32>,
     high: Vec<f32>,
     batch: Batch,
+    /// A fresh episode of the fixed scenario and the batch's vehicle, which
+    /// new episodes of that vehicle copy (`Episode::reseeded`) instead of
+    /// building; `None` for generated scenarios.
+    template: Option<Episode>,
     records: Vec<LaneRecord>,
     results: Vec<LaneStep>,
     obs: Py<PyArray2<f32>>,
@@ -195,7 +199,8 @@ impl NativeBatch {
         let config = episode_config(&args.config_json)?;
         // Fail at construction, not at the first reset, on a bad vehicle or
         // a start pose that overlaps an obstacle.
-        Episode::new(source.get(0)?, args.vehicle.spec()?, config.clone(), 0)?;
+        let probe = Episode::new(source.get(0)?, args.vehicle.spec()?, config.clone(), 0)?;
+        let template = matches!(source, ScenarioSource::Fixed(_)).then_some(probe);
         let n = args.num_lanes;
         Ok(NativeBatch {
             source,
@@ -204,6 +209,7 @@ impl NativeBatch {
             low,
             high,
             batch: Batch::default(),
+            template,
             records: Vec::new(),
             results: vec![LaneStep::default(); n],
             obs: PyArray2::zeros(py, [n, OBS_SIZE], false).unbind(),
@@ -234,6 +240,17 @@ impl NativeBatch {
     /// A new episode for a lane, with the initial factors and η of an
     /// `initial_k` action when given.
     fn episode(&self, seed: u64, vehicle: &VehicleArg, initial: Option<&[f32]>) -> Result<Episode> {
+        let spec = vehicle.spec()?;
+        if initial.is_none() {
+            if let Some(ep) = self
+                .template
+                .as_ref()
+                .filter(|t| t.vehicle == spec)
+                .and_then(|t| t.reseeded(seed))
+            {
+                return Ok(ep);
+            }
+        }
         let mut config = self.config.clone();
         if let Some(a) = initial {
             for i in 0..3 {
@@ -241,12 +258,7 @@ impl NativeBatch {
                 config.planner.eta[i] = a[3 + i] as f64;
             }
         }
-        Ok(Episode::new(
-            self.source.get(seed)?,
-            vehicle.spec()?,
-            config,
-            seed,
-        )?)
+        Ok(Episode::new(self.source.get(seed)?, spec, config, seed)?)
     }
 
     /// New episodes, one per `(seed, vehicle)`, built with the GIL released
@@ -393,10 +405,8 @@ impl NativeBatch {
     /// `restart`, which take their new episode instead (reward 0, flags
     /// false, the new episode's first observation).
     ///
-    /// The core steps whole batches, so a restarted lane is stepped as a
-    /// throw-away copy of its new episode and then replaced by the episode:
-    /// one wasted tick per restart, against a step of the core's engine
-    /// whatever lanes restart.
+    /// The core steps every other lane (`Batch::step_except`); a restarted
+    /// lane is not stepped.
     fn advance(
         &mut self,
         py: Python<'_>,
@@ -427,11 +437,6 @@ impl NativeBatch {
             }
             self.batch.lanes = fresh;
         }
-        if stepping {
-            for (i, ep) in &restart {
-                self.batch.lanes[*i] = ep.clone();
-            }
-        }
         let obs = self.obs.bind(py).clone();
         let mut rw = obs.try_readwrite().map_err(borrow_error)?;
         let out = rw.as_slice_mut().map_err(borrow_error)?;
@@ -452,7 +457,8 @@ impl NativeBatch {
                 };
             let batch = &mut self.batch;
             let results = &mut self.results;
-            py.detach(|| batch.step(&controls, ticks, out, results))?;
+            let skip = &restarting;
+            py.detach(|| batch.step_except(&controls, ticks, out, results, skip))?;
         }
         for (i, ep) in restart {
             ep.observe(&mut out[i * OBS_SIZE..(i + 1) * OBS_SIZE]);
@@ -922,6 +928,7 @@ impl NativeBatch {
             low: self.low.clone(),
             high: self.high.clone(),
             batch: self.batch.clone(),
+            template: self.template.clone(),
             records: self.records.clone(),
             results: self.results.clone(),
             obs: copy_array(py, &self.obs)?,

@@ -12,6 +12,11 @@ use crate::sim::{Control, Episode, Outcome, RewardTerms, SimError, OBS_SIZE};
 /// Fewest lanes for which stepping is spread over threads.
 pub const PARALLEL_MIN_LANES: usize = 64;
 
+/// Fewest lanes rayon gives one task when stepping in parallel: a tick
+/// costs a few microseconds, so smaller tasks would pay more in scheduling
+/// than they balance.
+const LANES_PER_TASK: usize = 16;
+
 /// A batch of episodes.
 #[derive(Debug, Clone, Default)]
 pub struct Batch {
@@ -56,6 +61,20 @@ impl Batch {
         obs: &mut [f32],
         out: &mut [LaneStep],
     ) -> Result<(), SimError> {
+        self.step_except(controls, ticks, obs, out, &[])
+    }
+
+    /// [`step`](Self::step), leaving alone the lanes flagged in `skip`
+    /// (their observation rows and results are not written; a `skip`
+    /// shorter than the batch leaves the remaining lanes stepped).
+    pub fn step_except(
+        &mut self,
+        controls: &[Control],
+        ticks: u32,
+        obs: &mut [f32],
+        out: &mut [LaneStep],
+        skip: &[bool],
+    ) -> Result<(), SimError> {
         let n = self.lanes.len();
         if controls.len() != n || out.len() != n || obs.len() != n * OBS_SIZE {
             return Err(SimError::BadAction(format!(
@@ -66,27 +85,32 @@ impl Batch {
                 obs.len()
             )));
         }
-        let work = |((lane, control), (o, res)): (
-            (&mut Episode, &Control),
-            (&mut [f32], &mut LaneStep),
+        let work = |(i, ((lane, control), (o, res))): (
+            usize,
+            ((&mut Episode, &Control), (&mut [f32], &mut LaneStep)),
         )|
          -> Result<(), SimError> {
+            if skip.get(i).copied().unwrap_or(false) {
+                return Ok(());
+            }
             *res = step_lane(lane, *control, ticks)?;
             lane.observe(o);
             Ok(())
         };
-        let zipped_par = self
-            .lanes
-            .par_iter_mut()
-            .zip(controls.par_iter())
-            .zip(obs.par_chunks_mut(OBS_SIZE).zip(out.par_iter_mut()));
         if n >= PARALLEL_MIN_LANES {
-            zipped_par.try_for_each(work)
+            self.lanes
+                .par_iter_mut()
+                .zip(controls.par_iter())
+                .zip(obs.par_chunks_mut(OBS_SIZE).zip(out.par_iter_mut()))
+                .enumerate()
+                .with_min_len(LANES_PER_TASK)
+                .try_for_each(work)
         } else {
             self.lanes
                 .iter_mut()
                 .zip(controls.iter())
                 .zip(obs.chunks_mut(OBS_SIZE).zip(out.iter_mut()))
+                .enumerate()
                 .try_for_each(work)
         }
     }

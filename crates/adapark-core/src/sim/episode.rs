@@ -204,6 +204,29 @@ impl Episode {
         Ok(ep)
     }
 
+    /// The episode [`Episode::new`] gives for this episode's scenario,
+    /// vehicle and configuration with `seed`, bit for bit, built by copying
+    /// this one (a small fraction of the cost of `new`): only the generator
+    /// and what it drew at the start (noisy first readings) are redone.
+    /// `None` unless this episode is as `new` left it: not ticked yet (a
+    /// template kept aside for restarts); its public fields must not have
+    /// been edited.
+    pub fn reseeded(&self, seed: u64) -> Option<Episode> {
+        if self.ticks != 0 || self.outcome != Outcome::Running {
+            return None;
+        }
+        let mut ep = self.clone();
+        ep.rng = Pcg64Mcg::seed_from_u64(seed);
+        let sensors = &ep.config.sensors;
+        if sensors.noise_std_m > 0.0 || sensors.dropout_probability > 0.0 {
+            // As `new`: the first readings, then the first trace row.
+            ep.sense();
+            ep.trace.clear();
+            ep.record();
+        }
+        Some(ep)
+    }
+
     /// `self.pose.heading.sin_cos()`, from the cache when it is current
     /// (the pose is public, so the cache is checked, not trusted).
     #[inline]
@@ -652,6 +675,47 @@ mod tests {
             let center = ep.center();
             let off = ep.vehicle.center_offset_m();
             assert_eq!(center, [ep.pose.x + off * c, ep.pose.y + off * s]);
+        }
+    }
+
+    #[test]
+    fn reseeded_copies_are_new_episodes_bit_for_bit() {
+        let scenario = Arc::new(crate::world::embedded("paper-static").unwrap());
+        for noisy in [false, true] {
+            let mut config = EpisodeConfig {
+                record_trace: true,
+                ..Default::default()
+            };
+            if noisy {
+                config.sensors.noise_std_m = 0.05;
+                config.sensors.dropout_probability = 0.05;
+            }
+            let vehicle = preset("golf").unwrap();
+            let template =
+                Episode::new(Arc::clone(&scenario), vehicle.clone(), config.clone(), 0).unwrap();
+            let mut traces = Vec::new();
+            for seed in [1u64, 7, 12345] {
+                let mut a =
+                    Episode::new(Arc::clone(&scenario), vehicle.clone(), config.clone(), seed)
+                        .unwrap();
+                let mut b = template.reseeded(seed).unwrap();
+                assert_eq!(a.readings, b.readings);
+                while a.outcome == Outcome::Running {
+                    let ta = a.tick(Control::Planner(Adaptation::default())).unwrap();
+                    let tb = b.tick(Control::Planner(Adaptation::default())).unwrap();
+                    assert_eq!(ta, tb);
+                }
+                assert_eq!(a.trace, b.trace);
+                assert_eq!(a.metrics, b.metrics);
+                assert_eq!(a.outcome, b.outcome);
+                assert!(
+                    b.reseeded(seed).is_none(),
+                    "a ticked episode is no template"
+                );
+                traces.push(a.trace);
+            }
+            // With noise the seed matters, so the copies did take it.
+            assert_eq!(traces[0] != traces[1], noisy);
         }
     }
 
