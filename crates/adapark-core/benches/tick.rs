@@ -8,8 +8,12 @@
 //!   every sample sees ticks from all phases of an episode.
 //! * `batch/run_to_end`: `Batch::run_to_end` of 256 random scenarios (seeds
 //!   0..256, i20); throughput in ticks executed.
-//! * `batch/step`: one `Batch::step` of 1024 lanes by one tick; finished
-//!   lanes are restarted outside the timed region; throughput in lane-ticks.
+//! * `batch/step/<lanes>`: one `Batch::step` of 256 and of 1024 lanes by one
+//!   tick; finished lanes are restarted outside the timed region; throughput
+//!   in lane-ticks.
+//! * `episode/new` and `episode/reseeded`: starting an episode of the i20
+//!   on `paper-static` with `Episode::new` and by copying a fresh template
+//!   (`Episode::reseeded`, what the vector envs do on a restart).
 //!
 //! `cargo bench -p adapark-core --bench tick`
 
@@ -26,8 +30,8 @@ use criterion::{
     criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion, SamplingMode, Throughput,
 };
 
-/// Lanes of the `batch/step` benchmark.
-const LANES: usize = 1024;
+/// Lane counts of the `batch/step` benchmark.
+const LANES: [usize; 2] = [256, 1024];
 
 /// The planner with its default adaptation input, as `Batch::run_to_end` uses.
 fn planner() -> Control {
@@ -125,35 +129,72 @@ fn bench_batch(c: &mut Criterion) {
         );
     });
 
-    // step: 1024 lanes, one tick each; finished lanes restart untimed.
-    let fresh_lanes = random_lanes(LANES as u64);
-    let mut batch = Batch::new(fresh_lanes.clone());
-    let controls = vec![planner(); LANES];
-    let mut obs = vec![0f32; LANES * OBS_SIZE];
-    let mut out = vec![LaneStep::default(); LANES];
+    // step: one tick of every lane; finished lanes restart untimed.
     group.sampling_mode(SamplingMode::Auto);
     group.sample_size(20);
     group.measurement_time(Duration::from_secs(5));
-    group.throughput(Throughput::Elements(LANES as u64));
-    group.bench_function("step/1024", |b| {
-        b.iter_custom(|iters| {
-            let mut total = Duration::ZERO;
-            let mut errors = 0u64;
-            for _ in 0..iters {
-                for (lane, fresh) in batch.lanes.iter_mut().zip(&fresh_lanes) {
-                    if lane.outcome != Outcome::Running {
-                        *lane = fresh.clone();
+    for lanes in LANES {
+        let fresh_lanes = random_lanes(lanes as u64);
+        let mut batch = Batch::new(fresh_lanes.clone());
+        let controls = vec![planner(); lanes];
+        let mut obs = vec![0f32; lanes * OBS_SIZE];
+        let mut out = vec![LaneStep::default(); lanes];
+        group.throughput(Throughput::Elements(lanes as u64));
+        group.bench_function(BenchmarkId::new("step", lanes), |b| {
+            b.iter_custom(|iters| {
+                let mut total = Duration::ZERO;
+                let mut errors = 0u64;
+                for _ in 0..iters {
+                    for (lane, fresh) in batch.lanes.iter_mut().zip(&fresh_lanes) {
+                        if lane.outcome != Outcome::Running {
+                            *lane = fresh.clone();
+                        }
                     }
+                    let start = Instant::now();
+                    if black_box(batch.step(black_box(&controls), 1, &mut obs, &mut out)).is_err() {
+                        errors += 1;
+                    }
+                    total += start.elapsed();
+                    black_box((&obs, &out));
                 }
-                let start = Instant::now();
-                if black_box(batch.step(black_box(&controls), 1, &mut obs, &mut out)).is_err() {
-                    errors += 1;
-                }
-                total += start.elapsed();
-                black_box((&obs, &out));
-            }
-            assert_eq!(errors, 0, "a step of running lanes failed");
-            total
+                assert_eq!(errors, 0, "a step of running lanes failed");
+                total
+            });
+        });
+    }
+    group.finish();
+}
+
+fn bench_episode(c: &mut Criterion) {
+    let mut group = c.benchmark_group("episode");
+    let scenario = Arc::new(embedded("paper-static").expect("scenario is embedded"));
+    let car = vehicle("i20");
+    let template = Episode::new(
+        Arc::clone(&scenario),
+        car.clone(),
+        EpisodeConfig::default(),
+        0,
+    )
+    .expect("episode of an embedded preset starts");
+    let mut seed = 0u64;
+    group.bench_function("new", |b| {
+        b.iter(|| {
+            seed += 1;
+            Episode::new(
+                Arc::clone(&scenario),
+                car.clone(),
+                EpisodeConfig::default(),
+                black_box(seed),
+            )
+            .expect("episode starts")
+        });
+    });
+    group.bench_function("reseeded", |b| {
+        b.iter(|| {
+            seed += 1;
+            template
+                .reseeded(black_box(seed))
+                .expect("a fresh episode is a template")
         });
     });
     group.finish();
@@ -165,6 +206,6 @@ criterion_group! {
         .sample_size(20)
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(5));
-    targets = bench_tick, bench_batch
+    targets = bench_tick, bench_batch, bench_episode
 }
 criterion_main!(benches);
