@@ -12,6 +12,16 @@ use crate::sim::{Control, Episode, Outcome, RewardTerms, SimError, OBS_SIZE};
 /// Fewest lanes for which stepping is spread over threads.
 pub const PARALLEL_MIN_LANES: usize = 64;
 
+/// One lane's share of a step: its index, episode and control, and its
+/// observation row and result.
+type LaneWork<'a> = (
+    usize,
+    (
+        (&'a mut Episode, &'a Control),
+        (&'a mut [f32], &'a mut LaneStep),
+    ),
+);
+
 /// Fewest lanes rayon gives one task when stepping in parallel: a tick
 /// costs a few microseconds, so smaller tasks would pay more in scheduling
 /// than they balance.
@@ -85,11 +95,7 @@ impl Batch {
                 obs.len()
             )));
         }
-        let work = |(i, ((lane, control), (o, res))): (
-            usize,
-            ((&mut Episode, &Control), (&mut [f32], &mut LaneStep)),
-        )|
-         -> Result<(), SimError> {
+        let work = |(i, ((lane, control), (o, res))): LaneWork<'_>| -> Result<(), SimError> {
             if skip.get(i).copied().unwrap_or(false) {
                 return Ok(());
             }

@@ -398,7 +398,7 @@ impl SensorBeam {
             return Cheap::Unsure;
         }
         let ee = e[0] * e[0] + e[1] * e[1];
-        if !(ee > 0.0) {
+        if ee.is_nan() || ee <= 0.0 {
             return Cheap::Unsure;
         }
         // `clamp(proj, t0, t1)` as `f64::clamp` takes it.
