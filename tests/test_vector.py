@@ -55,7 +55,8 @@ def test_make_vec_is_native_with_gymnasium_spaces():
 
 
 def test_step_returns_and_infos_follow_the_vector_contract():
-    env = native(n=6, **VARIED)
+    # Generated scenarios are solvable, so episodes are long: 60 ticks make every lane end.
+    env = native(n=6, **VARIED, config={"max_ticks": 60})
     obs, infos = env.reset(seed=3)
     assert env.observation_space.contains(obs)
     assert infos["_episode_seed"].all() and infos["episode_seed"].dtype == np.uint64
