@@ -492,6 +492,13 @@ impl Episode {
         let before = self.goal_distance();
         let (steer_cmd, speed, done) = match control {
             Control::Planner(adaptation) => {
+                if let Adaptation::Eta(v) | Adaptation::DeltaK(v) = adaptation {
+                    if !v.iter().all(|x| x.is_finite()) {
+                        return Err(SimError::BadAction(format!(
+                            "η and ΔK must be finite, got {v:?}"
+                        )));
+                    }
+                }
                 let out = self
                     .planner
                     .tick(self.pose, self.groups, before, adaptation);

@@ -12,7 +12,7 @@ pub use error::ScenarioError;
 pub use generator::GeneratorConfig;
 pub use scenario::{
     Appearance, Obstacle, ParkingSlot, PathMotion, Scenario, StartPose, Wall, WorldBounds,
-    MAX_ITEMS, MAX_OBSTACLE_SPEED_M_S, MAX_WAYPOINTS, SCENARIO_VERSION,
+    MAX_FILE_BYTES, MAX_ITEMS, MAX_OBSTACLE_SPEED_M_S, MAX_WAYPOINTS, SCENARIO_VERSION,
 };
 pub use shape::{ConvexShape, ShapeSpec, MAX_COORDINATE_M, MAX_POLYGON_VERTICES, MIN_THICKNESS_M};
 pub use world::{position_on_path, Body, World, BOUNDARY_THICKNESS_M};

@@ -19,6 +19,8 @@ pub const MAX_ITEMS: usize = 256;
 pub const MAX_WAYPOINTS: usize = 256;
 /// Fastest moving obstacle accepted, metres per second.
 pub const MAX_OBSTACLE_SPEED_M_S: f64 = 20.0;
+/// Largest scenario file read, bytes (16 MiB).
+pub const MAX_FILE_BYTES: u64 = 16 * 1024 * 1024;
 
 /// A complete scenario, as stored in JSON.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -198,18 +200,44 @@ impl Scenario {
             source_name: source.clone(),
             reason: format!("cannot read: {e}"),
         })?;
-        if meta.len() > 16 * 1024 * 1024 {
+        // A device or a pipe (/dev/zero, a FIFO) would block or never end.
+        if !meta.is_file() {
             return Err(ScenarioError::Parse {
                 source_name: source,
-                reason: format!(
-                    "file is {} bytes; scenario files are limited to 16 MiB",
-                    meta.len()
-                ),
+                reason: "is not a regular file".into(),
             });
         }
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Parse {
+        let too_big = |bytes: u64| {
+            ScenarioError::Parse {
             source_name: source.clone(),
-            reason: format!("cannot read: {e}"),
+            reason: format!(
+                "file is {bytes} bytes or more; scenario files are limited to {MAX_FILE_BYTES} bytes (16 MiB)"
+            ),
+        }
+        };
+        if meta.len() > MAX_FILE_BYTES {
+            return Err(too_big(meta.len()));
+        }
+        // Read at most one byte past the limit: the file may grow after the
+        // metadata was taken.
+        let mut bytes = Vec::new();
+        std::fs::File::open(path)
+            .and_then(|f| {
+                std::io::Read::read_to_end(
+                    &mut std::io::Read::take(f, MAX_FILE_BYTES + 1),
+                    &mut bytes,
+                )
+            })
+            .map_err(|e| ScenarioError::Parse {
+                source_name: source.clone(),
+                reason: format!("cannot read: {e}"),
+            })?;
+        if bytes.len() as u64 > MAX_FILE_BYTES {
+            return Err(too_big(bytes.len() as u64));
+        }
+        let text = String::from_utf8(bytes).map_err(|e| ScenarioError::Parse {
+            source_name: source.clone(),
+            reason: format!("is not UTF-8 text: {e}"),
         })?;
         Self::from_json(&text, &source)
     }
@@ -258,9 +286,9 @@ impl Scenario {
             );
         }
         let s = &self.slot;
-        if !(inside(s.x_min_m, s.kerb_y_m) || s.kerb_y_m == 0.0)
-            || !inside(s.x_max_m, s.kerb_y_m + s.depth_m)
-        {
+        // The kerb may lie on the world's lower edge (y = 0).
+        let kerb_ok = s.kerb_y_m.is_finite() && s.kerb_y_m >= 0.0 && s.kerb_y_m < h;
+        if !(inside(s.x_min_m, 0.5 * h) && kerb_ok && inside(s.x_max_m, s.kerb_y_m + s.depth_m)) {
             return err("slot", format!("must lie inside the world, got {s:?}"));
         }
         if s.length_m() < 1.0 || !(0.5..=10.0).contains(&s.depth_m) {
