@@ -141,6 +141,8 @@ pub struct NativeBatch {
     truncated: Py<PyArray1<bool>>,
     terms: Py<PyArray2<f64>>,
     codes: Py<PyArray1<u8>>,
+    /// `close()` was called.
+    closed: bool,
 }
 
 fn call_order(message: impl Into<String>) -> Error {
@@ -193,6 +195,7 @@ impl NativeBatch {
         }
         let source = ScenarioSource::parse(&args.scenario, args.generator.as_deref())?;
         let config = episode_config(&args.config_json)?;
+        crate::convert::check_lane_memory(args.num_lanes, &config)?;
         // Fail at construction, not at the first reset, on a bad vehicle or
         // a start pose that overlaps an obstacle.
         Episode::new(source.get(0)?, args.vehicle.spec()?, config.clone(), 0)?;
@@ -212,11 +215,13 @@ impl NativeBatch {
             truncated: PyArray1::zeros(py, n, false).unbind(),
             terms: PyArray2::zeros(py, [n, REWARD_TERM_NAMES.len()], false).unbind(),
             codes: PyArray1::zeros(py, n, false).unbind(),
+            closed: false,
             args,
         })
     }
 
     fn lane(&self, lane: usize) -> Result<&Episode> {
+        self.check_open()?;
         if self.batch.is_empty() {
             return Err(call_order("call reset() first"));
         }
@@ -370,8 +375,19 @@ impl NativeBatch {
         Ok(out)
     }
 
+    /// Fails after `close()`.
+    fn check_open(&self) -> Result<()> {
+        if self.closed {
+            return Err(call_order(
+                "this environment is closed; make a new one to simulate again",
+            ));
+        }
+        Ok(())
+    }
+
     /// Fails unless every lane not marked in `skip` is still running.
     fn check_running(&self, skip: &[bool]) -> Result<()> {
+        self.check_open()?;
         if self.batch.is_empty() {
             return Err(call_order("call reset() before step()"));
         }
@@ -545,6 +561,150 @@ impl NativeBatch {
     }
 }
 
+/// The batch borrowed for a call that changes it, or a `CallOrderError`
+/// when another thread is inside a call on it (pyo3 would raise a bare
+/// `RuntimeError: Already borrowed`).
+fn exclusive<'a, 'py>(slf: &'a Bound<'py, NativeBatch>) -> Result<PyRefMut<'py, NativeBatch>> {
+    slf.try_borrow_mut()
+        .map_err(|_| crate::errors::busy("NativeBatch"))
+}
+
+/// The calls that change the batch, behind [`exclusive`].
+impl NativeBatch {
+    fn reset_lanes<'py>(
+        &mut self,
+        py: Python<'py>,
+        seeds: Vec<u64>,
+        lanes: Option<Vec<usize>>,
+        vehicles: Option<Vec<VehicleArg>>,
+    ) -> Result<Bound<'py, PyArray2<f32>>> {
+        self.check_open()?;
+        let n = self.args.num_lanes;
+        let targets: Vec<usize> = match lanes {
+            Some(l) => {
+                if self.batch.is_empty() && l.len() != n {
+                    return Err(call_order(
+                        "the first reset() must reset every lane (lanes=None)",
+                    ));
+                }
+                l
+            }
+            None => (0..n).collect(),
+        };
+        let mut seen = vec![false; n];
+        for &i in &targets {
+            if i >= n || std::mem::replace(&mut seen[i], true) {
+                return Err(Error::new(
+                    ErrorKind::Config,
+                    format!("lanes must be distinct indices below {n}, got {targets:?}"),
+                ));
+            }
+        }
+        if seeds.len() != targets.len() {
+            return Err(Error::new(
+                ErrorKind::Config,
+                format!(
+                    "reset() needs one seed per lane reset ({}), got {}",
+                    targets.len(),
+                    seeds.len()
+                ),
+            ));
+        }
+        let vehicles = self.lane_vehicles(targets.len(), vehicles)?;
+        if self.records.len() != n {
+            self.records = targets
+                .iter()
+                .map(|_| LaneRecord {
+                    seed: 0,
+                    vehicle: self.args.vehicle.clone(),
+                    actions: Vec::new(),
+                    steps: 0,
+                    ran_to_end: false,
+                })
+                .collect();
+        }
+        let previous = self.records.clone();
+        for ((&i, seed), vehicle) in targets.iter().zip(seeds).zip(vehicles) {
+            self.records[i] = LaneRecord {
+                seed,
+                vehicle,
+                actions: Vec::new(),
+                steps: 0,
+                ran_to_end: false,
+            };
+        }
+        if let Err(e) = self.start_lanes(py, &targets) {
+            self.records = previous;
+            return Err(e);
+        }
+        Ok(self.obs.bind(py).clone())
+    }
+
+    fn step_lanes<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: Option<PyReadonlyArray2<'py, f32>>,
+        restart: Option<PyReadonlyArray1<'py, bool>>,
+        seeds: Option<Vec<u64>>,
+        vehicles: Option<Vec<VehicleArg>>,
+    ) -> Result<Bound<'py, PyTuple>> {
+        let n = self.args.num_lanes;
+        let mut skip = vec![false; n];
+        if let Some(mask) = &restart {
+            let mask = mask.as_array();
+            if mask.len() != n {
+                return Err(Error::new(
+                    ErrorKind::Config,
+                    format!("restart must be a mask of {n} lanes, got {}", mask.len()),
+                ));
+            }
+            skip.iter_mut().zip(mask.iter()).for_each(|(s, m)| *s = *m);
+        }
+        let targets: Vec<usize> = (0..n).filter(|&i| skip[i]).collect();
+        let seeds = seeds.unwrap_or_default();
+        if seeds.len() != targets.len() {
+            return Err(Error::new(
+                ErrorKind::Config,
+                format!(
+                    "step() needs one seed per restarted lane ({}), got {}",
+                    targets.len(),
+                    seeds.len()
+                ),
+            ));
+        }
+        self.check_running(&skip)?;
+        let vehicles = self.lane_vehicles(targets.len(), vehicles)?;
+        let rows = self.clipped_actions(actions)?;
+        let jobs: Vec<(u64, &VehicleArg)> = seeds.iter().copied().zip(&vehicles).collect();
+        let restarted: Vec<(usize, Episode)> = targets
+            .iter()
+            .copied()
+            .zip(self.episodes(py, &jobs)?)
+            .collect();
+        let mut records = Vec::with_capacity(targets.len());
+        for (seed, vehicle) in seeds.into_iter().zip(vehicles) {
+            records.push(LaneRecord {
+                seed,
+                vehicle,
+                actions: Vec::new(),
+                steps: 0,
+                ran_to_end: false,
+            });
+        }
+        for (&i, r) in targets.iter().zip(records) {
+            self.records[i] = r;
+        }
+        self.advance(py, rows, false, restarted)?;
+        Ok(self.arrays(py)?)
+    }
+
+    fn run_lanes_to_end<'py>(&mut self, py: Python<'py>) -> Result<Bound<'py, PyTuple>> {
+        self.check_running(&[])?;
+        self.advance(py, Vec::new(), true, Vec::new())?;
+        Ok(self.arrays(py)?)
+    }
+}
+
 fn borrow_error(e: impl std::fmt::Display) -> Error {
     Error::new(
         ErrorKind::CallOrder,
@@ -664,136 +824,43 @@ impl NativeBatch {
 
     #[pyo3(signature = (seeds, lanes = None, vehicles = None))]
     fn reset<'py>(
-        &mut self,
-        py: Python<'py>,
+        slf: &Bound<'py, Self>,
         seeds: Vec<u64>,
         lanes: Option<Vec<usize>>,
         vehicles: Option<Vec<VehicleArg>>,
     ) -> Result<Bound<'py, PyArray2<f32>>> {
-        let n = self.args.num_lanes;
-        let targets: Vec<usize> = match lanes {
-            Some(l) => {
-                if self.batch.is_empty() && l.len() != n {
-                    return Err(call_order(
-                        "the first reset() must reset every lane (lanes=None)",
-                    ));
-                }
-                l
-            }
-            None => (0..n).collect(),
-        };
-        let mut seen = vec![false; n];
-        for &i in &targets {
-            if i >= n || std::mem::replace(&mut seen[i], true) {
-                return Err(Error::new(
-                    ErrorKind::Config,
-                    format!("lanes must be distinct indices below {n}, got {targets:?}"),
-                ));
-            }
-        }
-        if seeds.len() != targets.len() {
-            return Err(Error::new(
-                ErrorKind::Config,
-                format!(
-                    "reset() needs one seed per lane reset ({}), got {}",
-                    targets.len(),
-                    seeds.len()
-                ),
-            ));
-        }
-        let vehicles = self.lane_vehicles(targets.len(), vehicles)?;
-        if self.records.len() != n {
-            self.records = targets
-                .iter()
-                .map(|_| LaneRecord {
-                    seed: 0,
-                    vehicle: self.args.vehicle.clone(),
-                    actions: Vec::new(),
-                    steps: 0,
-                    ran_to_end: false,
-                })
-                .collect();
-        }
-        let previous = self.records.clone();
-        for ((&i, seed), vehicle) in targets.iter().zip(seeds).zip(vehicles) {
-            self.records[i] = LaneRecord {
-                seed,
-                vehicle,
-                actions: Vec::new(),
-                steps: 0,
-                ran_to_end: false,
-            };
-        }
-        if let Err(e) = self.start_lanes(py, &targets) {
-            self.records = previous;
-            return Err(e);
-        }
-        Ok(self.obs.bind(py).clone())
+        exclusive(slf)?.reset_lanes(slf.py(), seeds, lanes, vehicles)
     }
 
     #[pyo3(signature = (actions = None, restart = None, seeds = None, vehicles = None))]
     fn step<'py>(
-        &mut self,
-        py: Python<'py>,
+        slf: &Bound<'py, Self>,
         actions: Option<PyReadonlyArray2<'py, f32>>,
         restart: Option<PyReadonlyArray1<'py, bool>>,
         seeds: Option<Vec<u64>>,
         vehicles: Option<Vec<VehicleArg>>,
     ) -> Result<Bound<'py, PyTuple>> {
-        let n = self.args.num_lanes;
-        let mut skip = vec![false; n];
-        if let Some(mask) = &restart {
-            let mask = mask.as_array();
-            if mask.len() != n {
-                return Err(Error::new(
-                    ErrorKind::Config,
-                    format!("restart must be a mask of {n} lanes, got {}", mask.len()),
-                ));
-            }
-            skip.iter_mut().zip(mask.iter()).for_each(|(s, m)| *s = *m);
-        }
-        let targets: Vec<usize> = (0..n).filter(|&i| skip[i]).collect();
-        let seeds = seeds.unwrap_or_default();
-        if seeds.len() != targets.len() {
-            return Err(Error::new(
-                ErrorKind::Config,
-                format!(
-                    "step() needs one seed per restarted lane ({}), got {}",
-                    targets.len(),
-                    seeds.len()
-                ),
-            ));
-        }
-        self.check_running(&skip)?;
-        let vehicles = self.lane_vehicles(targets.len(), vehicles)?;
-        let rows = self.clipped_actions(actions)?;
-        let jobs: Vec<(u64, &VehicleArg)> = seeds.iter().copied().zip(&vehicles).collect();
-        let restarted: Vec<(usize, Episode)> = targets
-            .iter()
-            .copied()
-            .zip(self.episodes(py, &jobs)?)
-            .collect();
-        let mut records = Vec::with_capacity(targets.len());
-        for (seed, vehicle) in seeds.into_iter().zip(vehicles) {
-            records.push(LaneRecord {
-                seed,
-                vehicle,
-                actions: Vec::new(),
-                steps: 0,
-                ran_to_end: false,
-            });
-        }
-        for (&i, r) in targets.iter().zip(records) {
-            self.records[i] = r;
-        }
-        self.advance(py, rows, false, restarted)?;
-        Ok(self.arrays(py)?)
+        exclusive(slf)?.step_lanes(slf.py(), actions, restart, seeds, vehicles)
     }
 
-    fn run_to_end<'py>(&mut self, py: Python<'py>) -> Result<Bound<'py, PyTuple>> {
-        self.check_running(&[])?;
-        self.advance(py, Vec::new(), true, Vec::new())?;
-        Ok(self.arrays(py)?)
+    fn run_to_end<'py>(slf: &Bound<'py, Self>) -> Result<Bound<'py, PyTuple>> {
+        exclusive(slf)?.run_lanes_to_end(slf.py())
+    }
+
+    /// Ends the batch: its episodes are dropped and every later call but
+    /// the getters of the output arrays is a `CallOrderError`.
+    fn close(slf: &Bound<'_, Self>) -> Result<()> {
+        let mut this = exclusive(slf)?;
+        this.batch = Batch::default();
+        this.records = Vec::new();
+        this.closed = true;
+        Ok(())
+    }
+
+    /// True after `close()`.
+    #[getter]
+    fn closed(&self) -> bool {
+        self.closed
     }
 
     fn outcomes(&self) -> Vec<&'static str> {
@@ -855,7 +922,9 @@ impl NativeBatch {
 
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
         let py = slf.py();
-        let this = slf.borrow();
+        let this = slf
+            .try_borrow()
+            .map_err(|_| PyErr::from(crate::errors::busy("NativeBatch")))?;
         let cls: Bound<'py, PyType> = py.get_type::<NativeBatch>();
         let a = this.args.clone();
         let args = (
@@ -930,6 +999,7 @@ impl NativeBatch {
             truncated: copy_array(py, &self.truncated)?,
             terms: copy_array(py, &self.terms)?,
             codes: copy_array(py, &self.codes)?,
+            closed: self.closed,
         })
     }
 }

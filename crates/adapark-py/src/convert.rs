@@ -129,3 +129,44 @@ pub fn to_py<'py, T: serde::Serialize>(py: Python<'py>, value: &T) -> PyResult<B
         .map_err(|e| PyErr::from(Error::new(ErrorKind::Base, format!("serialisation: {e}"))))?;
     json_to_py(py, &v)
 }
+
+/// Memory of one lane after its reset, bytes: an episode of an embedded or
+/// generated scenario measures about 18 KiB (RSS over 20000 lanes), with
+/// margin; a recorded trace adds one row per tick.
+pub const LANE_BYTES: usize = 24 * 1024;
+
+/// Fails, before anything is allocated, when `num_lanes` episodes of
+/// `config` would need more memory than the machine has available now
+/// (`MemAvailable` of `/proc/meminfo`; no check where that cannot be read).
+pub fn check_lane_memory(num_lanes: usize, config: &EpisodeConfig) -> Result<()> {
+    let trace = if config.record_trace {
+        std::mem::size_of::<adapark_core::sim::TraceRow>() * config.max_ticks as usize
+    } else {
+        0
+    };
+    let per_lane = LANE_BYTES.saturating_add(trace);
+    let need = per_lane.saturating_mul(num_lanes);
+    let Some(available) = available_memory_bytes() else {
+        return Ok(());
+    };
+    if need as u64 > available {
+        return Err(Error::new(
+            ErrorKind::Config,
+            format!(
+                "{num_lanes} lanes need about {} MiB ({per_lane} bytes each{}), more than the {} MiB available; use fewer lanes",
+                need >> 20,
+                if trace > 0 { ", with the recorded trace" } else { "" },
+                available >> 20
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// `MemAvailable` of `/proc/meminfo`, bytes.
+fn available_memory_bytes() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib.saturating_mul(1024))
+}

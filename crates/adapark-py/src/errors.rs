@@ -187,3 +187,16 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     }
     Ok(())
 }
+
+/// The error of a call on an object that another thread is inside a call
+/// on (the GIL is released while lanes are stepped): `what` names the
+/// object.
+pub fn busy(what: &str) -> Error {
+    Error::new(
+        ErrorKind::CallOrder,
+        format!(
+            "this {what} is in use by another thread (a step or reset is running); \
+             an environment is not thread-safe: give each thread its own, or guard it with a lock"
+        ),
+    )
+}

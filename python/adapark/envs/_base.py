@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import threading
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
@@ -10,7 +12,7 @@ import gymnasium as gym
 import numpy as np
 
 from adapark import _adapark, _config
-from adapark._adapark import InvalidActionError, InvalidConfigError, NativeBatch
+from adapark._adapark import CallOrderError, InvalidActionError, InvalidConfigError, NativeBatch
 
 REWARD_TERM_NAMES: tuple[str, ...] = tuple(_adapark.REWARD_TERM_NAMES)
 OUTCOME_NAMES: tuple[str, ...] = tuple(_adapark.OUTCOME_NAMES)
@@ -97,6 +99,36 @@ def native_spec(
     )
 
 
+def checked_actions(
+    actions: Any, shape: tuple[int, ...], low: np.ndarray, high: np.ndarray, what: str = "action"
+) -> np.ndarray:
+    """``actions`` as a float32 array of ``shape`` clipped into ``[low, high]``.
+
+    Raises ``InvalidActionError`` for anything that is not an array of real numbers of that shape
+    (complex, string, bool or object arrays included) and for NaN or infinity, naming the entry.
+    Values outside the bounds are clipped in float64 first, so that a huge finite value is clipped
+    rather than overflowing float32 to infinity.
+    """
+    try:
+        a = np.asarray(actions)
+    except (TypeError, ValueError) as e:
+        raise InvalidActionError(f"{what} is not an array of numbers: {e}") from None
+    if a.dtype.kind not in "iuf":
+        raise InvalidActionError(
+            f"{what} must hold real numbers (an integer or float dtype), got dtype {a.dtype}"
+        )
+    if a.shape != shape:
+        raise InvalidActionError(f"{what} must have shape {shape}, got {a.shape}")
+    a = a.astype(np.float64, copy=False)
+    finite = np.isfinite(a)
+    if not finite.all():
+        index = tuple(int(i) for i in np.argwhere(~finite)[0])
+        raise InvalidActionError(
+            f"{what}{list(index)} is {a[index]}; actions must be finite numbers"
+        )
+    return np.clip(a, low, high).astype(np.float32)
+
+
 def draw_episode(
     rng: np.random.Generator, vehicles: _config.VehicleArg
 ) -> tuple[str | tuple[float, float], int]:
@@ -138,6 +170,23 @@ class NativeEnv(gym.Env[np.ndarray, np.ndarray]):
         self._frame_size = (int(frame_size[0]), int(frame_size[1]))
         self.metadata = {**self.metadata, "render_fps": spec.render_fps}
         self._window: Any = None
+        self._lock = threading.RLock()
+        self._closed = False
+
+    def _exclusive(self, call: Callable[[], Any]) -> Any:
+        """Runs ``call`` holding the env's lock: another thread inside the env is an error."""
+        if self._closed:
+            raise CallOrderError("this environment is closed; make a new one to simulate again")
+        if not self._lock.acquire(blocking=False):
+            raise CallOrderError(
+                "this environment is in use by another thread (a step or reset is running); "
+                "an environment is not thread-safe: give each thread its own, or guard it with a "
+                "lock"
+            )
+        try:
+            return call()
+        finally:
+            self._lock.release()
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
@@ -146,6 +195,11 @@ class NativeEnv(gym.Env[np.ndarray, np.ndarray]):
 
         ``options`` may hold ``"vehicle"`` (any value of the ``vehicle`` keyword) for this episode.
         """
+        return self._exclusive(lambda: self._reset(seed, options))
+
+    def _reset(
+        self, seed: int | None, options: dict[str, Any] | None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
         vehicles = self._vehicle
         if options and "vehicle" in options:
@@ -159,16 +213,15 @@ class NativeEnv(gym.Env[np.ndarray, np.ndarray]):
         return obs[0].copy(), info
 
     def _checked_action(self, action: Any) -> np.ndarray:
-        try:
-            a = np.asarray(action, dtype=np.float32)
-        except (TypeError, ValueError) as e:
-            raise InvalidActionError(f"action is not an array of numbers: {e}") from None
-        if a.shape != self.action_space.shape:
-            raise InvalidActionError(
-                f"action must have shape {self.action_space.shape}, got {a.shape}"
-            )
-        self._action[0] = a
+        space = self.action_space
+        self._action[0] = checked_actions(action, space.shape, space.low, space.high)
         return self._action
+
+    def _step_native(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """One step of the native batch with ``action`` (checked), under the env's lock."""
+        return self._exclusive(
+            lambda: self._result(self._native.step(self._checked_action(action)))
+        )
 
     def _info(self, ended: bool) -> dict[str, Any]:
         terms = self._native.reward_terms[0]
@@ -196,7 +249,7 @@ class NativeEnv(gym.Env[np.ndarray, np.ndarray]):
             gym.logger.warn("render() called without a render_mode; pass render_mode to make()")
             return None
         width, height = self._frame_size
-        frame = self._native.render_rgb(0, width, height)
+        frame = self._exclusive(lambda: self._native.render_rgb(0, width, height))
         if self.render_mode == "rgb_array":
             return frame
         from adapark.rendering import Window
@@ -207,14 +260,23 @@ class NativeEnv(gym.Env[np.ndarray, np.ndarray]):
         return None
 
     def close(self) -> None:
+        """Closes the window and frees the episode; later calls raise ``CallOrderError``."""
         if self._window is not None:
             self._window.close()
             self._window = None
+        if not self._closed:
+            self._exclusive(self._native.close)
+            self._closed = True
 
     def __getstate__(self) -> dict[str, Any]:
         state = self.__dict__.copy()
         state["_window"] = None
+        del state["_lock"]
         return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        self._lock = threading.RLock()
 
     @property
     def native(self) -> NativeBatch:

@@ -89,4 +89,4 @@ class InitialKEnv(NativeEnv):
         super().__init__(action_mode="initial_k", action_low=low, action_high=high, **kwargs)
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        return self._result(self._native.step(self._checked_action(action)))
+        return self._step_native(action)

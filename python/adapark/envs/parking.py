@@ -157,4 +157,4 @@ class ParkingEnv(NativeEnv):
         super().__init__(action_mode=action_mode, action_low=low, action_high=high, **kwargs)
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        return self._result(self._native.step(self._checked_action(action)))
+        return self._step_native(action)

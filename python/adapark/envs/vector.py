@@ -18,12 +18,13 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from adapark import _config
-from adapark._adapark import CallOrderError, InvalidActionError, InvalidConfigError
+from adapark._adapark import CallOrderError, InvalidConfigError
 from adapark.envs import initial_k, parking
 from adapark.envs._base import (
     OUTCOME_NAMES,
     REWARD_TERM_NAMES,
     NativeSpec,
+    checked_actions,
     draw_episode,
     native_spec,
 )
@@ -299,15 +300,8 @@ class NativeVectorEnv(VectorEnv):
         return self._obs, infos
 
     def _actions(self, actions: Any) -> np.ndarray:
-        try:
-            a = np.asarray(actions, dtype=np.float32)
-        except (TypeError, ValueError) as e:
-            raise InvalidActionError(f"actions are not an array of numbers: {e}") from None
-        if a.shape != self.action_space.shape:
-            raise InvalidActionError(
-                f"actions must have shape {self.action_space.shape}, got {a.shape}"
-            )
-        return a
+        space = self.action_space
+        return checked_actions(actions, space.shape, space.low, space.high, "actions")
 
     def step(
         self, actions: Any
@@ -408,7 +402,8 @@ class NativeVectorEnv(VectorEnv):
         return self._native
 
     def close_extras(self, **kwargs: Any) -> None:
-        pass
+        """Frees the lanes; later calls raise ``CallOrderError``."""
+        self._native.close()
 
 
 class ParkingVectorEnv(NativeVectorEnv):
