@@ -183,3 +183,21 @@ def test_cli_reports_errors_without_a_traceback(capsys):
     assert "unknown vehicle preset" in capsys.readouterr().err
     assert main(["simulate", "--vehicle", "4,x"]) == 2
     assert main(["simulate", "--scenario", "nowhere.json"]) == 2
+
+
+def test_generated_scenario_with_a_blocked_start_is_drawn_again():
+    # Obstacles may start right at the car: some draws block the start. Each is replaced by a
+    # draw from a seed derived from the episode's, so a long run goes on, and the same seed
+    # still gives the same episode.
+    generator = {"start_clearance_m": 0.0, "obstacle_x_m": [3.0, 5.0], "obstacle_count": [3, 3]}
+    env = gym.make_vec("adapark/Parking-v0", num_envs=32, scenario=generator, vehicle="van")
+    first, _ = env.reset(seed=0)
+    again, _ = env.reset(seed=0)
+    assert np.array_equal(first, again) and np.isfinite(first).all()
+    names = {env.native.lane_info(i)["scenario"] for i in range(32)}
+    assert len(names) == 32
+
+
+def test_generator_that_always_blocks_the_start_is_a_scenario_error():
+    with pytest.raises(InvalidScenarioError, match="generated scenarios in a row"):
+        make(scenario="random", vehicle=(20.0, 4.0))

@@ -86,7 +86,7 @@ def test_non_finite_action_names_the_entry(action, match):
 )
 def test_wrong_dtype_action_is_rejected(action):
     env = started()
-    with pytest.raises(InvalidActionError, match="real numbers|not an array"):
+    with pytest.raises(InvalidActionError, match=r"real numbers|not an array"):
         env.step(action)
 
 
@@ -177,7 +177,7 @@ def test_impossible_vehicle_dimensions(vehicle, match):
 def test_vehicle_spec_with_wheelbase_longer_than_the_body():
     spec = adapark._adapark.vehicle_spec("i20")
     spec["wheelbase_m"] = spec["length_m"] + 0.5
-    with pytest.raises(InvalidVehicleError, match="wheelbase_m .* not shorter"):
+    with pytest.raises(InvalidVehicleError, match=r"wheelbase_m .* not shorter"):
         adapark.NativeBatch(1, vehicle=json.dumps(spec))
     spec = adapark._adapark.vehicle_spec("i20")
     spec["max_steer_rad"] = 3.0
@@ -236,7 +236,7 @@ def test_truncated_embedded_scenario(tmp_path):
     path = tmp_path / "cut.json"
     for end in (1, len(text) // 3, len(text) - 2):
         path.write_text(text[:end])
-        with pytest.raises(InvalidScenarioError, match="cut.json: not a valid scenario"):
+        with pytest.raises(InvalidScenarioError, match=r"cut.json: not a valid scenario"):
             make(scenario=str(path))
 
 
@@ -306,10 +306,10 @@ def test_hostile_numbers(changes, match):
 
 def test_hostile_arrays():
     wall = {"from": [1.0, 1.0], "to": [2.0, 1.0]}
-    with pytest.raises(InvalidScenarioError, match="walls.*at most 256"):
+    with pytest.raises(InvalidScenarioError, match=r"walls.*at most 256"):
         make(scenario=scenario(walls=[wall] * 100_000))
     circle = {"shape": {"kind": "circle", "center": [10.0, 9.0], "radius": 0.3}}
-    with pytest.raises(InvalidScenarioError, match="obstacles.*at most 256"):
+    with pytest.raises(InvalidScenarioError, match=r"obstacles.*at most 256"):
         make(scenario=scenario(obstacles=[circle] * 300))
     polygon = {"shape": {"kind": "polygon", "points": [[1.0, 1.0]] * 100_000}}
     with pytest.raises(InvalidScenarioError, match="3 to 64 vertices"):
@@ -454,7 +454,7 @@ def _contend(call_a, call_b):
         barrier.wait()
         try:
             out[i] = ("ok", call())
-        except Exception as e:  # noqa: BLE001 - the test inspects it
+        except Exception as e:
             out[i] = ("error", e)
 
     threads = [threading.Thread(target=run, args=(i, c)) for i, c in enumerate((call_a, call_b))]
@@ -553,7 +553,9 @@ def _finish(env, actions):
 
 @pytest.mark.parametrize("mode", ["eta", "delta_k", "steer"])
 def test_pickle_mid_episode_continues_identically_to_the_end(mode):
-    env = gym.make(PARKING, action_mode=mode, vehicle="random", scenario="random", sensor_noise=0.03)
+    env = gym.make(
+        PARKING, action_mode=mode, vehicle="random", scenario="random", sensor_noise=0.03
+    )
     env.reset(seed=11)
     rng = np.random.default_rng(0)
     space = env.action_space
@@ -573,7 +575,9 @@ def test_pickle_mid_episode_continues_identically_to_the_end(mode):
 
 def test_pickle_of_a_vector_env_mid_episode_continues_identically():
     n = 8
-    env = gym.make_vec(PARKING, num_envs=n, action_mode="delta_k", scenario="random", vehicle="random")
+    env = gym.make_vec(
+        PARKING, num_envs=n, action_mode="delta_k", scenario="random", vehicle="random"
+    )
     env.reset(seed=3)
     rng = np.random.default_rng(1)
     actions = rng.uniform(-0.05, 0.05, size=(400, n, 3)).astype(np.float32)
@@ -645,7 +649,9 @@ def test_initial_k_and_steer_lanes_do_not_depend_on_the_thread_count():
 
 def test_vector_lane_equals_single_env_under_random_actions_and_resets():
     n, steps = 5, 300
-    vec = gym.make_vec(PARKING, num_envs=n, action_mode="steer", scenario="random", vehicle="random")
+    vec = gym.make_vec(
+        PARKING, num_envs=n, action_mode="steer", scenario="random", vehicle="random"
+    )
     rng = np.random.default_rng(8)
     actions = rng.uniform(-1, 1, size=(steps, n, 2)).astype(np.float32)
     vec.reset(seed=40)

@@ -58,8 +58,10 @@ struct Case {
 fn generator() -> impl Strategy<Value = GeneratorConfig> {
     (
         (0u32..=3, 0u32..=3),
-        (0.1f64..=2.0, 0.0f64..=1.5),
-        (0.1f64..=2.5, 0.0f64..=1.5),
+        // Within what GeneratorConfig::validate accepts with the default
+        // corridor and clearances.
+        (0.1f64..=0.8, 0.0f64..=1.5),
+        (0.1f64..=1.9, 0.0f64..=1.5),
         (6.5f64..=8.0, 0.0f64..=2.5),
         (9.0f64..=10.3, 0.0f64..=1.0),
         (0.0f64..=1.0, 0.0f64..=1.0),
@@ -77,7 +79,7 @@ fn generator() -> impl Strategy<Value = GeneratorConfig> {
                 obstacle_length_m: [len_lo, (len_lo + len_extra).min(5.0)],
                 obstacle_width_m: [wid_lo, (wid_lo + wid_extra).min(5.0)],
                 obstacle_x_m: [x_lo, (x_lo + x_extra).min(20.0)],
-                slot_length_m: [slot_lo, (slot_lo + slot_extra).min(11.0)],
+                slot_length_m: [slot_lo, (slot_lo + slot_extra).min(10.3)],
                 appear_probability: appear,
                 moving_probability: moving,
                 ..GeneratorConfig::default()
@@ -159,6 +161,9 @@ fn control(mode: Mode, a: [f64; 3]) -> Control {
 /// The episode of a case, or `None` when its start overlaps an obstacle
 /// (the generator does not check that; the error must say so).
 fn episode(c: &Case) -> Result<Option<Episode>, TestCaseError> {
+    c.generator
+        .validate()
+        .map_err(|e| TestCaseError::reject(format!("generator config: {e}")))?;
     let scenario = c
         .generator
         .generate(c.scenario_seed)

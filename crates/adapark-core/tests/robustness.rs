@@ -83,3 +83,49 @@ fn devices_and_oversized_files_are_refused_without_reading_them() {
     assert!(err.contains("UTF-8"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+// The fuzz targets' checks (`fuzz/src/checks.rs`), run here on every input
+// kept in `fuzz/regressions/<target>/`: the inputs that once broke the core
+// and seeds that reach deep into it.
+mod fuzz_checks {
+    include!("../../../fuzz/src/checks.rs");
+}
+
+fn regression_inputs(target: &str) -> Vec<(String, Vec<u8>)> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fuzz/regressions")
+        .join(target);
+    let mut inputs: Vec<(String, Vec<u8>)> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|entry| {
+            let path = entry.unwrap().path();
+            let name = path.file_name().unwrap().to_string_lossy().into_owned();
+            (name, std::fs::read(&path).unwrap())
+        })
+        .collect();
+    inputs.sort();
+    assert!(!inputs.is_empty(), "no inputs in {}", dir.display());
+    inputs
+}
+
+#[test]
+fn fuzz_regressions_of_scenario_json() {
+    for (name, data) in regression_inputs("scenario_json") {
+        let run = std::panic::catch_unwind(|| fuzz_checks::scenario_json(&data));
+        assert!(
+            run.is_ok(),
+            "fuzz/regressions/scenario_json/{name} fails again"
+        );
+    }
+}
+
+#[test]
+fn fuzz_regressions_of_step_actions() {
+    for (name, data) in regression_inputs("step_actions") {
+        let run = std::panic::catch_unwind(|| fuzz_checks::step_actions(&data));
+        assert!(
+            run.is_ok(),
+            "fuzz/regressions/step_actions/{name} fails again"
+        );
+    }
+}

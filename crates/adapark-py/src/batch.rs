@@ -198,7 +198,7 @@ impl NativeBatch {
         crate::convert::check_lane_memory(args.num_lanes, &config)?;
         // Fail at construction, not at the first reset, on a bad vehicle or
         // a start pose that overlaps an obstacle.
-        Episode::new(source.get(0)?, args.vehicle.spec()?, config.clone(), 0)?;
+        source.episode(0, args.vehicle.spec()?, config.clone())?;
         let n = args.num_lanes;
         Ok(NativeBatch {
             source,
@@ -246,12 +246,7 @@ impl NativeBatch {
                 config.planner.eta[i] = a[3 + i] as f64;
             }
         }
-        Ok(Episode::new(
-            self.source.get(seed)?,
-            vehicle.spec()?,
-            config,
-            seed,
-        )?)
+        self.source.episode(seed, vehicle.spec()?, config)
     }
 
     /// New episodes, one per `(seed, vehicle)`, built with the GIL released

@@ -2,7 +2,7 @@
 
 use std::sync::Arc;
 
-use adapark_core::sim::EpisodeConfig;
+use adapark_core::sim::{Episode, EpisodeConfig, SimError};
 use adapark_core::vehicle::{preset, preset_names, VehicleSpec};
 use adapark_core::world::{load, GeneratorConfig, Scenario};
 use pyo3::prelude::*;
@@ -46,6 +46,59 @@ impl ScenarioSource {
             ScenarioSource::Generated(g) => Ok(Arc::new(g.generate(seed)?)),
         }
     }
+
+    /// A new episode of `vehicle` seeded by `seed`. A generated scenario
+    /// whose start overlaps an obstacle or wall for this vehicle is drawn
+    /// again, from seeds derived from `seed` and the attempt (so the same
+    /// seed still gives the same episode), up to [`MAX_SCENARIO_DRAWS`]
+    /// times: one bad draw must not end a long training run. A fixed
+    /// scenario with a blocked start is an error at once.
+    pub fn episode(
+        &self,
+        seed: u64,
+        vehicle: VehicleSpec,
+        config: EpisodeConfig,
+    ) -> Result<Episode> {
+        let mut attempt = 0;
+        loop {
+            let scenario_seed = redraw_seed(seed, attempt);
+            match Episode::new(self.get(scenario_seed)?, vehicle.clone(), config.clone(), seed) {
+                Err(SimError::StartBlocked { .. })
+                    if matches!(self, ScenarioSource::Generated(_))
+                        && attempt + 1 < MAX_SCENARIO_DRAWS =>
+                {
+                    attempt += 1
+                }
+                Err(SimError::StartBlocked { what }) if attempt > 0 => {
+                    return Err(Error::new(
+                        ErrorKind::Scenario,
+                        format!(
+                            "{MAX_SCENARIO_DRAWS} generated scenarios in a row put the start of the {} m × {} m vehicle on {what}; \
+                             loosen the generator's start_clearance_m or obstacle ranges",
+                            vehicle.length_m, vehicle.width_m
+                        ),
+                    ))
+                }
+                other => return Ok(other?),
+            }
+        }
+    }
+}
+
+/// Most generated scenarios drawn for one episode before a blocked start is
+/// an error (see [`ScenarioSource::episode`]).
+pub const MAX_SCENARIO_DRAWS: u32 = 64;
+
+/// The scenario seed of draw `attempt` for an episode seeded `seed`: `seed`
+/// itself first, then a SplitMix64 mix of both.
+pub fn redraw_seed(seed: u64, attempt: u32) -> u64 {
+    if attempt == 0 {
+        return seed;
+    }
+    let mut z = seed ^ (attempt as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
 }
 
 /// A vehicle as Python gives it: a preset name, `(L, W)` in metres, or a

@@ -88,7 +88,7 @@ pub fn simulate<'py>(
     let source = ScenarioSource::parse(&scenario, generator.as_deref())?;
     let mut config = episode_config(&config_json)?;
     config.record_trace = true;
-    let mut ep = Episode::new(source.get(seed)?, vehicle.spec()?, config, seed)?;
+    let mut ep = source.episode(seed, vehicle.spec()?, config)?;
     py.detach(|| -> Result<()> {
         while ep.outcome == Outcome::Running {
             ep.tick(Control::Planner(Default::default()))?;
