@@ -42,6 +42,11 @@ class NativeBatch:
     ``"delta_k"``, ``"steer"``, ``"initial_k"`` or ``"planner"`` (no action). Actions are
     clipped into ``[action_low, action_high]`` (empty: no clipping). Output arrays are owned by
     the batch and overwritten by every ``reset``/``step``.
+
+    A generated scenario whose start overlaps something for the lane's vehicle is drawn again
+    from seeds derived from the lane's seed (up to 64 times). ``num_lanes`` is checked against
+    the memory available before anything is allocated. A call while another thread is inside
+    ``reset``/``step``/``run_to_end`` raises ``CallOrderError``.
     """
 
     def __init__(
@@ -117,6 +122,10 @@ class NativeBatch:
     ]:
         """Runs every lane to its end under the configured planner (GIL released)."""
 
+    def close(self) -> None:
+        """Drops the episodes; every later call but the array getters raises CallOrderError."""
+    @property
+    def closed(self) -> bool: ...
     def outcomes(self) -> list[str]: ...
     def metrics(self, lane: int) -> dict[str, Any]: ...
     def lane_info(self, lane: int) -> dict[str, Any]: ...

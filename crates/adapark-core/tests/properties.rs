@@ -196,12 +196,8 @@ fn observation_bounds(ep: &Episode) -> ([f32; OBS_SIZE], [f32; OBS_SIZE]) {
     let pi = std::f64::consts::PI as f32;
     let mut low = [0f32; OBS_SIZE];
     let mut high = [0f32; OBS_SIZE];
-    for i in 0..15 {
-        high[i] = range;
-    }
-    for i in 15..18 {
-        high[i] = k_max;
-    }
+    high[..15].fill(range);
+    high[15..18].fill(k_max);
     high[18] = diag;
     (low[19], high[19]) = (-pi, pi);
     (low[20], high[20]) = (-pi, pi);

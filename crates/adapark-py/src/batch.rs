@@ -559,7 +559,7 @@ impl NativeBatch {
 /// The batch borrowed for a call that changes it, or a `CallOrderError`
 /// when another thread is inside a call on it (pyo3 would raise a bare
 /// `RuntimeError: Already borrowed`).
-fn exclusive<'a, 'py>(slf: &'a Bound<'py, NativeBatch>) -> Result<PyRefMut<'py, NativeBatch>> {
+fn exclusive<'py>(slf: &Bound<'py, NativeBatch>) -> Result<PyRefMut<'py, NativeBatch>> {
     slf.try_borrow_mut()
         .map_err(|_| crate::errors::busy("NativeBatch"))
 }

@@ -36,7 +36,8 @@ class InitialKEnv(NativeEnv):
 
     ``Box(float32, shape=(6,))``: ``[K1, K2, K3, η1, η2, η3]``, Ki in [0.2, 3.0] (then clamped
     per vehicle into eq. (8), [W/2L, L/W]) and ηi in [0, ``eta_max``] m². Values outside are
-    clipped; NaN, infinity or a wrong shape raise ``adapark.InvalidActionError``. Only the
+    clipped; NaN, infinity, a wrong shape or a non-real dtype raise
+    ``adapark.InvalidActionError``. Only the
     ``"adaptive"`` planner uses them (the other variants fix Ki = 1 and η = 0).
 
     ## Observation Space

@@ -40,8 +40,10 @@ class ParkingEnv(NativeEnv):
 
     ## Action Space
 
-    ``Box(float32)``; values outside the bounds are clipped, NaN, infinity or a wrong shape
-    raise ``adapark.InvalidActionError``.
+    ``Box(float32)``; values outside the bounds are clipped (however large), NaN, infinity, a
+    wrong shape or a dtype that is not real numbers (complex, strings, bools, objects) raise
+    ``adapark.InvalidActionError``. Calls from a second thread while one is running, and calls
+    after ``close()``, raise ``adapark.CallOrderError`` (see ``docs/robustness.md``).
 
     | action_mode | shape | bounds | meaning |
     |-------------|-------|--------|---------|
