@@ -2,7 +2,7 @@
 
 use std::sync::Arc;
 
-use adapark_core::sim::EpisodeConfig;
+use adapark_core::sim::{Episode, EpisodeConfig, SimError};
 use adapark_core::vehicle::{preset, preset_names, VehicleSpec};
 use adapark_core::world::{load, GeneratorConfig, Scenario};
 use pyo3::prelude::*;
@@ -46,6 +46,59 @@ impl ScenarioSource {
             ScenarioSource::Generated(g) => Ok(Arc::new(g.generate(seed)?)),
         }
     }
+
+    /// A new episode of `vehicle` seeded by `seed`. A generated scenario
+    /// whose start overlaps an obstacle or wall for this vehicle is drawn
+    /// again, from seeds derived from `seed` and the attempt (so the same
+    /// seed still gives the same episode), up to [`MAX_SCENARIO_DRAWS`]
+    /// times: one bad draw must not end a long training run. A fixed
+    /// scenario with a blocked start is an error at once.
+    pub fn episode(
+        &self,
+        seed: u64,
+        vehicle: VehicleSpec,
+        config: EpisodeConfig,
+    ) -> Result<Episode> {
+        let mut attempt = 0;
+        loop {
+            let scenario_seed = redraw_seed(seed, attempt);
+            match Episode::new(self.get(scenario_seed)?, vehicle.clone(), config.clone(), seed) {
+                Err(SimError::StartBlocked { .. })
+                    if matches!(self, ScenarioSource::Generated(_))
+                        && attempt + 1 < MAX_SCENARIO_DRAWS =>
+                {
+                    attempt += 1
+                }
+                Err(SimError::StartBlocked { what }) if attempt > 0 => {
+                    return Err(Error::new(
+                        ErrorKind::Scenario,
+                        format!(
+                            "{MAX_SCENARIO_DRAWS} generated scenarios in a row put the start of the {} m × {} m vehicle on {what}; \
+                             loosen the generator's start_clearance_m or obstacle ranges",
+                            vehicle.length_m, vehicle.width_m
+                        ),
+                    ))
+                }
+                other => return Ok(other?),
+            }
+        }
+    }
+}
+
+/// Most generated scenarios drawn for one episode before a blocked start is
+/// an error (see [`ScenarioSource::episode`]).
+pub const MAX_SCENARIO_DRAWS: u32 = 64;
+
+/// The scenario seed of draw `attempt` for an episode seeded `seed`: `seed`
+/// itself first, then a SplitMix64 mix of both.
+pub fn redraw_seed(seed: u64, attempt: u32) -> u64 {
+    if attempt == 0 {
+        return seed;
+    }
+    let mut z = seed ^ (attempt as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
 }
 
 /// A vehicle as Python gives it: a preset name, `(L, W)` in metres, or a
@@ -128,4 +181,45 @@ pub fn to_py<'py, T: serde::Serialize>(py: Python<'py>, value: &T) -> PyResult<B
     let v = serde_json::to_value(value)
         .map_err(|e| PyErr::from(Error::new(ErrorKind::Base, format!("serialisation: {e}"))))?;
     json_to_py(py, &v)
+}
+
+/// Memory of one lane after its reset, bytes: an episode of an embedded or
+/// generated scenario measures about 18 KiB (RSS over 20000 lanes), with
+/// margin; a recorded trace adds one row per tick.
+pub const LANE_BYTES: usize = 24 * 1024;
+
+/// Fails, before anything is allocated, when `num_lanes` episodes of
+/// `config` would need more memory than the machine has available now
+/// (`MemAvailable` of `/proc/meminfo`; no check where that cannot be read).
+pub fn check_lane_memory(num_lanes: usize, config: &EpisodeConfig) -> Result<()> {
+    let trace = if config.record_trace {
+        std::mem::size_of::<adapark_core::sim::TraceRow>() * config.max_ticks as usize
+    } else {
+        0
+    };
+    let per_lane = LANE_BYTES.saturating_add(trace);
+    let need = per_lane.saturating_mul(num_lanes);
+    let Some(available) = available_memory_bytes() else {
+        return Ok(());
+    };
+    if need as u64 > available {
+        return Err(Error::new(
+            ErrorKind::Config,
+            format!(
+                "{num_lanes} lanes need about {} MiB ({per_lane} bytes each{}), more than the {} MiB available; use fewer lanes",
+                need >> 20,
+                if trace > 0 { ", with the recorded trace" } else { "" },
+                available >> 20
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// `MemAvailable` of `/proc/meminfo`, bytes.
+fn available_memory_bytes() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib.saturating_mul(1024))
 }

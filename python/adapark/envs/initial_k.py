@@ -36,7 +36,8 @@ class InitialKEnv(NativeEnv):
 
     ``Box(float32, shape=(6,))``: ``[K1, K2, K3, η1, η2, η3]``, Ki in [0.2, 3.0] (then clamped
     per vehicle into eq. (8), [W/2L, L/W]) and ηi in [0, ``eta_max``] m². Values outside are
-    clipped; NaN, infinity or a wrong shape raise ``adapark.InvalidActionError``. Only the
+    clipped; NaN, infinity, a wrong shape or a non-real dtype raise
+    ``adapark.InvalidActionError``. Only the
     ``"adaptive"`` planner uses them (the other variants fix Ki = 1 and η = 0).
 
     ## Observation Space
@@ -89,4 +90,4 @@ class InitialKEnv(NativeEnv):
         super().__init__(action_mode="initial_k", action_low=low, action_high=high, **kwargs)
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        return self._result(self._native.step(self._checked_action(action)))
+        return self._step_native(action)
