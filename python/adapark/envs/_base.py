@@ -113,6 +113,10 @@ def checked_actions(
         a = np.asarray(actions)
     except (TypeError, ValueError) as e:
         raise InvalidActionError(f"{what} is not an array of numbers: {e}") from None
+    if a.dtype == np.float32 and a.shape == shape and np.isfinite(a).all():
+        # The common case: nothing can overflow, and the native batch clips into the same
+        # bounds (in float64, which gives the float32 clip's values exactly).
+        return a
     if a.dtype.kind not in "iuf":
         raise InvalidActionError(
             f"{what} must hold real numbers (an integer or float dtype), got dtype {a.dtype}"
