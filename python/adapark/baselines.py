@@ -29,6 +29,18 @@ import numpy as np
 from adapark._adapark import DEFAULT_ETA, OBS_SIZE, InvalidActionError, InvalidConfigError
 
 
+def observation_batch(observation: Any, dtype: Any = None) -> tuple[np.ndarray, bool]:
+    """One observation (26,) or a batch (n, 26) as a batch (n, 26), and whether it was one."""
+    obs = np.asarray(observation, dtype=dtype)
+    if obs.shape == (OBS_SIZE,):
+        return obs[None], True
+    if obs.ndim == 2 and obs.shape[1] == OBS_SIZE:
+        return obs, False
+    raise InvalidActionError(
+        f"observation must have shape ({OBS_SIZE},) or (n, {OBS_SIZE}), got {obs.shape}"
+    )
+
+
 class Baseline:
     """A fixed η policy; subclasses choose η and the planner variant."""
 
@@ -53,14 +65,10 @@ class Baseline:
         deterministic: bool = True,
     ) -> tuple[np.ndarray, None]:
         """The action for one observation (26,) or a batch (n, 26), and no recurrent state."""
-        obs = np.asarray(observation)
-        if obs.shape == (OBS_SIZE,):
+        batch, single = observation_batch(observation)
+        if single:
             return self.eta.copy(), None
-        if obs.ndim == 2 and obs.shape[1] == OBS_SIZE:
-            return np.tile(self.eta, (obs.shape[0], 1)), None
-        raise InvalidActionError(
-            f"observation must have shape ({OBS_SIZE},) or (n, {OBS_SIZE}), got {obs.shape}"
-        )
+        return np.tile(self.eta, (len(batch), 1)), None
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}(eta={self.eta.tolist()})"

@@ -25,6 +25,7 @@ the same command gives the same table, bit for bit.
 from __future__ import annotations
 
 import csv
+import functools
 import json
 import math
 import sys
@@ -135,9 +136,7 @@ class Planner:
         length = (
             vehicle[0] if isinstance(vehicle, tuple) else _adapark.vehicle_spec(vehicle)["length_m"]
         )
-        lengths = {
-            v["name"]: v["length_m"] for v in _adapark.vehicle_presets() if v["name"] in table
-        }
+        lengths = {n: x for n, x in preset_lengths().items() if n in table}
         nearest = min(lengths, key=lambda n: abs(lengths[n] - length))
         return table[nearest]
 
@@ -188,8 +187,14 @@ class BenchConfig:
 # -- suites ---------------------------------------------------------------------------------
 
 
+@functools.cache
+def preset_lengths() -> dict[str, float]:
+    """Body length (metres) of every preset, in the presets' order (read once)."""
+    return {v["name"]: v["length_m"] for v in _adapark.vehicle_presets()}
+
+
 def presets() -> list[str]:
-    return [v["name"] for v in _adapark.vehicle_presets()]
+    return list(preset_lengths())
 
 
 def size_class(length_m: float) -> str:
@@ -828,7 +833,7 @@ def write_plots(
 
 
 def _lengths() -> dict[str, float]:
-    lengths = {v["name"]: v["length_m"] for v in _adapark.vehicle_presets()}
+    lengths = dict(preset_lengths())
     for lo, hi, label in SIZE_CLASSES:
         lengths[label] = (lo + min(hi, 6.2)) / 2 if lo > 0 else 3.9
     return lengths

@@ -24,7 +24,8 @@ from typing import Any
 
 import numpy as np
 
-from adapark._adapark import OBS_SIZE, InvalidActionError, InvalidConfigError
+from adapark._adapark import InvalidConfigError
+from adapark.baselines import observation_batch
 
 #: Directory of the models that ship with the package.
 MODELS_DIR = Path(__file__).parent / "models"
@@ -105,13 +106,7 @@ class LearnedPolicy:
         deterministic: bool = True,
     ) -> tuple[np.ndarray, None]:
         """Actions for one observation (26,) or a batch (n, 26), and no recurrent state."""
-        obs = np.asarray(observation, dtype=np.float64)
-        single = obs.shape == (OBS_SIZE,)
-        if not single and not (obs.ndim == 2 and obs.shape[1] == OBS_SIZE):
-            raise InvalidActionError(
-                f"observation must have shape ({OBS_SIZE},) or (n, {OBS_SIZE}), got {obs.shape}"
-            )
-        batch = obs[None] if single else obs
+        batch, single = observation_batch(observation, np.float64)
         raw, _ = self.model.predict(self.normalize(batch), deterministic=deterministic)
         raw = np.asarray(raw, dtype=np.float32).reshape(len(batch), -1)
         if self.rescale:

@@ -47,32 +47,9 @@ impl Beam {
     }
 
     fn distance_to_polygon(&self, vertices: &[[f64; 2]], normals: &[[f64; 2]]) -> f64 {
-        let o = self.origin;
-        let n = vertices.len();
-        let mut best = f64::INFINITY;
-        let mut inside = true;
-        for (i, (&a, &nrm)) in vertices.iter().zip(normals).enumerate() {
-            let rel = [a[0] - o[0], a[1] - o[1]];
-            // Front-facing edges only: the sensor is on the outer side.
-            if nrm[0] * rel[0] + nrm[1] * rel[1] >= 0.0 {
-                continue;
-            }
-            inside = false;
-            let b = if i + 1 < n {
-                vertices[i + 1]
-            } else {
-                vertices[0]
-            };
-            let e = [b[0] - a[0], b[1] - a[1]];
-            if let Some(d) = self.edge_distance(rel, e) {
-                best = best.min(d);
-            }
-        }
-        if inside {
-            0.0
-        } else {
-            best
-        }
+        nearest_front_edge(self.origin, vertices, normals, |rel, e| {
+            self.edge_distance(rel, e)
+        })
     }
 
     /// Distance to the nearest point inside the wedge of the front-facing
@@ -309,35 +286,13 @@ impl SensorBeam {
             }
         }
         // As `Beam::distance_to_polygon`, edge by edge.
-        let n = vertices.len();
-        let mut best = f64::INFINITY;
-        let mut inside = true;
-        for (i, (&a, &nrm)) in vertices.iter().zip(normals).enumerate() {
-            let rel = [a[0] - o[0], a[1] - o[1]];
-            if nrm[0] * rel[0] + nrm[1] * rel[1] >= 0.0 {
-                continue;
-            }
-            inside = false;
-            let b = if i + 1 < n {
-                vertices[i + 1]
-            } else {
-                vertices[0]
-            };
-            let e = [b[0] - a[0], b[1] - a[1]];
-            let d = match self.cheap_edge(rel, e) {
+        nearest_front_edge(o, vertices, normals, |rel, e| {
+            match self.cheap_edge(rel, e) {
                 Cheap::Skip => None,
                 Cheap::Distance(d) => Some(d),
                 Cheap::Unsure => self.beam().edge_distance(rel, e),
-            };
-            if let Some(d) = d {
-                best = best.min(d);
             }
-        }
-        if inside {
-            0.0
-        } else {
-            best
-        }
+        })
     }
 
     /// [`Beam::edge_distance`] by the cheap directions where they certainly
@@ -508,6 +463,43 @@ fn left_terms(left: [f64; 2], rel: [f64; 2], e: [f64; 2]) -> (f64, f64) {
 #[inline]
 fn projection(rel: [f64; 2], e: [f64; 2], ee: f64) -> f64 {
     -(rel[0] * e[0] + rel[1] * e[1]) / ee
+}
+
+/// The least of `edge(rel, e)` over the front-facing edges of a convex
+/// polygon seen from `origin` (metres): `rel` is an edge's first vertex
+/// relative to `origin`, `e` the edge vector. 0 when no edge faces the origin
+/// (it is inside), infinity when `edge` finds nothing.
+#[inline]
+fn nearest_front_edge(
+    origin: [f64; 2],
+    vertices: &[[f64; 2]],
+    normals: &[[f64; 2]],
+    mut edge: impl FnMut([f64; 2], [f64; 2]) -> Option<f64>,
+) -> f64 {
+    let n = vertices.len();
+    let mut best = f64::INFINITY;
+    let mut inside = true;
+    for (i, (&a, &nrm)) in vertices.iter().zip(normals).enumerate() {
+        let rel = [a[0] - origin[0], a[1] - origin[1]];
+        // Front-facing edges only: the sensor is on the outer side.
+        if nrm[0] * rel[0] + nrm[1] * rel[1] >= 0.0 {
+            continue;
+        }
+        inside = false;
+        let b = if i + 1 < n {
+            vertices[i + 1]
+        } else {
+            vertices[0]
+        };
+        if let Some(d) = edge(rel, [b[0] - a[0], b[1] - a[1]]) {
+            best = best.min(d);
+        }
+    }
+    if inside {
+        0.0
+    } else {
+        best
+    }
 }
 
 #[cfg(test)]
