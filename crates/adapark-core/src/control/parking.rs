@@ -12,7 +12,7 @@
 //! the last metres, and the car stops at the goal.
 
 use crate::vehicle::{wrap_angle, Pose, VehicleSpec};
-use crate::world::Scenario;
+use crate::world::{ParkingSlot, Scenario};
 
 /// Lateral gap left between the kerb and the parked car, metres (less when
 /// the slot is too shallow).
@@ -40,8 +40,10 @@ pub const SHUFFLE_M: f64 = 4.0;
 pub const MAX_APPROACH_RAD: f64 = 0.3;
 /// Heading tolerance of the controller's own alignment test, radians.
 pub const ALIGN_TOLERANCE_RAD: f64 = 0.05;
-/// Lateral tolerance of the controller's own alignment test, metres.
-pub const ALIGN_TOLERANCE_M: f64 = 0.2;
+/// Least margin between the footprint and the slot's sides in the
+/// controller's own alignment test, metres: a pose passes only when every
+/// corner of the body lies at least this far inside the slot rectangle.
+pub const ALIGN_MARGIN_M: f64 = 0.02;
 /// Radius of the bends of a correction leg as a multiple of the smallest
 /// turning radius.
 pub const CORRECTION_RADIUS_FACTOR: f64 = 1.1;
@@ -154,6 +156,10 @@ pub struct ParkingController {
     pub end_x: f64,
     /// Pursuit distance, metres.
     pub lookahead_m: f64,
+    /// y where the main descent ends, metres: the goal line, or going
+    /// forward with little room at the kerb a line above it (see
+    /// [`landing_allowance`]); the corrections at the goal finish the rest.
+    pub landing_y: f64,
     r_min: f64,
     lead_offset: f64,
     shuffles: u32,
@@ -164,6 +170,9 @@ pub struct ParkingController {
     wheelbase: f64,
     max_steer: f64,
     cruise: f64,
+    slot: ParkingSlot,
+    center_offset: f64,
+    half_size: [f64; 2],
 }
 
 impl ParkingController {
@@ -179,6 +188,9 @@ impl ParkingController {
         let lead_offset = if reverse { 0.0 } else { vehicle.wheelbase_m };
         let end_x = goal.axle_x + lead_offset - settle(reverse, vehicle.wheelbase_m);
         let step_x = end_x - descent;
+        let landing_y = goal.center_y
+            + (scenario.lane_y_m - goal.center_y).signum()
+                * landing_allowance(scenario, vehicle, &goal, reverse, lateral, descent);
         // Backing up during a correction stops with the trailing bumper
         // 0.3 m inside the slot's start.
         let trailing = if reverse {
@@ -195,6 +207,7 @@ impl ParkingController {
             step_x,
             end_x,
             lookahead_m,
+            landing_y,
             r_min,
             lead_offset,
             shuffles: 0,
@@ -210,6 +223,9 @@ impl ParkingController {
             wheelbase: vehicle.wheelbase_m,
             max_steer: vehicle.max_steer_rad,
             cruise: vehicle.cruise_speed_m_s,
+            slot: scenario.slot,
+            center_offset: vehicle.center_offset_m(),
+            half_size: [0.5 * vehicle.length_m, 0.5 * vehicle.width_m],
         }
     }
 
@@ -223,7 +239,7 @@ impl ParkingController {
             return;
         }
         self.lane_y = lead[1];
-        let lateral = (lead[1] - self.goal.center_y).abs();
+        let lateral = (lead[1] - self.landing_y).abs();
         let descent =
             std::f64::consts::PI * (lateral * DESCENT_RADIUS_FACTOR * self.r_min / 2.0).sqrt();
         // Keep the bend no sharper than planned: when there is not room
@@ -250,7 +266,7 @@ impl ParkingController {
             x0: self.step_x,
             x1: self.end_x,
             y0: self.lane_y,
-            y1: self.goal.center_y,
+            y1: self.landing_y,
         }
     }
 
@@ -300,12 +316,31 @@ impl ParkingController {
         (steer.clamp(-self.max_steer, self.max_steer), bearing)
     }
 
-    /// True when the pose is aligned with the goal line within the
-    /// controller's own tolerances (3°, 0.2 m).
-    fn aligned(&self, pose: Pose) -> bool {
+    /// True when the car whose rear axle is at `pose` is parked as far as
+    /// the controller can tell: heading within [`ALIGN_TOLERANCE_RAD`] of
+    /// the slot's either way round and every corner of the footprint at
+    /// least [`ALIGN_MARGIN_M`] inside the slot rectangle (so that the
+    /// episode's own test, footprint inside the slot, also passes).
+    pub fn aligned(&self, pose: Pose) -> bool {
         let e = wrap_angle(pose.heading - self.goal.heading).abs();
-        let lateral = (pose.y - self.goal.center_y).abs();
-        e.min(std::f64::consts::PI - e) <= ALIGN_TOLERANCE_RAD && lateral <= ALIGN_TOLERANCE_M
+        if e.min(std::f64::consts::PI - e) > ALIGN_TOLERANCE_RAD {
+            return false;
+        }
+        let (s, c) = pose.heading.sin_cos();
+        let center = [
+            pose.x + self.center_offset * c,
+            pose.y + self.center_offset * s,
+        ];
+        // Half extents of the footprint's bounding box along x and y.
+        let [hl, hw] = self.half_size;
+        let ex = hl * c.abs() + hw * s.abs();
+        let ey = hl * s.abs() + hw * c.abs();
+        let slot = &self.slot;
+        let m = ALIGN_MARGIN_M;
+        center[0] - ex >= slot.x_min_m + m
+            && center[0] + ex <= slot.x_max_m - m
+            && center[1] - ey >= slot.kerb_y_m + m
+            && center[1] + ey <= slot.kerb_y_m + slot.depth_m - m
     }
 
     /// The command for a car whose rear axle is at `pose`. Updates the
@@ -386,6 +421,38 @@ impl ParkingController {
             y1: lead[1] + shift,
         }
     }
+}
+
+/// How far above the goal line (towards the lane, metres) the forward
+/// descent of `lateral` metres over `descent` metres should end so that the
+/// leading corner nearest the kerb stays [`ALIGN_MARGIN_M`] clear of it
+/// while the body is still turned: 0 in reverse, where the rear axle leads
+/// and the heading follows the reference's own slope.
+///
+/// Tracking the front axle, the body's heading lags the reference's slope
+/// by about a wheelbase, so when the front axle lands on the line the
+/// heading is about the slope there, `h ≈ π²·A·wb / (2T²)` for the
+/// half-cosine of height A over T; the front corner then sits
+/// `f·sin h − (W/2)(1 − cos h)` below an aligned car's (f the front
+/// overhang). The allowance is that drop, with a quarter more for the
+/// tracking error, less the room between the parked car and the kerb.
+pub fn landing_allowance(
+    scenario: &Scenario,
+    vehicle: &VehicleSpec,
+    goal: &ParkingGoal,
+    reverse: bool,
+    lateral: f64,
+    descent: f64,
+) -> f64 {
+    if reverse || descent <= 0.0 {
+        return 0.0;
+    }
+    let wb = vehicle.wheelbase_m;
+    let h = (std::f64::consts::PI.powi(2) * lateral * wb / (2.0 * descent * descent)).min(0.5);
+    let hw = 0.5 * vehicle.width_m;
+    let drop = vehicle.front_overhang_m() * h.sin() - hw * (1.0 - h.cos());
+    let room = goal.center_y - hw - scenario.slot.kerb_y_m - ALIGN_MARGIN_M;
+    (1.25 * drop - room).clamp(0.0, lateral)
 }
 
 /// Straight run on the goal line before the goal, metres: [`SETTLE_M`] in
