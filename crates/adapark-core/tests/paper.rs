@@ -49,7 +49,11 @@ fn static_crashes_the_range_rover_where_adaptive_parks_it() {
 #[test]
 fn adaptive_takes_the_range_rover_through_the_narrow_passage() {
     // Paper Fig. 9: the adaptive planner parks the large car beyond the
-    // passage; the fixed-factor planners do not finish.
+    // passage. The paper's failing baseline there is a repulsive potential
+    // field, which this project does not model; of our planners the one
+    // with the i20's memberships does not finish (it reaches the slot
+    // misaligned and runs out of corrections), while the one with the
+    // car's own memberships and fixed factors parks as well.
     let ep = common::run(
         "paper-narrow",
         "range-rover",
@@ -57,10 +61,9 @@ fn adaptive_takes_the_range_rover_through_the_narrow_passage() {
         false,
     );
     assert_eq!(ep.outcome, Outcome::Parked, "{:?}", ep.metrics);
-    for variant in [PlannerVariant::Static, PlannerVariant::DimensionAware] {
-        let ep = common::run("paper-narrow", "range-rover", variant, false);
-        assert_ne!(ep.outcome, Outcome::Parked, "{variant:?}");
-    }
+    assert!(ep.metrics.min_clearance_m > 0.0);
+    let ep = common::run("paper-narrow", "range-rover", PlannerVariant::Static, false);
+    assert_ne!(ep.outcome, Outcome::Parked, "{:?}", ep.metrics);
 }
 
 #[test]

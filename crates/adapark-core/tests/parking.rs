@@ -17,8 +17,10 @@ fn reverse_parking_succeeds_on_empty_for_every_preset() {
 }
 
 #[test]
-fn forward_parking_succeeds_on_empty_for_cars_up_to_the_d_segment() {
-    for v in ["city", "i20", "golf", "camry"] {
+fn forward_parking_succeeds_on_empty_for_every_preset() {
+    // The wide cars (Range Rover: 0.14 m between body and kerb) too: the
+    // descent lands above the goal line and the corrections finish it.
+    for v in preset_names() {
         for variant in [
             PlannerVariant::Static,
             PlannerVariant::DimensionAware,

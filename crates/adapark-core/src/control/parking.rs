@@ -482,6 +482,48 @@ mod tests {
     }
 
     #[test]
+    fn alignment_needs_the_whole_footprint_inside_the_slot() {
+        let sc = crate::world::embedded("empty").unwrap();
+        for name in ["i20", "range-rover"] {
+            let v = crate::vehicle::preset(name).unwrap();
+            let c = ParkingController::new(&sc, &v, false);
+            let at = |dy: f64, heading: f64| Pose {
+                x: c.goal.axle_x,
+                y: c.goal.center_y + dy,
+                heading,
+            };
+            assert!(c.aligned(at(0.0, 0.0)), "{name} at the goal");
+            // Shifted until the kerb-side edge is 0.01 m short of the margin.
+            let room = c.goal.center_y - 0.5 * v.width_m - sc.slot.kerb_y_m;
+            assert!(
+                !c.aligned(at(-(room - ALIGN_MARGIN_M + 0.01), 0.0)),
+                "{name}"
+            );
+            assert!(
+                c.aligned(at(-(room - ALIGN_MARGIN_M - 0.01), 0.0)),
+                "{name}"
+            );
+            // Turned: the corners swing out even on the goal line.
+            assert!(!c.aligned(at(0.0, 2.0 * ALIGN_TOLERANCE_RAD)), "{name}");
+        }
+    }
+
+    #[test]
+    fn the_forward_descent_lands_higher_the_smaller_the_kerb_gap() {
+        let sc = crate::world::embedded("empty").unwrap();
+        let i20 = crate::vehicle::preset("i20").unwrap();
+        let rr = crate::vehicle::preset("range-rover").unwrap();
+        let c = ParkingController::new(&sc, &i20, false);
+        let small = c.landing_y - c.goal.center_y;
+        assert!((0.0..0.05).contains(&small), "0.3 m at the kerb: {small}");
+        let c = ParkingController::new(&sc, &rr, false);
+        let large = c.landing_y - c.goal.center_y;
+        assert!(large > 0.1 && c.landing_y < sc.lane_y_m, "0.14 m: {large}");
+        let c = ParkingController::new(&sc, &rr, true);
+        assert_eq!(c.landing_y, c.goal.center_y, "reversing, the rear leads");
+    }
+
+    #[test]
     fn steers_towards_the_reference_and_stops_at_the_goal() {
         let sc = crate::world::embedded("empty").unwrap();
         let v = crate::vehicle::preset("i20").unwrap();
