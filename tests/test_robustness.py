@@ -13,6 +13,7 @@ import pickle
 import subprocess
 import sys
 import threading
+import time
 
 import adapark
 import gymnasium as gym
@@ -194,8 +195,64 @@ def test_not_a_vehicle(vehicle):
 
 
 def test_a_vehicle_too_big_for_the_scenario_is_a_scenario_error():
-    with pytest.raises(InvalidScenarioError, match="start pose overlaps"):
+    with pytest.raises(InvalidScenarioError, match="start pose overlaps") as e:
         make(vehicle=(20.0, 4.0))
+    assert 'vehicle (20.0, 4.0) does not fit scenario "paper-static"' in str(e.value)
+
+
+BIG = (20.0, 4.0)
+TOO_BIG = r'vehicle \(20.0, 4.0\) does not fit scenario "paper-static": the start pose overlaps'
+
+
+def test_a_vehicle_list_with_a_car_too_big_fails_at_construction():
+    # Not at the reset that happens to draw the big car: every vehicle of the list is checked.
+    with pytest.raises(InvalidScenarioError, match=TOO_BIG):
+        make(vehicle=["city", BIG])
+    with pytest.raises(InvalidScenarioError, match=TOO_BIG):
+        gym.make_vec(PARKING, num_envs=3, vehicle=["city", "golf", BIG])
+    with pytest.raises(InvalidScenarioError, match=r"vehicle \(20.0, 4.0\) does not fit the gen"):
+        make(vehicle=[BIG, "city"], scenario="random")
+    with pytest.raises(InvalidScenarioError, match=TOO_BIG):
+        gym.make(INITIAL_K, vehicle=["i20", BIG])
+    # Every preset fits every embedded scenario, so "random" builds.
+    for name in adapark.scenario_names():
+        make(vehicle="random", scenario=name).reset(seed=0)
+
+
+def test_a_car_too_big_given_later_is_refused_and_changes_nothing():
+    env = started()
+    with pytest.raises(InvalidScenarioError, match=TOO_BIG):
+        env.reset(seed=1, options={"vehicle": ["city", BIG]})
+    assert np.isfinite(env.step(np.zeros(3, np.float32))[0]).all()
+    vec = gym.make_vec(PARKING, num_envs=2)
+    vec.reset(seed=0)
+    with pytest.raises(InvalidScenarioError, match=TOO_BIG):
+        vec.unwrapped.set_vehicle(["golf", BIG])
+    assert vec.unwrapped.lane_vehicle(0) == "i20"
+    with pytest.raises(InvalidScenarioError, match=TOO_BIG):
+        vec.reset(seed=0, options={"vehicle": BIG})
+    vec.step(np.zeros((2, 3), np.float32))
+    batch = adapark.NativeBatch(2)
+    with pytest.raises(InvalidScenarioError, match=TOO_BIG):
+        batch.check_vehicles(["i20", BIG])
+    with pytest.raises(InvalidVehicleError, match=r"vehicle \(0.5, 2.0\): .*width_m"):
+        batch.check_vehicles([(0.5, 2.0)])
+
+
+def test_sb3_vec_env_checks_every_vehicle_up_front():
+    pytest.importorskip("stable_baselines3")
+    from adapark.sb3 import ParkingVecEnv
+
+    with pytest.raises(InvalidScenarioError, match=TOO_BIG):
+        ParkingVecEnv(2, vehicle=["city", BIG])
+    env = ParkingVecEnv(2)
+    env.reset()
+    with pytest.raises(InvalidScenarioError, match=TOO_BIG):
+        env.set_attr("vehicle", BIG, indices=[1])
+    assert env.get_attr("vehicle") == ["i20", "i20"]
+    env.set_options([{}, {"vehicle": ["city", BIG]}])
+    with pytest.raises(InvalidScenarioError, match=TOO_BIG):
+        env.reset()
 
 
 def test_impossible_vehicle_in_reset_options_leaves_the_env_usable():
@@ -364,13 +421,57 @@ def test_num_envs_too_large_for_memory_fails_before_allocating():
         adapark.NativeBatch(1000, config_json=config)
 
 
-def test_native_batch_lane_counts():
-    with pytest.raises(InvalidConfigError, match="num_lanes"):
-        adapark.NativeBatch(0)
-    with pytest.raises(InvalidConfigError, match="num_lanes"):
-        adapark.NativeBatch(1_000_001)
-    with pytest.raises(OverflowError):
-        adapark.NativeBatch(-1)
+@pytest.mark.parametrize("n", [0, 1_000_001, -1, 2**70, 1.5, True, "3", None])
+def test_native_batch_lane_counts(n):
+    # A negative or huge count was Python's bare OverflowError (the argument is unsigned).
+    with pytest.raises(InvalidConfigError, match=r"num_lanes must be an int in \[1, 1000000\]"):
+        adapark.NativeBatch(n)
+
+
+def _native_int_calls():
+    """(call, name the error must give) for every integer argument of the native API."""
+    batch = adapark.NativeBatch(3, scenario="empty")
+    batch.reset([0, 1, 2])
+    zeros = np.zeros((3, 3), np.float32)
+    restart = np.array([True, False, False])
+    native = adapark._adapark
+    calls = [
+        (lambda: adapark.NativeBatch(2, ticks_per_step=-1), r"ticks_per_step must be an int in"),
+        (lambda: adapark.NativeBatch(2, ticks_per_step=2**64), "ticks_per_step"),
+        (lambda: batch.reset([0, 1, -2]), r"seeds\[2\] must be an int >= 0 and below 2\*\*64"),
+        (lambda: batch.reset([0, 2**64, 2]), r"seeds\[1\]"),
+        (lambda: batch.reset([0, 1, 1.5]), r"seeds\[2\]"),
+        (lambda: batch.reset("abc"), "seeds must be a list of ints"),
+        (lambda: batch.reset([0], lanes=[-1]), r"lanes\[0\]"),
+        (lambda: batch.step(zeros, restart=restart, seeds=[-1]), r"seeds\[0\]"),
+        (lambda: batch.metrics(-1), "lane must be an int >= 0"),
+        (lambda: batch.lane_info(2**70), "lane must be"),
+        (lambda: batch.trace(-1), "lane must be"),
+        (lambda: batch.scenario_json(-1), "lane must be"),
+        (lambda: batch.render_rgb(-1), "lane must be"),
+        (lambda: batch.render_rgb(0, -3, 100), "width must be"),
+        (lambda: batch.render_rgb(0, 100, -3), "height must be"),
+        (lambda: adapark.simulate(seed=-1), "seed must be"),
+        (lambda: adapark.simulate(seed=2**64), "seed must be"),
+        (lambda: adapark.simulate(frame_size=(-1, 100)), r"frame_size\[0\]"),
+        (lambda: adapark.simulate(frame_size=(100, 100, 3)), r"frame_size must be \(width"),
+        (lambda: native.generate_scenario("{}", -5), "seed must be"),
+    ]
+    return batch, calls
+
+
+def test_negative_and_huge_ints_of_the_native_api_name_the_argument():
+    batch, calls = _native_int_calls()
+    before = batch.observations.copy()
+    for call, match in calls:
+        with pytest.raises(InvalidConfigError, match=match):
+            call()
+    # The refused calls changed nothing.
+    assert np.array_equal(batch.observations, before)
+    # Numpy integers and large seeds in range are accepted.
+    batch.reset(np.array([0, 2**63, 2**64 - 1], dtype=np.uint64))
+    batch.reset([np.int64(5)], lanes=[np.int64(1)])
+    assert batch.lane_info(np.int32(1))["seed"] == 5
 
 
 # -- call order ------------------------------------------------------------------------------
@@ -445,13 +546,16 @@ def test_vector_lane_stepped_after_its_end_without_autoreset():
 # -- threads ---------------------------------------------------------------------------------
 
 
-def _contend(call_a, call_b):
-    """Runs both calls at once; returns what each returned or raised."""
+def _contend(call_a, call_b, delay_b=0.0):
+    """Runs both calls at once (the second ``delay_b`` seconds later); returns what each
+    returned or raised."""
     barrier = threading.Barrier(2)
     out: list = [None, None]
 
     def run(i, call):
         barrier.wait()
+        if i == 1 and delay_b:
+            time.sleep(delay_b)
         try:
             out[i] = ("ok", call())
         except Exception as e:
@@ -514,6 +618,131 @@ def test_one_native_batch_from_two_threads_gets_a_clear_error():
             break
     assert clashes > 0
     assert np.isfinite(batch.observations).all()
+    # Reading it while another thread steps it is the same clear error (was pyo3's bare
+    # `RuntimeError: Already mutably borrowed`).
+    readers = [
+        lambda: batch.observations,
+        lambda: batch.num_lanes,
+        lambda: batch.metrics(0),
+        lambda: batch.lane_info(0),
+        lambda: batch.outcomes(),
+        lambda: pickle.dumps(batch),
+    ]
+    for read in readers:
+        clashes = 0
+        for _ in range(20):
+            results = _contend(lambda: batch.step(still), read, delay_b=0.002)
+            clashes += _clashes(results, [None, None])
+            if clashes:
+                break
+        assert clashes > 0
+
+
+def _long_step_vector_env(sb3=False):
+    kwargs = {
+        "action_mode": "steer",
+        "scenario": "empty",
+        "ticks_per_step": 5_000,
+        "config": {"max_ticks": 10**7},
+        "max_episode_steps": None,
+    }
+    if sb3:
+        from adapark.sb3 import ParkingVecEnv
+
+        env = ParkingVecEnv(2, **kwargs)
+        env.seed(0)
+        env.reset()
+        return env
+    env = gym.make_vec(PARKING, num_envs=2, **kwargs)
+    env.reset(seed=0)
+    return env
+
+
+def _clashes(results, references):
+    """Checks the results of two contending calls (a result equal to its reference, when it
+    has one, or a clear error); returns how many were refused."""
+    clashes = 0
+    for (kind, value), reference in zip(results, references, strict=True):
+        if kind == "error":
+            assert isinstance(value, CallOrderError), repr(value)
+            assert "in use by another thread" in str(value)
+            clashes += 1
+        elif reference is not None:
+            assert np.array_equal(value[0], reference[0]) and np.array_equal(value[1], reference[1])
+    assert any(kind == "ok" for kind, _ in results)
+    return clashes
+
+
+def test_one_vector_env_from_two_threads_gets_a_clear_error():
+    env = _long_step_vector_env()
+    still = np.zeros((2, 2), np.float32)
+    reference = _long_step_vector_env().step(still)
+    others = [
+        lambda: env.step(still),
+        lambda: env.reset(seed=0),
+        lambda: env.unwrapped.set_vehicle("city"),
+        lambda: env.unwrapped.set_planner("static"),
+    ]
+    for other in others:
+        clashes = 0
+        for _ in range(20):
+            # The second call comes while the first (about 10 ms or more) is running.
+            results = _contend(lambda: env.step(still), other, delay_b=0.002)
+            clashes += _clashes(results, [reference, reference if other is others[0] else None])
+            if clashes:
+                break
+        assert clashes > 0
+    # The refused calls changed nothing: the lanes' generators still give the episodes of a
+    # vector env seeded the same way.
+    env.unwrapped._pending_spec = None
+    env.unwrapped.set_vehicle("i20")
+    obs, _ = env.reset(seed=3)
+    assert np.array_equal(obs, _long_step_vector_env().reset(seed=3)[0])
+
+
+def test_one_sb3_vec_env_from_two_threads_gets_a_clear_error():
+    pytest.importorskip("stable_baselines3")
+    env = _long_step_vector_env(sb3=True)
+    still = np.zeros((2, 2), np.float32)
+    reference = _long_step_vector_env(sb3=True).step(still)
+    others = [
+        lambda: env.step(still),
+        env.reset,
+        lambda: env.set_attr("vehicle", "city"),
+        lambda: env.env_method("lane_info"),
+    ]
+    for other in others:
+        clashes = 0
+        for _ in range(20):
+            # The second call comes while the first (about 10 ms or more) is running.
+            results = _contend(lambda: env.step(still), other, delay_b=0.002)
+            clashes += _clashes(results, [reference, reference if other is others[0] else None])
+            if clashes:
+                break
+        assert clashes > 0
+
+
+def test_two_threads_step_two_sb3_vec_envs_correctly():
+    pytest.importorskip("stable_baselines3")
+    from adapark.sb3 import ParkingVecEnv
+
+    n, steps = 70, 100
+    actions = np.random.default_rng(5).uniform(0.0, 0.01, size=(2, steps, n, 3))
+
+    def run(k):
+        env = ParkingVecEnv(n, scenario="random", vehicle="random")
+        env.seed(10 * k)
+        env.reset()
+        h = hashlib.sha256()
+        for t in range(steps):
+            obs, rewards, dones, _ = env.step(actions[k, t].astype(np.float32))
+            h.update(obs.tobytes() + rewards.tobytes() + dones.tobytes())
+        return h.hexdigest()
+
+    sequential = [run(0), run(1)]
+    parallel = _contend(lambda: run(0), lambda: run(1))
+    assert [kind for kind, _ in parallel] == ["ok", "ok"]
+    assert [digest for _, digest in parallel] == sequential
 
 
 def test_two_threads_step_two_vector_envs_correctly():

@@ -45,8 +45,11 @@ class NativeBatch:
 
     A generated scenario whose start overlaps something for the lane's vehicle is drawn again
     from seeds derived from the lane's seed (up to 64 times). ``num_lanes`` is checked against
-    the memory available before anything is allocated. A call while another thread is inside
-    ``reset``/``step``/``run_to_end`` raises ``CallOrderError``.
+    the memory available before anything is allocated; an integer argument (``num_lanes``,
+    ``ticks_per_step``, ``seeds``, ``lanes``, ``lane``, ``width``, ``height``) that is not an int in
+    its range (negative and huge ints included) raises ``InvalidConfigError`` naming it. A call
+    (any method or property) while another thread is inside ``reset``/``step``/``run_to_end``
+    raises ``CallOrderError``.
     """
 
     def __init__(
@@ -126,6 +129,11 @@ class NativeBatch:
         """Drops the episodes; every later call but the array getters raises CallOrderError."""
     @property
     def closed(self) -> bool: ...
+    def check_vehicles(self, vehicles: list[VehicleLike]) -> None:
+        """Raises ``InvalidScenarioError`` naming the vehicle and the scenario unless every one of
+        ``vehicles`` can start an episode in the batch's scenario (the episode seeded 0;
+        generated scenarios drawn again as at a reset), ``InvalidVehicleError`` for an
+        impossible vehicle."""
     def outcomes(self) -> list[str]: ...
     def metrics(self, lane: int) -> dict[str, Any]: ...
     def lane_info(self, lane: int) -> dict[str, Any]: ...

@@ -64,6 +64,10 @@ class ParkingVecEnv(VecEnv):
     attributes are read from the native vector env (``observation_space`` and ``action_space``
     are the single-lane spaces). ``env_method``: ``render``, ``lane_info``, ``metrics``,
     ``set_vehicle(vehicle)`` and ``get_wrapper_attr(name)``, per lane.
+
+    One VecEnv serves one thread at a time: a call made while another thread is inside one
+    (``reset``, ``step``, ``step_wait``, ``render``, ``set_attr``, ``env_method``, ``close``)
+    raises ``CallOrderError`` and changes nothing.
     """
 
     def __init__(
@@ -95,6 +99,10 @@ class ParkingVecEnv(VecEnv):
     # -- VecEnv API -----------------------------------------------------------------------
 
     def reset(self) -> VecEnvObs:
+        with self.venv._exclusive():
+            return self._reset()
+
+    def _reset(self) -> VecEnvObs:
         venv = self.venv
         venv._apply_pending(every_lane=True)
         lanes = np.arange(self.num_envs)
@@ -107,6 +115,8 @@ class ParkingVecEnv(VecEnv):
                 _config.resolve_vehicle(o["vehicle"]) if "vehicle" in o else venv._lane_vehicles[i]
                 for i, o in enumerate(self._options)
             ]
+            for v in set(vehicles):
+                venv._spec.check_fits(venv.native, v)
         venv._reset_lanes(lanes, list(self._seeds), vehicles)
         venv._started = True
         self.reset_infos = [{"episode_seed": int(s)} for s in venv._episode_seeds]
@@ -114,10 +124,22 @@ class ParkingVecEnv(VecEnv):
         self._reset_options()
         return venv._obs.copy()
 
+    def step(self, actions: np.ndarray) -> VecEnvStepReturn:
+        """``step_async`` and ``step_wait`` under the env's lock, so that another thread cannot
+        come between them."""
+        with self.venv._exclusive():
+            self.step_async(actions)
+            return self.step_wait()
+
     def step_async(self, actions: np.ndarray) -> None:
-        self._actions = actions
+        with self.venv._exclusive():
+            self._actions = actions
 
     def step_wait(self) -> VecEnvStepReturn:
+        with self.venv._exclusive():
+            return self._step_wait()
+
+    def _step_wait(self) -> VecEnvStepReturn:
         if self._actions is None:
             raise CallOrderError("call step_async() before step_wait()")
         obs, rewards, terminated, truncated, infos = self.venv.step(self._actions)
@@ -140,12 +162,14 @@ class ParkingVecEnv(VecEnv):
         return obs, rewards.astype(np.float32), dones, lane_infos
 
     def close(self) -> None:
-        self.venv.close()
+        with self.venv._exclusive():
+            self.venv.close()
 
     def get_images(self) -> Sequence[np.ndarray | None]:
         if self.render_mode != "rgb_array":
             return [None] * self.num_envs
-        return [self.venv.render_lane(i) for i in range(self.num_envs)]
+        with self.venv._exclusive():
+            return [self.venv.render_lane(i) for i in range(self.num_envs)]
 
     def _lanes(self, indices: VecEnvIndices) -> list[int]:
         lanes = [int(i) for i in self._get_indices(indices)]
@@ -168,6 +192,10 @@ class ParkingVecEnv(VecEnv):
         return [value] * len(lanes)
 
     def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
+        with self.venv._exclusive():
+            self._set_attr(attr_name, value, indices)
+
+    def _set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices) -> None:
         lanes = self._lanes(indices)
         if attr_name == "vehicle":
             self.venv.set_vehicle(value, lanes)
@@ -186,6 +214,16 @@ class ParkingVecEnv(VecEnv):
         *method_args: Any,
         indices: VecEnvIndices = None,
         **method_kwargs: Any,
+    ) -> list[Any]:
+        with self.venv._exclusive():
+            return self._env_method(method_name, method_args, indices, method_kwargs)
+
+    def _env_method(
+        self,
+        method_name: str,
+        method_args: tuple[Any, ...],
+        indices: VecEnvIndices,
+        method_kwargs: dict[str, Any],
     ) -> list[Any]:
         lanes = self._lanes(indices)
         native = self.venv.native

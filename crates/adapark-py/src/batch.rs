@@ -10,7 +10,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple, PyType};
 use rayon::prelude::*;
 
-use crate::convert::{episode_config, to_py, ScenarioSource, VehicleArg};
+use crate::convert::{self, episode_config, to_py, ScenarioSource, VehicleArg};
 use crate::errors::{Error, ErrorKind, Result};
 use crate::render;
 
@@ -202,7 +202,7 @@ impl NativeBatch {
         crate::convert::check_lane_memory(args.num_lanes, &config)?;
         // Fail at construction, not at the first reset, on a bad vehicle or
         // a start pose that overlaps an obstacle.
-        let probe = source.episode(0, args.vehicle.spec()?, config.clone())?;
+        let probe = source.check_fits(&args.vehicle, &config)?;
         let template = matches!(source, ScenarioSource::Fixed(_)).then_some(probe);
         let n = args.num_lanes;
         Ok(NativeBatch {
@@ -575,6 +575,13 @@ fn exclusive<'py>(slf: &Bound<'py, NativeBatch>) -> Result<PyRefMut<'py, NativeB
         .map_err(|_| crate::errors::busy("NativeBatch"))
 }
 
+/// The batch borrowed for a call that reads it, or a `CallOrderError` when
+/// another thread is inside a call that changes it.
+fn shared<'py>(slf: &Bound<'py, NativeBatch>) -> Result<PyRef<'py, NativeBatch>> {
+    slf.try_borrow()
+        .map_err(|_| crate::errors::busy("NativeBatch"))
+}
+
 /// The calls that change the batch, behind [`exclusive`].
 impl NativeBatch {
     fn reset_lanes<'py>(
@@ -736,14 +743,14 @@ impl NativeBatch {
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
-        num_lanes: usize,
+        #[pyo3(from_py_with = convert::num_lanes_arg)] num_lanes: usize,
         scenario: String,
         vehicle: VehicleArg,
         config_json: String,
         action_mode: String,
         action_low: Vec<f32>,
         action_high: Vec<f32>,
-        ticks_per_step: u32,
+        #[pyo3(from_py_with = convert::ticks_per_step_arg)] ticks_per_step: u32,
         generator: Option<String>,
     ) -> Result<Self> {
         Self::build(
@@ -764,77 +771,92 @@ impl NativeBatch {
 
     /// Number of lanes.
     #[getter]
-    fn num_lanes(&self) -> usize {
-        self.args.num_lanes
+    fn num_lanes(slf: &Bound<'_, Self>) -> Result<usize> {
+        let this = shared(slf)?;
+        Ok(this.args.num_lanes)
     }
 
     /// The action mode's name.
     #[getter]
-    fn action_mode(&self) -> &str {
-        &self.args.action_mode
+    fn action_mode(slf: &Bound<'_, Self>) -> Result<String> {
+        let this = shared(slf)?;
+        Ok(this.args.action_mode.clone())
     }
 
     /// Values per action row.
     #[getter]
-    fn action_dim(&self) -> usize {
-        self.mode.dim()
+    fn action_dim(slf: &Bound<'_, Self>) -> Result<usize> {
+        let this = shared(slf)?;
+        Ok(this.mode.dim())
     }
 
     /// Control ticks per step.
     #[getter]
-    fn ticks_per_step(&self) -> u32 {
-        self.args.ticks_per_step
+    fn ticks_per_step(slf: &Bound<'_, Self>) -> Result<u32> {
+        let this = shared(slf)?;
+        Ok(this.args.ticks_per_step)
     }
 
     /// The episode configuration in force, as JSON.
     #[getter]
-    fn config_json(&self) -> String {
-        serde_json::to_string(&self.config).unwrap_or_default()
+    fn config_json(slf: &Bound<'_, Self>) -> Result<String> {
+        let this = shared(slf)?;
+        Ok(serde_json::to_string(&this.config).unwrap_or_default())
     }
 
     /// Observations, lanes × 26 float32 (see `OBS_NAMES`).
     #[getter]
-    fn observations<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
-        self.obs.bind(py).clone()
+    fn observations<'py>(slf: &Bound<'py, Self>) -> Result<Bound<'py, PyArray2<f32>>> {
+        let this = shared(slf)?;
+        Ok(this.obs.bind(slf.py()).clone())
     }
 
     /// Rewards of the last step, float32 per lane.
     #[getter]
-    fn rewards<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f32>> {
-        self.rewards.bind(py).clone()
+    fn rewards<'py>(slf: &Bound<'py, Self>) -> Result<Bound<'py, PyArray1<f32>>> {
+        let this = shared(slf)?;
+        Ok(this.rewards.bind(slf.py()).clone())
     }
 
     /// Lanes that ended by parking or collision at the last step.
     #[getter]
-    fn terminated<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
-        self.terminated.bind(py).clone()
+    fn terminated<'py>(slf: &Bound<'py, Self>) -> Result<Bound<'py, PyArray1<bool>>> {
+        let this = shared(slf)?;
+        Ok(this.terminated.bind(slf.py()).clone())
     }
 
     /// Lanes that ended by timeout at the last step.
     #[getter]
-    fn truncated<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
-        self.truncated.bind(py).clone()
+    fn truncated<'py>(slf: &Bound<'py, Self>) -> Result<Bound<'py, PyArray1<bool>>> {
+        let this = shared(slf)?;
+        Ok(this.truncated.bind(slf.py()).clone())
     }
 
     /// Reward terms of the last step, lanes × 5 float64 (`REWARD_TERM_NAMES`).
     #[getter]
-    fn reward_terms<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        self.terms.bind(py).clone()
+    fn reward_terms<'py>(slf: &Bound<'py, Self>) -> Result<Bound<'py, PyArray2<f64>>> {
+        let this = shared(slf)?;
+        Ok(this.terms.bind(slf.py()).clone())
     }
 
     /// Outcome of each lane after the last call, a code of `OUTCOME_NAMES`.
     #[getter]
-    fn outcome_codes<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u8>> {
-        self.codes.bind(py).clone()
+    fn outcome_codes<'py>(slf: &Bound<'py, Self>) -> Result<Bound<'py, PyArray1<u8>>> {
+        let this = shared(slf)?;
+        Ok(this.codes.bind(slf.py()).clone())
     }
 
     #[pyo3(signature = (seeds, lanes = None, vehicles = None))]
     fn reset<'py>(
         slf: &Bound<'py, Self>,
-        seeds: Vec<u64>,
-        lanes: Option<Vec<usize>>,
+        #[pyo3(from_py_with = convert::seeds_arg)] seeds: Vec<u64>,
+        lanes: Option<Bound<'py, PyAny>>,
         vehicles: Option<Vec<VehicleArg>>,
     ) -> Result<Bound<'py, PyArray2<f32>>> {
+        let lanes = lanes
+            .filter(|l| !l.is_none())
+            .map(|l| convert::lanes_arg(&l))
+            .transpose()?;
         exclusive(slf)?.reset_lanes(slf.py(), seeds, lanes, vehicles)
     }
 
@@ -843,9 +865,13 @@ impl NativeBatch {
         slf: &Bound<'py, Self>,
         actions: Option<PyReadonlyArray2<'py, f32>>,
         restart: Option<PyReadonlyArray1<'py, bool>>,
-        seeds: Option<Vec<u64>>,
+        seeds: Option<Bound<'py, PyAny>>,
         vehicles: Option<Vec<VehicleArg>>,
     ) -> Result<Bound<'py, PyTuple>> {
+        let seeds = seeds
+            .filter(|s| !s.is_none())
+            .map(|s| convert::seeds_arg(&s))
+            .transpose()?;
         exclusive(slf)?.step_lanes(slf.py(), actions, restart, seeds, vehicles)
     }
 
@@ -865,25 +891,45 @@ impl NativeBatch {
 
     /// True after `close()`.
     #[getter]
-    fn closed(&self) -> bool {
-        self.closed
+    fn closed(slf: &Bound<'_, Self>) -> Result<bool> {
+        Ok(shared(slf)?.closed)
     }
 
-    fn outcomes(&self) -> Vec<&'static str> {
-        self.batch
+    /// Fails unless every vehicle of `vehicles` can start an episode in the
+    /// batch's scenario, with an error naming the first that cannot and the
+    /// scenario (the envs check every vehicle they may draw up front).
+    fn check_vehicles(slf: &Bound<'_, Self>, vehicles: Vec<VehicleArg>) -> Result<()> {
+        let this = shared(slf)?;
+        this.check_open()?;
+        for v in &vehicles {
+            this.source.check_fits(v, &this.config)?;
+        }
+        Ok(())
+    }
+
+    fn outcomes(slf: &Bound<'_, Self>) -> Result<Vec<&'static str>> {
+        Ok(shared(slf)?
+            .batch
             .lanes
             .iter()
             .map(|l| l.outcome.as_str())
-            .collect()
+            .collect())
     }
 
-    fn metrics<'py>(&self, py: Python<'py>, lane: usize) -> Result<Bound<'py, PyAny>> {
-        Ok(to_py(py, &self.lane(lane)?.metrics)?)
+    fn metrics<'py>(
+        slf: &Bound<'py, Self>,
+        #[pyo3(from_py_with = convert::lane_arg)] lane: usize,
+    ) -> Result<Bound<'py, PyAny>> {
+        Ok(to_py(slf.py(), &shared(slf)?.lane(lane)?.metrics)?)
     }
 
-    fn lane_info<'py>(&self, py: Python<'py>, lane: usize) -> Result<Bound<'py, PyDict>> {
-        let ep = self.lane(lane)?;
-        let r = &self.records[lane];
+    fn lane_info<'py>(
+        slf: &Bound<'py, Self>,
+        #[pyo3(from_py_with = convert::lane_arg)] lane: usize,
+    ) -> Result<Bound<'py, PyDict>> {
+        let (this, py) = (shared(slf)?, slf.py());
+        let ep = this.lane(lane)?;
+        let r = &this.records[lane];
         let d = PyDict::new(py);
         let (lo, hi) = k_bounds(ep.vehicle.length_m, ep.vehicle.width_m);
         let goal = &ep.planner.parking.goal;
@@ -907,30 +953,36 @@ impl NativeBatch {
         Ok(d)
     }
 
-    fn trace<'py>(&self, py: Python<'py>, lane: usize) -> Result<Bound<'py, PyDict>> {
-        Ok(crate::simulate::trace_dict(py, self.lane(lane)?)?)
+    fn trace<'py>(
+        slf: &Bound<'py, Self>,
+        #[pyo3(from_py_with = convert::lane_arg)] lane: usize,
+    ) -> Result<Bound<'py, PyDict>> {
+        Ok(crate::simulate::trace_dict(
+            slf.py(),
+            shared(slf)?.lane(lane)?,
+        )?)
     }
 
-    fn scenario_json(&self, lane: usize) -> Result<String> {
-        Ok(self.lane(lane)?.world.scenario.to_json())
+    fn scenario_json(
+        slf: &Bound<'_, Self>,
+        #[pyo3(from_py_with = convert::lane_arg)] lane: usize,
+    ) -> Result<String> {
+        Ok(shared(slf)?.lane(lane)?.world.scenario.to_json())
     }
 
     #[pyo3(signature = (lane = 0, width = 600, height = 600))]
     fn render_rgb<'py>(
-        &self,
-        py: Python<'py>,
-        lane: usize,
-        width: usize,
-        height: usize,
+        slf: &Bound<'py, Self>,
+        #[pyo3(from_py_with = convert::lane_arg)] lane: usize,
+        #[pyo3(from_py_with = convert::width_arg)] width: usize,
+        #[pyo3(from_py_with = convert::height_arg)] height: usize,
     ) -> Result<Bound<'py, PyArray3<u8>>> {
-        render_episode(py, self.lane(lane)?, width, height)
+        render_episode(slf.py(), shared(slf)?.lane(lane)?, width, height)
     }
 
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
         let py = slf.py();
-        let this = slf
-            .try_borrow()
-            .map_err(|_| PyErr::from(crate::errors::busy("NativeBatch")))?;
+        let this = shared(slf)?;
         let cls: Bound<'py, PyType> = py.get_type::<NativeBatch>();
         let a = this.args.clone();
         let args = (
@@ -977,12 +1029,12 @@ impl NativeBatch {
         self.write_results(py, &all, false)
     }
 
-    fn __copy__(&self, py: Python<'_>) -> PyResult<Self> {
-        self.duplicate(py)
+    fn __copy__(slf: &Bound<'_, Self>) -> PyResult<Self> {
+        shared(slf)?.duplicate(slf.py())
     }
 
-    fn __deepcopy__(&self, py: Python<'_>, _memo: Bound<'_, PyAny>) -> PyResult<Self> {
-        self.duplicate(py)
+    fn __deepcopy__(slf: &Bound<'_, Self>, _memo: Bound<'_, PyAny>) -> PyResult<Self> {
+        shared(slf)?.duplicate(slf.py())
     }
 }
 

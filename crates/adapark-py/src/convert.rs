@@ -6,7 +6,7 @@ use adapark_core::sim::{Episode, EpisodeConfig, SimError};
 use adapark_core::vehicle::{preset, preset_names, VehicleSpec};
 use adapark_core::world::{load, GeneratorConfig, Scenario};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyBool, PyBytes, PyDict, PyList, PyString};
 
 use crate::errors::{Error, ErrorKind, Result};
 
@@ -85,6 +85,42 @@ impl ScenarioSource {
     }
 }
 
+impl ScenarioSource {
+    /// What the scenario is called in an error message.
+    pub fn label(&self) -> String {
+        match self {
+            ScenarioSource::Fixed(s) => format!("scenario {:?}", s.name),
+            ScenarioSource::Generated(_) => "the generated scenarios".to_string(),
+        }
+    }
+
+    /// Fails unless an episode of `vehicle` can start in this scenario
+    /// (the episode seeded 0; generated scenarios are drawn again as at any
+    /// reset), with an error naming the vehicle and the scenario.
+    pub fn check_fits(&self, vehicle: &VehicleArg, config: &EpisodeConfig) -> Result<Episode> {
+        vehicle
+            .spec()
+            .and_then(|spec| self.episode(0, spec, config.clone()))
+            .map_err(|e| match e {
+                Error::Adapark {
+                    kind: ErrorKind::Scenario,
+                    message,
+                } => Error::new(
+                    ErrorKind::Scenario,
+                    format!(
+                        "vehicle {} does not fit {}: {message}",
+                        vehicle.describe(),
+                        self.label()
+                    ),
+                ),
+                Error::Adapark { kind, message } => {
+                    Error::new(kind, format!("vehicle {}: {message}", vehicle.describe()))
+                }
+                other => other,
+            })
+    }
+}
+
 /// Most generated scenarios drawn for one episode before a blocked start is
 /// an error (see [`ScenarioSource::episode`]).
 pub const MAX_SCENARIO_DRAWS: u32 = 64;
@@ -112,6 +148,24 @@ pub enum VehicleArg {
 }
 
 impl VehicleArg {
+    /// The vehicle as an error message names it: the preset, `(L, W)` or
+    /// the name in a JSON specification.
+    pub fn describe(&self) -> String {
+        match self {
+            VehicleArg::Name(text) if text.trim_start().starts_with('{') => {
+                match serde_json::from_str::<serde_json::Value>(text)
+                    .ok()
+                    .and_then(|v| v.get("name").and_then(|n| n.as_str().map(str::to_string)))
+                {
+                    Some(name) => format!("{name:?} (a JSON specification)"),
+                    None => "given as a JSON specification".to_string(),
+                }
+            }
+            VehicleArg::Name(name) => format!("{name:?}"),
+            VehicleArg::Dimensions(l, w) => format!("({l:?}, {w:?})"),
+        }
+    }
+
     /// The specification.
     pub fn spec(&self) -> Result<VehicleSpec> {
         match self {
@@ -222,4 +276,153 @@ fn available_memory_bytes() -> Option<u64> {
     let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
     let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
     Some(kib.saturating_mul(1024))
+}
+
+/// Largest number of lanes of a batch.
+pub const MAX_LANES: u64 = 1_000_000;
+
+/// Largest number of control ticks per step.
+pub const MAX_TICKS_PER_STEP: u64 = 10_000;
+
+/// The range `[lo, hi]` as an error message says it.
+fn range_text(lo: u64, hi: u64) -> String {
+    if hi == u64::MAX {
+        format!("an int >= {lo} and below 2**64")
+    } else {
+        format!("an int in [{lo}, {hi}]")
+    }
+}
+
+/// A short `repr` of a Python value for an error message (a huge int or a
+/// long list is cut).
+fn short_repr(ob: &Bound<'_, PyAny>) -> String {
+    let text = ob
+        .repr()
+        .map(|r| r.to_string())
+        .unwrap_or_else(|_| "<unprintable>".to_string());
+    let ty = ob
+        .get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_default();
+    let text = if text.chars().count() > 48 {
+        format!("{}…", text.chars().take(48).collect::<String>())
+    } else {
+        text
+    };
+    format!("{text} ({ty})")
+}
+
+/// An integer argument in `[lo, hi]`: a Python int or anything with
+/// `__index__` (numpy integers), not a bool. Anything else, a negative
+/// number for an unsigned argument or a number too large included, is an
+/// `InvalidConfigError` naming `what` (pyo3's own conversion would raise a
+/// bare `OverflowError` or `TypeError`).
+pub fn int_in(ob: &Bound<'_, PyAny>, what: &str, lo: u64, hi: u64) -> Result<u64> {
+    let bad = || {
+        Error::new(
+            ErrorKind::Config,
+            format!(
+                "{what} must be {}, got {}",
+                range_text(lo, hi),
+                short_repr(ob)
+            ),
+        )
+    };
+    if ob.is_instance_of::<PyBool>() {
+        return Err(bad());
+    }
+    let v: i128 = ob.extract().map_err(|_| bad())?;
+    if v < lo as i128 || v > hi as i128 {
+        return Err(bad());
+    }
+    Ok(v as u64)
+}
+
+/// A sequence of integers in `[lo, hi]` (a list, a tuple, a range, a numpy
+/// array); a bad entry is an `InvalidConfigError` naming `what[index]`.
+pub fn int_list(ob: &Bound<'_, PyAny>, what: &str, lo: u64, hi: u64) -> Result<Vec<u64>> {
+    if !ob.is_instance_of::<PyString>() && !ob.is_instance_of::<PyBytes>() {
+        // The common case: pyo3's conversion of a list of ints in range.
+        if let Ok(v) = ob.extract::<Vec<u64>>() {
+            if v.iter().all(|x| (lo..=hi).contains(x)) {
+                return Ok(v);
+            }
+        }
+        if let Ok(items) = ob.try_iter() {
+            let mut out = Vec::new();
+            for (i, item) in items.enumerate() {
+                out.push(int_in(&item?, &format!("{what}[{i}]"), lo, hi)?);
+            }
+            return Ok(out);
+        }
+    }
+    Err(Error::new(
+        ErrorKind::Config,
+        format!(
+            "{what} must be a list of ints ({} each), got {}",
+            range_text(lo, hi),
+            short_repr(ob)
+        ),
+    ))
+}
+
+/// `num_lanes` of a batch: an int in `[1, MAX_LANES]`.
+pub fn num_lanes_arg(ob: &Bound<'_, PyAny>) -> PyResult<usize> {
+    Ok(int_in(ob, "num_lanes", 1, MAX_LANES)? as usize)
+}
+
+/// `ticks_per_step`: an int in `[1, MAX_TICKS_PER_STEP]`.
+pub fn ticks_per_step_arg(ob: &Bound<'_, PyAny>) -> PyResult<u32> {
+    Ok(int_in(ob, "ticks_per_step", 1, MAX_TICKS_PER_STEP)? as u32)
+}
+
+/// A `lane` index: an int >= 0 (the batch checks it against its lanes).
+pub fn lane_arg(ob: &Bound<'_, PyAny>) -> PyResult<usize> {
+    Ok(int_in(ob, "lane", 0, usize::MAX as u64)? as usize)
+}
+
+/// An episode `seed`: an int in `[0, 2**64)`.
+pub fn seed_arg(ob: &Bound<'_, PyAny>) -> PyResult<u64> {
+    Ok(int_in(ob, "seed", 0, u64::MAX)?)
+}
+
+/// A frame `width` in pixels (the renderer checks 16 to 4096).
+pub fn width_arg(ob: &Bound<'_, PyAny>) -> PyResult<usize> {
+    Ok(int_in(ob, "width", 0, usize::MAX as u64)? as usize)
+}
+
+/// A frame `height` in pixels (the renderer checks 16 to 4096).
+pub fn height_arg(ob: &Bound<'_, PyAny>) -> PyResult<usize> {
+    Ok(int_in(ob, "height", 0, usize::MAX as u64)? as usize)
+}
+
+/// `seeds` of a reset or a step's restarts: ints in `[0, 2**64)`.
+pub fn seeds_arg(ob: &Bound<'_, PyAny>) -> PyResult<Vec<u64>> {
+    Ok(int_list(ob, "seeds", 0, u64::MAX)?)
+}
+
+/// `lanes` of a reset: lane indices (ints >= 0; the batch checks them
+/// against its lanes).
+pub fn lanes_arg(ob: &Bound<'_, PyAny>) -> PyResult<Vec<usize>> {
+    Ok(int_list(ob, "lanes", 0, usize::MAX as u64)?
+        .into_iter()
+        .map(|v| v as usize)
+        .collect())
+}
+
+/// `frame_size` of `simulate`: `(width, height)` in pixels.
+pub fn frame_size_arg(ob: &Bound<'_, PyAny>) -> PyResult<(usize, usize)> {
+    let v = int_list(ob, "frame_size", 0, usize::MAX as u64)?;
+    match v[..] {
+        [w, h] => Ok((w as usize, h as usize)),
+        _ => Err(Error::new(
+            ErrorKind::Config,
+            format!(
+                "frame_size must be (width, height) in pixels, got {} values",
+                v.len()
+            ),
+        )
+        .into()),
+    }
 }

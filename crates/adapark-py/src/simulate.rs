@@ -81,10 +81,14 @@ pub fn simulate<'py>(
     scenario: String,
     vehicle: VehicleArg,
     config_json: String,
-    seed: u64,
+    #[pyo3(from_py_with = crate::convert::seed_arg)] seed: u64,
     generator: Option<String>,
-    frame_size: Option<(usize, usize)>,
+    frame_size: Option<Bound<'py, PyAny>>,
 ) -> Result<Bound<'py, PyDict>> {
+    let frame_size = frame_size
+        .filter(|f| !f.is_none())
+        .map(|f| crate::convert::frame_size_arg(&f))
+        .transpose()?;
     let source = ScenarioSource::parse(&scenario, generator.as_deref())?;
     let mut config = episode_config(&config_json)?;
     config.record_trace = true;
@@ -148,7 +152,10 @@ pub fn scenario_json(name_or_path: &str) -> Result<String> {
 /// (`generator_json`: a `GeneratorConfig`, `"{}"` for the defaults).
 #[pyfunction]
 #[pyo3(signature = (generator_json = "{}", seed = 0))]
-pub fn generate_scenario(generator_json: &str, seed: u64) -> Result<String> {
+pub fn generate_scenario(
+    generator_json: &str,
+    #[pyo3(from_py_with = crate::convert::seed_arg)] seed: u64,
+) -> Result<String> {
     let g: GeneratorConfig = serde_json::from_str(generator_json)
         .map_err(|e| Error::new(ErrorKind::Config, format!("generator configuration: {e}")))?;
     Ok(g.generate(seed)?.to_json())

@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import threading
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 import gymnasium as gym
@@ -36,10 +36,16 @@ class NativeSpec:
     observation_space: gym.spaces.Box
     action_space: gym.spaces.Box
     render_fps: int
+    #: Vehicle sets already found to fit the scenario (see ``check_fits``).
+    _fitting: set[_config.VehicleArg] = field(default_factory=set, compare=False, repr=False)
 
     def batch(self, num_lanes: int) -> NativeBatch:
-        """A native batch of ``num_lanes`` lanes (not reset yet)."""
-        return NativeBatch(
+        """A native batch of ``num_lanes`` lanes (not reset yet).
+
+        Raises ``InvalidScenarioError`` naming the vehicle and the scenario when a vehicle the
+        batch may draw (any of a list or ``"random"``) cannot start in the scenario.
+        """
+        batch = NativeBatch(
             int(num_lanes),
             scenario=self.scenario.scenario,
             vehicle=self.vehicle.first,
@@ -50,6 +56,20 @@ class NativeSpec:
             ticks_per_step=self.ticks_per_step,
             generator=self.scenario.generator,
         )
+        # The constructor checked the first vehicle; a list must fit whole, not fail at the
+        # reset that happens to draw a car too big for the scenario.
+        self.check_fits(batch, self.vehicle)
+        return batch
+
+    def check_fits(self, batch: NativeBatch, vehicles: _config.VehicleArg) -> None:
+        """Fails unless every vehicle of ``vehicles`` can start in the scenario of ``batch``
+        (an ``InvalidScenarioError`` naming the vehicle and the scenario)."""
+        if vehicles in self._fitting:
+            return
+        batch.check_vehicles(list(vehicles.choices))
+        if len(self._fitting) >= 256:  # a bound, for callers that pass new vehicles each reset
+            self._fitting.clear()
+        self._fitting.add(vehicles)
 
 
 def native_spec(
@@ -96,6 +116,14 @@ def native_spec(
         ),
         # A bad dt_s or ticks_per_step is reported by the native batch, built next.
         render_fps=max(1, round(1.0 / step_s)) if step_s > 0 else 1,
+    )
+
+
+def busy_error(what: str) -> CallOrderError:
+    """The error of a call on an env that another thread is inside a call on."""
+    return CallOrderError(
+        f"this {what} is in use by another thread (a step or reset is running); "
+        "an environment is not thread-safe: give each thread its own, or guard it with a lock"
     )
 
 
@@ -164,6 +192,7 @@ class NativeEnv(gym.Env[np.ndarray, np.ndarray]):
             )
         self.render_mode = render_mode
         spec = native_spec(record_trace=render_mode is not None, **kwargs)
+        self._spec = spec
         self._scenario = spec.scenario
         self._vehicle = spec.vehicle
         self._episode_config = spec.episode_config
@@ -182,11 +211,7 @@ class NativeEnv(gym.Env[np.ndarray, np.ndarray]):
         if self._closed:
             raise CallOrderError("this environment is closed; make a new one to simulate again")
         if not self._lock.acquire(blocking=False):
-            raise CallOrderError(
-                "this environment is in use by another thread (a step or reset is running); "
-                "an environment is not thread-safe: give each thread its own, or guard it with a "
-                "lock"
-            )
+            raise busy_error("environment")
         try:
             return call()
         finally:
@@ -208,6 +233,7 @@ class NativeEnv(gym.Env[np.ndarray, np.ndarray]):
         vehicles = self._vehicle
         if options and "vehicle" in options:
             vehicles = _config.resolve_vehicle(options["vehicle"])
+            self._spec.check_fits(self._native, vehicles)
         vehicle, episode_seed = draw_episode(self.np_random, vehicles)
         obs = self._native.reset([episode_seed], vehicles=[vehicle])
         info = self._info(ended=False)

@@ -8,7 +8,9 @@ released; from 64 lanes up the core spreads the lanes over the machine's cores.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import threading
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from typing import Any, ClassVar
 
 import gymnasium as gym
@@ -24,6 +26,7 @@ from adapark.envs._base import (
     OUTCOME_NAMES,
     REWARD_TERM_NAMES,
     NativeSpec,
+    busy_error,
     checked_actions,
     draw_episode,
     native_spec,
@@ -62,6 +65,10 @@ class NativeVectorEnv(VectorEnv):
     - ``"metrics"``: the core's episode metrics, only for the lanes whose episode ended at this
       step (masked); under ``SAME_STEP`` autoreset they are in ``"final_info"``, next to
       ``"final_obs"``.
+
+    One vector env serves one thread at a time: a call (``reset``, ``step``, ``render``,
+    ``set_vehicle``, ``set_planner``, ``close``) made while another thread is inside one raises
+    ``CallOrderError`` and changes nothing. Two vector envs step in parallel from two threads.
     """
 
     metadata: ClassVar[dict[str, Any]] = {
@@ -100,6 +107,7 @@ class NativeVectorEnv(VectorEnv):
         self.max_episode_steps = None if max_episode_steps is None else int(max_episode_steps)
         self.copy = bool(copy)
         self._frame_size = (int(frame_size[0]), int(frame_size[1]))
+        self._lock = threading.RLock()
         self._spec_kwargs = dict(spec_kwargs)
         self._pending_spec: NativeSpec | None = None
         self._build(self._native_spec(self._spec_kwargs))
@@ -120,6 +128,29 @@ class NativeVectorEnv(VectorEnv):
         self._all = np.ones(n, dtype=np.bool_)
         self._all.flags.writeable = False
         self._term_masks = {f"_{name}": self._all for name in REWARD_TERM_NAMES}
+
+    # -- threads ------------------------------------------------------------------------------
+
+    @contextmanager
+    def _exclusive(self) -> Iterator[None]:
+        """Holds the env's lock for a call: another thread inside the env is a
+        ``CallOrderError`` (the lock is reentrant, so the SB3 VecEnv can hold it around calls of
+        this env's methods)."""
+        if not self._lock.acquire(blocking=False):
+            raise busy_error("vector environment")
+        try:
+            yield
+        finally:
+            self._lock.release()
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = self.__dict__.copy()
+        del state["_lock"]
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        self._lock = threading.RLock()
 
     # -- construction ------------------------------------------------------------------------
 
@@ -265,6 +296,12 @@ class NativeVectorEnv(VectorEnv):
         ``"vehicle"`` (any value of the ``vehicle`` keyword, for the episodes started by this
         call) and ``"reset_mask"`` (a bool array of the lanes to reset).
         """
+        with self._exclusive():
+            return self._reset(seed, options)
+
+    def _reset(
+        self, seed: int | Sequence[int | None] | None, options: dict[str, Any] | None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
         seeds = self._lane_seeds(seed)
         options = dict(options or {})
         mask = options.pop("reset_mask", None)
@@ -283,7 +320,9 @@ class NativeVectorEnv(VectorEnv):
             lanes = np.flatnonzero(mask)
         vehicles = None
         if "vehicle" in options:
-            vehicles = [_config.resolve_vehicle(options.pop("vehicle"))] * len(lanes)
+            resolved = _config.resolve_vehicle(options.pop("vehicle"))
+            self._spec.check_fits(self._native, resolved)
+            vehicles = [resolved] * len(lanes)
         if options:
             raise InvalidConfigError(
                 f"unknown reset options {sorted(options)}; use 'vehicle' and 'reset_mask'"
@@ -307,6 +346,17 @@ class NativeVectorEnv(VectorEnv):
         self, actions: Any
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         """Steps every lane in one native call; see the class docstring for ``infos``."""
+        # The lock taken by hand, not with _exclusive(): this is the per-step path.
+        if not self._lock.acquire(blocking=False):
+            raise busy_error("vector environment")
+        try:
+            return self._step(actions)
+        finally:
+            self._lock.release()
+
+    def _step(
+        self, actions: Any
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         if not self._started:
             raise CallOrderError("call reset() before step()")
         a = self._actions(actions)
@@ -360,12 +410,14 @@ class NativeVectorEnv(VectorEnv):
         if self.render_mode is None:
             gym.logger.warn("render() called without a render_mode; pass render_mode to make_vec()")
             return None
-        return tuple(self.render_lane(i) for i in range(self.num_envs))
+        with self._exclusive():
+            return tuple(self.render_lane(i) for i in range(self.num_envs))
 
     def render_lane(self, lane: int) -> np.ndarray:
         """The frame of one lane, a height × width × 3 uint8 array."""
         width, height = self._frame_size
-        return self._native.render_rgb(int(lane), width, height)
+        with self._exclusive():
+            return self._native.render_rgb(int(lane), width, height)
 
     # -- what users set ----------------------------------------------------------------------
 
@@ -381,8 +433,10 @@ class NativeVectorEnv(VectorEnv):
         reset (automatic or not), and the observation bounds are not widened.
         """
         resolved = _config.resolve_vehicle(vehicle)
-        for i in range(self.num_envs) if lanes is None else lanes:
-            self._lane_vehicles[int(i)] = resolved
+        with self._exclusive():
+            self._spec.check_fits(self._native, resolved)
+            for i in range(self.num_envs) if lanes is None else lanes:
+                self._lane_vehicles[int(i)] = resolved
 
     @property
     def planner(self) -> str:
@@ -393,8 +447,10 @@ class NativeVectorEnv(VectorEnv):
 
     def set_planner(self, planner: str) -> None:
         """Switches the planner variant of every lane from the next ``reset()``."""
-        self._spec_kwargs["planner"] = planner
-        self._pending_spec = self._native_spec(self._spec_kwargs)
+        with self._exclusive():
+            spec_kwargs = {**self._spec_kwargs, "planner": planner}
+            self._pending_spec = self._native_spec(spec_kwargs)
+            self._spec_kwargs = spec_kwargs
 
     @property
     def native(self) -> Any:
@@ -403,7 +459,8 @@ class NativeVectorEnv(VectorEnv):
 
     def close_extras(self, **kwargs: Any) -> None:
         """Frees the lanes; later calls raise ``CallOrderError``."""
-        self._native.close()
+        with self._exclusive():
+            self._native.close()
 
 
 class ParkingVectorEnv(NativeVectorEnv):
