@@ -220,18 +220,24 @@ def test_a_vehicle_list_with_a_car_too_big_fails_at_construction():
 
 
 def test_a_car_too_big_given_later_is_refused_and_changes_nothing():
-    env = started()
+    env = started(vehicle="random")
     with pytest.raises(InvalidScenarioError, match=TOO_BIG):
         env.reset(seed=1, options={"vehicle": ["city", BIG]})
     assert np.isfinite(env.step(np.zeros(3, np.float32))[0]).all()
+    # The generator was not reseeded by the refused reset.
+    reference = started(vehicle="random")
+    assert np.array_equal(env.reset()[0], reference.reset()[0])
     vec = gym.make_vec(PARKING, num_envs=2)
     vec.reset(seed=0)
     with pytest.raises(InvalidScenarioError, match=TOO_BIG):
         vec.unwrapped.set_vehicle(["golf", BIG])
     assert vec.unwrapped.lane_vehicle(0) == "i20"
+    vec.unwrapped.set_planner("static")
     with pytest.raises(InvalidScenarioError, match=TOO_BIG):
         vec.reset(seed=0, options={"vehicle": BIG})
+    # Nothing was rebuilt: the lanes step on, and the new planner waits for the next reset.
     vec.step(np.zeros((2, 3), np.float32))
+    assert vec.unwrapped.planner == "static" and vec.unwrapped._pending_spec is not None
     batch = adapark.NativeBatch(2)
     with pytest.raises(InvalidScenarioError, match=TOO_BIG):
         batch.check_vehicles(["i20", BIG])

@@ -229,11 +229,12 @@ class NativeEnv(gym.Env[np.ndarray, np.ndarray]):
     def _reset(
         self, seed: int | None, options: dict[str, Any] | None
     ) -> tuple[np.ndarray, dict[str, Any]]:
-        super().reset(seed=seed)
         vehicles = self._vehicle
         if options and "vehicle" in options:
+            # Refused before the generator is reseeded: a bad vehicle changes nothing.
             vehicles = _config.resolve_vehicle(options["vehicle"])
             self._spec.check_fits(self._native, vehicles)
+        super().reset(seed=seed)
         vehicle, episode_seed = draw_episode(self.np_random, vehicles)
         obs = self._native.reset([episode_seed], vehicles=[vehicle])
         info = self._info(ended=False)

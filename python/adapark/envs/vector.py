@@ -305,6 +305,15 @@ class NativeVectorEnv(VectorEnv):
         seeds = self._lane_seeds(seed)
         options = dict(options or {})
         mask = options.pop("reset_mask", None)
+        # Bad options are refused before anything changes.
+        resolved = None
+        if "vehicle" in options:
+            resolved = _config.resolve_vehicle(options.pop("vehicle"))
+            self._spec.check_fits(self._native, resolved)
+        if options:
+            raise InvalidConfigError(
+                f"unknown reset options {sorted(options)}; use 'vehicle' and 'reset_mask'"
+            )
         self._apply_pending(every_lane=mask is None or bool(np.all(mask)))
         if mask is None:
             lanes = np.arange(self.num_envs)
@@ -318,15 +327,7 @@ class NativeVectorEnv(VectorEnv):
             if not self._started:
                 raise CallOrderError("the first reset() must reset every lane (no reset_mask)")
             lanes = np.flatnonzero(mask)
-        vehicles = None
-        if "vehicle" in options:
-            resolved = _config.resolve_vehicle(options.pop("vehicle"))
-            self._spec.check_fits(self._native, resolved)
-            vehicles = [resolved] * len(lanes)
-        if options:
-            raise InvalidConfigError(
-                f"unknown reset options {sorted(options)}; use 'vehicle' and 'reset_mask'"
-            )
+        vehicles = None if resolved is None else [resolved] * len(lanes)
         if self.copy:
             self._obs = self._obs.copy()  # the last step returned the current one
         self._reset_lanes(lanes, [seeds[i] for i in lanes], vehicles)
