@@ -109,8 +109,11 @@ def test_render_images():
 
 def test_ppo_trains_under_vec_normalize_with_eval_callback(tmp_path):
     torch.set_num_threads(1)
-    env = VecNormalize(VecMonitor(ParkingVecEnv(8, **VARIED)))
-    eval_env = VecNormalize(VecMonitor(ParkingVecEnv(2, **VARIED)), training=False)
+    # Truncated at 100 steps so that VecMonitor sees episodes end within the
+    # 256 steps per lane of this run, whatever the planner's parking time.
+    short = dict(VARIED, max_episode_steps=100)
+    env = VecNormalize(VecMonitor(ParkingVecEnv(8, **short)))
+    eval_env = VecNormalize(VecMonitor(ParkingVecEnv(2, **short)), training=False)
     callback = EvalCallback(
         eval_env, eval_freq=128, n_eval_episodes=2, log_path=str(tmp_path), verbose=0
     )
