@@ -141,9 +141,34 @@ enum Cheap {
     /// The exact distance, computed with the very operations of
     /// [`Beam::edge_distance`].
     Distance(f64),
+    /// The nearest point lies on a wedge edge, so its exact distance needs
+    /// that edge's exact direction; this is what it would be, within bounds.
+    OnWedgeEdge(Pending),
     /// Too close to call: evaluate with the exact directions.
     Unsure,
 }
+
+/// An edge whose nearest point inside the wedge lies on a wedge edge, kept
+/// until the reading is known to within the bounds of its distance: most
+/// such edges are beaten by a nearer one, or lie beyond the range, and
+/// never need the exact (trigonometric) direction.
+#[derive(Debug, Clone, Copy)]
+struct Pending {
+    /// The edge's first vertex relative to the origin and the edge vector,
+    /// metres.
+    rel: [f64; 2],
+    e: [f64; 2],
+    /// 1: the nearest point lies on the right wedge edge, 2: on the left.
+    source: u8,
+    /// Bounds of the exact distance, metres; `upper` is infinite unless the
+    /// point is certainly ahead of the sensor (the exact evaluation could
+    /// otherwise drop it).
+    lower: f64,
+    upper: f64,
+}
+
+/// Edges a [`SensorBeam`] keeps pending at most; more are evaluated at once.
+const PENDING_CAPACITY: usize = 8;
 
 /// A clip bound of the parameter t on an edge: a constant (0 or 1, or the
 /// empty interval's) or the root of a wedge-edge constraint.
@@ -191,6 +216,11 @@ pub(crate) struct SensorBeam {
     cheap_ok: bool,
     cheap: [[f64; 2]; 3],
     exact: [Option<[f64; 2]>; 3],
+    /// The pending edges, `pending[..pending_len]`.
+    pending: [Option<Pending>; PENDING_CAPACITY],
+    pending_len: usize,
+    /// Least `upper` of the pending edges, metres.
+    pending_upper: f64,
 }
 
 impl SensorBeam {
@@ -212,19 +242,68 @@ impl SensorBeam {
             cheap_ok: cheap.is_some(),
             cheap: cheap.unwrap_or([[0.0; 2]; 3]),
             exact: [None; 3],
+            pending: [None; PENDING_CAPACITY],
+            pending_len: 0,
+            pending_upper: f64::INFINITY,
         }
+    }
+
+    /// An upper bound of the least distance of the edges left pending by
+    /// [`distance_to`](Self::distance_to), metres (infinite when none is
+    /// certain to count).
+    #[inline]
+    pub(crate) fn pending_upper(&self) -> f64 {
+        self.pending_upper
+    }
+
+    /// `best` lowered by the pending edges that can change the reading
+    /// `clamp(best, .., max_range)`: `best` is the least distance returned by
+    /// [`distance_to`](Self::distance_to) (metres), and the result is the
+    /// least distance of every shape measured, exactly, unless both exceed
+    /// `max_range` (then it is above `max_range` too). Edges whose lower
+    /// bound exceeds the reading so far or `max_range` are never evaluated
+    /// exactly; the rest are, nearest bound first.
+    pub(crate) fn finish(&mut self, mut best: f64, max_range: f64) -> f64 {
+        let len = std::mem::take(&mut self.pending_len).min(PENDING_CAPACITY);
+        if len == 0 {
+            return best;
+        }
+        self.pending_upper = f64::INFINITY;
+        loop {
+            let mut next: Option<(usize, Pending)> = None;
+            for (k, p) in self.pending[..len].iter().enumerate() {
+                if let Some(p) = *p {
+                    if next.is_none_or(|(_, n)| p.lower < n.lower) {
+                        next = Some((k, p));
+                    }
+                }
+            }
+            let Some((k, p)) = next else { break };
+            // Beyond the reading so far, or beyond the range (clamped away):
+            // so are the rest.
+            if p.lower > best.min(max_range) {
+                break;
+            }
+            self.pending[k] = None;
+            if let Some(d) = self.on_wedge_edge(p.rel, p.e, p.source) {
+                best = best.min(d);
+            }
+        }
+        best
     }
 
     /// The exact direction `which` (0 right, 1 left, 2 axis), as [`Beam::new`]
     /// computes it.
     #[inline]
     fn exact_direction(&mut self, which: usize) -> [f64; 2] {
-        let (angle, half) = (self.angle_rad, self.half_angle_rad);
-        *self.exact[which].get_or_insert_with(|| match which {
-            0 => right_edge(angle, half),
-            1 => left_edge(angle, half),
-            _ => unit(angle),
-        })
+        match self.exact[which] {
+            Some(d) => d,
+            None => {
+                let d = exact_direction(which, self.angle_rad, self.half_angle_rad);
+                self.exact[which] = Some(d);
+                d
+            }
+        }
     }
 
     /// The exact beam.
@@ -240,7 +319,10 @@ impl SensorBeam {
     /// Exactly [`Beam::distance_to`], or `f64::INFINITY` for a polygon
     /// whose distance certainly exceeds `limit` (metres) or that certainly
     /// lies outside the wedge: such a body cannot lower a reading that is
-    /// already `limit` or clamped to it.
+    /// already `limit` or clamped to it. Except that the edges of a polygon
+    /// whose nearest point lies on a wedge edge are left pending (see
+    /// [`finish`](Self::finish), which gives the reading over every shape
+    /// measured) unless the beam has no room for more.
     #[inline]
     pub(crate) fn distance_to(&mut self, shape: &ConvexShape, limit: f64) -> f64 {
         match shape {
@@ -290,6 +372,16 @@ impl SensorBeam {
             match self.cheap_edge(rel, e) {
                 Cheap::Skip => None,
                 Cheap::Distance(d) => Some(d),
+                Cheap::OnWedgeEdge(p) => {
+                    if let Some(slot) = self.pending.get_mut(self.pending_len) {
+                        *slot = Some(p);
+                        self.pending_len += 1;
+                        self.pending_upper = self.pending_upper.min(p.upper);
+                        None
+                    } else {
+                        self.on_wedge_edge(p.rel, p.e, p.source)
+                    }
+                }
                 Cheap::Unsure => self.beam().edge_distance(rel, e),
             }
         })
@@ -367,17 +459,56 @@ impl SensorBeam {
         } else {
             return Cheap::Unsure;
         };
-        let t_star = match chosen.source {
-            0 => chosen.value,
-            1 => {
-                let (c0, c1) = right_terms(self.exact_direction(0), rel, e);
-                -c0 / c1
-            }
-            _ => {
-                let (c0, c1) = left_terms(self.exact_direction(1), rel, e);
-                -c0 / c1
-            }
+        if chosen.source != 0 {
+            // The point by the cheap root is within `slack · |e|` of the
+            // exact one; the rest of `delta` covers rounding, 1e-12 of the
+            // lengths involved where a few 1e-16 would do.
+            let t = chosen.value;
+            let p = [rel[0] + t * e[0], rel[1] + t * e[1]];
+            let (abs_rel, abs_e) = (rel[0].abs() + rel[1].abs(), e[0].abs() + e[1].abs());
+            let delta = chosen.slack * abs_e + 1e-12 * (1.0 + abs_rel + abs_e);
+            let d = norm(p);
+            // Certainly ahead, by the margin of the exact evaluation's test.
+            let ahead = dot(p, self.cheap[2])
+                > 2.0 * delta + 3.0 * DIRECTION_TOLERANCE * (1.0 + p[0].abs() + p[1].abs());
+            return Cheap::OnWedgeEdge(Pending {
+                rel,
+                e,
+                source: chosen.source,
+                lower: d - delta,
+                upper: if ahead { d + delta } else { f64::INFINITY },
+            });
+        }
+        self.finish_edge(rel, e, chosen.value)
+    }
+
+    /// The distance of an edge whose nearest point inside the wedge lies on
+    /// wedge edge `source` (1 right, 2 left), computed with that edge's
+    /// exact direction, or `None` when the point is behind the sensor:
+    /// exactly what [`Beam::edge_distance`] gives.
+    ///
+    /// Kept out of line: inlined into the reading loop, the compiler would
+    /// evaluate the trigonometry of the exact directions speculatively, for
+    /// edges that never need it.
+    #[inline(never)]
+    fn on_wedge_edge(&mut self, rel: [f64; 2], e: [f64; 2], source: u8) -> Option<f64> {
+        let t_star = if source == 1 {
+            let (c0, c1) = right_terms(self.exact_direction(0), rel, e);
+            -c0 / c1
+        } else {
+            let (c0, c1) = left_terms(self.exact_direction(1), rel, e);
+            -c0 / c1
         };
+        match self.finish_edge(rel, e, t_star) {
+            Cheap::Distance(d) => Some(d),
+            _ => None,
+        }
+    }
+
+    /// The point at the exact parameter `t_star` and its distance, or
+    /// `Skip` when it is behind the sensor.
+    #[inline]
+    fn finish_edge(&mut self, rel: [f64; 2], e: [f64; 2], t_star: f64) -> Cheap {
         let p = [rel[0] + t_star * e[0], rel[1] + t_star * e[1]];
         let ahead = dot(p, self.cheap[2]);
         let tol_p = DIRECTION_TOLERANCE * (p[0].abs() + p[1].abs());
@@ -406,6 +537,17 @@ impl SensorBeam {
             return d - r;
         }
         self.beam().distance_to_circle(c, r)
+    }
+}
+
+/// The exact direction `which` (0 right edge, 1 left edge, 2 axis) of the
+/// wedge at `angle_rad` with half opening `half_angle_rad`.
+#[inline]
+fn exact_direction(which: usize, angle_rad: f64, half_angle_rad: f64) -> [f64; 2] {
+    match which {
+        0 => right_edge(angle_rad, half_angle_rad),
+        1 => left_edge(angle_rad, half_angle_rad),
+        _ => unit(angle_rad),
     }
 }
 
@@ -618,7 +760,13 @@ mod tests {
             // Boxes placed along the wedge edges and the axis, some of them
             // aligned with an edge, so that nearest points often lie on a
             // wedge edge or close to the decisions' thresholds.
-            let along = [angle - half, angle + half, angle][i % 3];
+            // One case in five behind the sensor instead.
+            let behind = if i % 5 == 4 {
+                std::f64::consts::PI
+            } else {
+                0.0
+            };
+            let along = [angle - half, angle + half, angle][i % 3] + behind;
             let r = 0.3 + rnd() * 6.0;
             let center = [origin[0] + r * along.cos(), origin[1] + r * along.sin()];
             let box_angle = if i % 4 == 0 { along } else { rnd() * 3.0 };
@@ -640,6 +788,7 @@ mod tests {
             let mut beam = SensorBeam::new(origin, angle, half, cheap);
             let limit = if i % 2 == 0 { f64::INFINITY } else { r };
             let got = beam.distance_to(&shape, limit);
+            let got = beam.finish(got, limit);
             if want < limit {
                 assert_eq!(got.to_bits(), want.to_bits(), "case {i}: {got} vs {want}");
             } else {
@@ -648,6 +797,8 @@ mod tests {
             // Without cheap directions it is the exact beam throughout.
             let mut plain = SensorBeam::new(origin, angle, half, None);
             let got = plain.distance_to(&shape, f64::INFINITY);
+            assert_eq!(plain.pending_upper(), f64::INFINITY);
+            let got = plain.finish(got, f64::INFINITY);
             assert_eq!(got.to_bits(), want.to_bits(), "case {i} (exact)");
             if want.is_finite() {
                 finite += 1;
@@ -656,6 +807,48 @@ mod tests {
         }
         // The cases do exercise both kinds of nearest point.
         assert!(finite > 10_000 && on_edge > 2_000, "{finite} {on_edge}");
+    }
+
+    #[test]
+    fn pending_edges_beyond_the_reading_need_no_trigonometry() {
+        // A wall parallel to the axis, 1.5 m to the right: the nearest point
+        // inside the 15° wedge lies on its right edge, 1.5 / sin 15° ≈ 5.8 m
+        // away.
+        let half = 15f64.to_radians();
+        let wall = ConvexShape::from_spec(&ShapeSpec::Box {
+            center: [10.0, -1.6],
+            size: [20.0, 0.2],
+            angle_rad: 0.0,
+        })
+        .unwrap();
+        let want = Beam::new([0.0, 0.0], 0.0, half).distance_to(&wall);
+        assert!((want - 1.5 / half.sin()).abs() < 1e-9, "{want}");
+        let beam = || {
+            SensorBeam::new(
+                [0.0, 0.0],
+                0.0,
+                half,
+                Some(cheap_directions(0.0, 0.0, half)),
+            )
+        };
+
+        // Within range: resolved exactly, with the exact right edge.
+        let mut b = beam();
+        let d = b.distance_to(&wall, f64::INFINITY);
+        assert_eq!(d, f64::INFINITY, "left pending");
+        assert!(b.pending_upper() >= want && b.pending_upper() < want + 1e-6);
+        assert_eq!(b.finish(d, 10.0).to_bits(), want.to_bits());
+        assert!(b.exact[0].is_some());
+
+        // Beyond a 5 m range, or beyond a nearer reading: never evaluated.
+        for (best, range) in [(f64::INFINITY, 5.0), (2.0, 10.0)] {
+            let mut b = beam();
+            let d = b.distance_to(&wall, f64::INFINITY).min(best);
+            let got = b.finish(d, range);
+            assert!(got >= range.min(best), "{got}");
+            assert_eq!(got.clamp(0.15, range), best.clamp(0.15, range));
+            assert!(b.exact.iter().all(Option::is_none));
+        }
     }
 
     #[test]

@@ -351,25 +351,33 @@ impl UltrasonicArray {
             let reach_k = *reach_k;
             let mut beam =
                 SensorBeam::new(origin, heading + mount.angle_rad, cfg.half_angle_rad, cheap);
+            // `best`: the least exact distance so far; `upper`: a bound of
+            // the reading, the least of `best` and of the bounds of the
+            // edges the beam keeps pending (see `SensorBeam::finish`).
             let mut best = f64::INFINITY;
-            let mut consider = |best: &mut f64, body: &crate::world::Body| {
+            let mut upper = f64::INFINITY;
+            let mut consider = |best: &mut f64, upper: &mut f64, body: &crate::world::Body| {
                 let (bc, br) = body.shape.bounding_circle();
                 let d = ((bc[0] - origin[0]).powi(2) + (bc[1] - origin[1]).powi(2)).sqrt();
-                let limit = best.min(cfg.max_range_m);
+                let limit = upper.min(cfg.max_range_m);
                 if d - br < limit {
                     *best = best.min(beam.distance_to(&body.shape, limit));
+                    *upper = best.min(beam.pending_upper());
                 }
             };
             if overflow {
-                world.active().for_each(|body| consider(&mut best, body));
+                world
+                    .active()
+                    .for_each(|body| consider(&mut best, &mut upper, body));
             } else {
                 for &(bound, i) in &near[..count] {
-                    if bound - reach_k > best.min(cfg.max_range_m) + CULL_MARGIN_M {
+                    if bound - reach_k > upper.min(cfg.max_range_m) + CULL_MARGIN_M {
                         break;
                     }
-                    consider(&mut best, &world.bodies[i]);
+                    consider(&mut best, &mut upper, &world.bodies[i]);
                 }
             }
+            let best = beam.finish(best, cfg.max_range_m);
             let mut reading = best.clamp(cfg.min_range_m, cfg.max_range_m);
             if cfg.noise_std_m > 0.0 && reading < cfg.max_range_m {
                 reading = (reading + cfg.noise_std_m * standard_normal(rng))
