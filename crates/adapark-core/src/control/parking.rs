@@ -10,6 +10,14 @@
 //! of a circle of 1.5 × the car's smallest turning radius, and then runs
 //! straight to the goal. Speed is the cruise speed, tapering to a creep on
 //! the last metres, and the car stops at the goal.
+//!
+//! Going forward with little room between the parked car and the kerb, the
+//! descent lands on a line above the goal line ([`landing_allowance`]) so
+//! that the turned body's leading corner clears the kerb. A car that reaches
+//! the goal's station not parked (heading beyond [`ALIGN_TOLERANCE_RAD`] or
+//! a corner of the footprint less than [`ALIGN_MARGIN_M`] inside the slot:
+//! the episode's own test, with a margin) backs up along an S-shaped leg
+//! towards the goal line and tries again, at most [`MAX_SHUFFLES`] times.
 
 use crate::vehicle::{wrap_angle, Pose, VehicleSpec};
 use crate::world::{ParkingSlot, Scenario};
