@@ -166,7 +166,7 @@ pub struct ParkingController {
     pub lookahead_m: f64,
     /// y where the main descent ends, metres: the goal line, or going
     /// forward with little room at the kerb a line above it (see
-    /// [`landing_allowance`]); the corrections at the goal finish the rest.
+    /// `landing_allowance`); the corrections at the goal finish the rest.
     pub landing_y: f64,
     r_min: f64,
     lead_offset: f64,
@@ -325,9 +325,9 @@ impl ParkingController {
     }
 
     /// True when the car whose rear axle is at `pose` is parked as far as
-    /// the controller can tell: heading within [`ALIGN_TOLERANCE_RAD`] of
+    /// the controller can tell: heading within `ALIGN_TOLERANCE_RAD` of
     /// the slot's either way round and every corner of the footprint at
-    /// least [`ALIGN_MARGIN_M`] inside the slot rectangle (so that the
+    /// least `ALIGN_MARGIN_M` inside the slot rectangle (so that the
     /// episode's own test, footprint inside the slot, also passes).
     pub fn aligned(&self, pose: Pose) -> bool {
         let e = wrap_angle(pose.heading - self.goal.heading).abs();
@@ -353,7 +353,7 @@ impl ParkingController {
 
     /// The command for a car whose rear axle is at `pose`. Updates the
     /// shuffle state: a car that reaches the goal's station misaligned backs
-    /// up along the goal line and tries again, up to [`MAX_SHUFFLES`] times.
+    /// up along the goal line and tries again, up to `MAX_SHUFFLES` times.
     pub fn command(&mut self, pose: Pose) -> ParkingCommand {
         let travel_forward = !self.reverse;
         let remaining = self.goal.axle_x - pose.x;
