@@ -339,6 +339,14 @@ impl SensorBeam {
         normals: &[[f64; 2]],
         limit: f64,
     ) -> f64 {
+        // Boxes (four vertices) by one pass over the vertices instead of
+        // three; the same decisions on the same values.
+        if let (Ok(v4), Ok(n4)) = (
+            <&[[f64; 2]; 4]>::try_from(vertices),
+            <&[[f64; 2]; 4]>::try_from(normals),
+        ) {
+            return self.distance_to_small_polygon(v4, n4, limit);
+        }
         let o = self.origin;
         // Culls: the signed distance beyond any edge line bounds the
         // distance from below (their largest is `point_distance_lower_bound`),
@@ -368,23 +376,90 @@ impl SensorBeam {
             }
         }
         // As `Beam::distance_to_polygon`, edge by edge.
-        nearest_front_edge(o, vertices, normals, |rel, e| {
-            match self.cheap_edge(rel, e) {
-                Cheap::Skip => None,
-                Cheap::Distance(d) => Some(d),
-                Cheap::OnWedgeEdge(p) => {
-                    if let Some(slot) = self.pending.get_mut(self.pending_len) {
-                        *slot = Some(p);
-                        self.pending_len += 1;
-                        self.pending_upper = self.pending_upper.min(p.upper);
-                        None
-                    } else {
-                        self.on_wedge_edge(p.rel, p.e, p.source)
-                    }
-                }
-                Cheap::Unsure => self.beam().edge_distance(rel, e),
+        nearest_front_edge(o, vertices, normals, |rel, e| self.front_edge(rel, e))
+    }
+
+    /// [`distance_to_polygon`](Self::distance_to_polygon) for a polygon of
+    /// `N` vertices, each vertex's offset from the sensor and its edge's
+    /// facing value computed once (with the very operations of the general
+    /// path, which computes them in each of its passes).
+    #[inline]
+    fn distance_to_small_polygon<const N: usize>(
+        &mut self,
+        vertices: &[[f64; 2]; N],
+        normals: &[[f64; 2]; N],
+        limit: f64,
+    ) -> f64 {
+        let o = self.origin;
+        let cutoff = limit + CULL_MARGIN_M;
+        let mut rels = [[0.0f64; 2]; N];
+        let mut facing = [0.0f64; N];
+        let mut lb = f64::NEG_INFINITY;
+        for i in 0..N {
+            let (a, nrm) = (vertices[i], normals[i]);
+            let rel = [a[0] - o[0], a[1] - o[1]];
+            let f = nrm[0] * rel[0] + nrm[1] * rel[1];
+            let beyond = -f;
+            if beyond > cutoff {
+                return f64::INFINITY;
             }
-        })
+            lb = lb.max(beyond);
+            rels[i] = rel;
+            facing[i] = f;
+        }
+        if self.cheap_ok && lb > CULL_MARGIN_M {
+            let [right, left, _] = self.cheap;
+            let (mut right_of, mut left_of) = (true, true);
+            for rel in rels {
+                right_of &= cross(right, rel) < -CULL_MARGIN_M;
+                left_of &= cross(rel, left) < -CULL_MARGIN_M;
+                if !(right_of || left_of) {
+                    break;
+                }
+            }
+            if right_of || left_of {
+                return f64::INFINITY;
+            }
+        }
+        // As `nearest_front_edge`.
+        let mut best = f64::INFINITY;
+        let mut inside = true;
+        for i in 0..N {
+            if facing[i] >= 0.0 {
+                continue;
+            }
+            inside = false;
+            let (a, b) = (vertices[i], vertices[(i + 1) % N]);
+            if let Some(d) = self.front_edge(rels[i], [b[0] - a[0], b[1] - a[1]]) {
+                best = best.min(d);
+            }
+        }
+        if inside {
+            0.0
+        } else {
+            best
+        }
+    }
+
+    /// The distance of one front-facing edge as `distance_to_polygon`
+    /// takes it, pending edges kept.
+    #[inline(always)]
+    fn front_edge(&mut self, rel: [f64; 2], e: [f64; 2]) -> Option<f64> {
+        match self.cheap_edge(rel, e) {
+            Cheap::Skip => None,
+            Cheap::Distance(d) => Some(d),
+            Cheap::OnWedgeEdge(p) => {
+                if let Some(slot) = self.pending.get_mut(self.pending_len) {
+                    *slot = Some(p);
+                    self.pending_len += 1;
+                    self.pending_upper = self.pending_upper.min(p.upper);
+                    None
+                } else {
+                    self.on_wedge_edge(p.rel, p.e, p.source)
+                }
+            }
+            Cheap::Unsure => self.beam().edge_distance(rel, e),
+        }
     }
 
     /// [`Beam::edge_distance`] by the cheap directions where they certainly
@@ -775,6 +850,19 @@ mod tests {
                     center,
                     radius: 0.05 + rnd(),
                 }
+            } else if i % 7 == 3 {
+                // Polygons of 3 to 6 vertices: the general path and the
+                // four-vertex one without a box's symmetry.
+                let k = 3 + (i / 7) % 4;
+                let (size, turn) = (0.1 + rnd() * 2.0, rnd() * 3.0);
+                let points = (0..k)
+                    .map(|j| {
+                        let a = turn + std::f64::consts::TAU * j as f64 / k as f64;
+                        let r = size * (0.6 + 0.4 * rnd());
+                        [center[0] + r * a.cos(), center[1] + r * a.sin()]
+                    })
+                    .collect();
+                ConvexShape::from_spec(&ShapeSpec::Polygon { points }).unwrap()
             } else {
                 ConvexShape::from_spec(&ShapeSpec::Box {
                     center,
