@@ -679,6 +679,21 @@ def _clashes(results, references):
     return clashes
 
 
+def _assert_each_clashes_with_a_step(env, still, reference, others):
+    """Runs each of ``others`` (the first a second ``env.step(still)``, whose result is
+    ``reference`` when it is not refused) while ``env.step(still)`` runs, up to 20 tries, and
+    asserts that at least one call of each pair was refused cleanly."""
+    for other in others:
+        clashes = 0
+        for _ in range(20):
+            # The second call comes while the first (about 10 ms or more) is running.
+            results = _contend(lambda: env.step(still), other, delay_b=0.002)
+            clashes += _clashes(results, [reference, reference if other is others[0] else None])
+            if clashes:
+                break
+        assert clashes > 0
+
+
 def test_one_vector_env_from_two_threads_gets_a_clear_error():
     env = _long_step_vector_env()
     still = np.zeros((2, 2), np.float32)
@@ -689,15 +704,7 @@ def test_one_vector_env_from_two_threads_gets_a_clear_error():
         lambda: env.unwrapped.set_vehicle("city"),
         lambda: env.unwrapped.set_planner("static"),
     ]
-    for other in others:
-        clashes = 0
-        for _ in range(20):
-            # The second call comes while the first (about 10 ms or more) is running.
-            results = _contend(lambda: env.step(still), other, delay_b=0.002)
-            clashes += _clashes(results, [reference, reference if other is others[0] else None])
-            if clashes:
-                break
-        assert clashes > 0
+    _assert_each_clashes_with_a_step(env, still, reference, others)
     # The refused calls changed nothing: the lanes' generators still give the episodes of a
     # vector env seeded the same way.
     env.unwrapped._pending_spec = None
@@ -717,15 +724,7 @@ def test_one_sb3_vec_env_from_two_threads_gets_a_clear_error():
         lambda: env.set_attr("vehicle", "city"),
         lambda: env.env_method("lane_info"),
     ]
-    for other in others:
-        clashes = 0
-        for _ in range(20):
-            # The second call comes while the first (about 10 ms or more) is running.
-            results = _contend(lambda: env.step(still), other, delay_b=0.002)
-            clashes += _clashes(results, [reference, reference if other is others[0] else None])
-            if clashes:
-                break
-        assert clashes > 0
+    _assert_each_clashes_with_a_step(env, still, reference, others)
 
 
 def test_two_threads_step_two_sb3_vec_envs_correctly():
