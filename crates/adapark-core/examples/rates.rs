@@ -3,6 +3,11 @@
 //! Markdown table.
 //!
 //! `cargo run --release -p adapark-core --example rates [N] [reverse]`
+//!
+//! `FIRST_SEED=S` starts the seeds at S (seeds S..S+N), so that a change
+//! tuned on one range of scenarios can be judged on another;
+//! `VARIANTS=static,adaptive` (any of static, dimension-aware, adaptive)
+//! runs only those planners.
 
 use std::sync::Arc;
 
@@ -29,17 +34,30 @@ fn main() {
         Ok(text) => serde_json::from_str(&text).expect("PLANNER is a PlannerConfig JSON"),
         Err(_) => PlannerConfig::default(),
     };
-    let scenarios: Vec<_> = (0..n)
+    let first: u64 = std::env::var("FIRST_SEED")
+        .map(|t| t.parse().expect("FIRST_SEED is an unsigned integer"))
+        .unwrap_or(0);
+    let scenarios: Vec<_> = (first..first + n)
         .map(|s| Arc::new(generator.generate(s).expect("generated scenario")))
         .collect();
     println!("| vehicle | planner | parked | collision | timeout |");
     println!("|---|---|---|---|---|");
-    for v in all_presets() {
-        for variant in [
+    let variants: Vec<PlannerVariant> = match std::env::var("VARIANTS") {
+        Ok(list) => list
+            .split(',')
+            .map(|v| {
+                serde_json::from_value(serde_json::Value::String(v.trim().to_string()))
+                    .expect("VARIANTS lists static, dimension-aware or adaptive")
+            })
+            .collect(),
+        Err(_) => vec![
             PlannerVariant::Static,
             PlannerVariant::DimensionAware,
             PlannerVariant::Adaptive,
-        ] {
+        ],
+    };
+    for v in all_presets() {
+        for &variant in &variants {
             let config = EpisodeConfig {
                 reverse,
                 planner: PlannerConfig {
@@ -69,7 +87,7 @@ fn main() {
                         .iter()
                         .enumerate()
                         .filter(|(_, l)| l.outcome == o)
-                        .map(|(i, _)| i.to_string())
+                        .map(|(i, _)| (first + i as u64).to_string())
                         .collect::<Vec<_>>()
                         .join(",")
                 };
