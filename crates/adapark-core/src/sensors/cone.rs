@@ -134,6 +134,11 @@ pub(crate) const CHEAP_ANGLE_LIMIT: f64 = 10.0;
 /// lie this far outside one edge of the wedge by the cheap directions.
 pub(crate) const CULL_MARGIN_M: f64 = 1e-9;
 
+/// Margin of [`SensorBeam::disc_outside`] over the disc's radius, metres:
+/// far above [`CULL_MARGIN_M`], the cheap directions' error (below 1e-12 of
+/// distances under 100 m) and the rounding of a bounding circle's radius.
+const DISC_CULL_MARGIN_M: f64 = 1e-6;
+
 /// Outcome of the cheap evaluation of one edge.
 enum Cheap {
     /// Certainly no point of the edge is inside the wedge.
@@ -246,6 +251,45 @@ impl SensorBeam {
             pending_len: 0,
             pending_upper: f64::INFINITY,
         }
+    }
+
+    /// Makes this the beam [`new`](Self::new) gives for these arguments,
+    /// keeping the storage of the pending edges (none is pending after
+    /// [`finish`](Self::finish), and entries past the count are never read),
+    /// so that the readings of one array reuse one beam.
+    #[inline]
+    pub(crate) fn reset(
+        &mut self,
+        origin: [f64; 2],
+        angle_rad: f64,
+        half_angle_rad: f64,
+        cheap: Option<[[f64; 2]; 3]>,
+    ) {
+        self.origin = origin;
+        self.angle_rad = angle_rad;
+        self.half_angle_rad = half_angle_rad;
+        self.cheap_ok = cheap.is_some();
+        self.cheap = cheap.unwrap_or([[0.0; 2]; 3]);
+        self.exact = [None; 3];
+        self.pending_len = 0;
+        self.pending_upper = f64::INFINITY;
+    }
+
+    /// True when the cheap directions certainly put the disc of centre `c`
+    /// and radius `r` (metres) outside the wedge, beyond one of its edges by
+    /// more than [`CULL_MARGIN_M`] plus a margin far above the rounding of
+    /// the cheap directions and of a bounding circle: then no point of a
+    /// shape inside the disc is in the wedge, and
+    /// [`distance_to`](Self::distance_to) of it would be infinite, with
+    /// nothing left pending.
+    #[inline]
+    pub(crate) fn disc_outside(&self, c: [f64; 2], r: f64) -> bool {
+        if !self.cheap_ok {
+            return false;
+        }
+        let rel = [c[0] - self.origin[0], c[1] - self.origin[1]];
+        let m = r + DISC_CULL_MARGIN_M;
+        cross(self.cheap[0], rel) < -m || cross(rel, self.cheap[1]) < -m
     }
 
     /// An upper bound of the least distance of the edges left pending by

@@ -278,6 +278,23 @@ impl UltrasonicArray {
         rng: &mut R,
         out: &mut [f64; SENSOR_COUNT],
     ) {
+        self.read_bounded(world, center, heading, sin_cos, &[], rng, out);
+    }
+
+    /// [`read_oriented`](Self::read_oriented) given `point_bounds[i]` =
+    /// `world.bodies[i].shape.point_distance_lower_bound(center)` for the
+    /// active bodies the slice covers (the rest are computed here).
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn read_bounded<R: Rng>(
+        &self,
+        world: &World,
+        center: [f64; 2],
+        heading: f64,
+        sin_cos: (f64, f64),
+        point_bounds: &[f64],
+        rng: &mut R,
+        out: &mut [f64; SENSOR_COUNT],
+    ) {
         let cfg = &self.config;
         let (s, c) = sin_cos;
         // Candidate bodies: those whose bounding circle comes within range
@@ -302,7 +319,10 @@ impl UltrasonicArray {
                 continue;
             }
             if matches!(body.shape, ConvexShape::Polygon { .. }) {
-                let edges = body.shape.point_distance_lower_bound(center);
+                let edges = match point_bounds.get(i) {
+                    Some(&b) => b,
+                    None => body.shape.point_distance_lower_bound(center),
+                };
                 if edges > reach + CULL_MARGIN_M {
                     continue;
                 }
@@ -320,6 +340,9 @@ impl UltrasonicArray {
                 overflow = true;
             }
         }
+        // One beam for all mounts (`reset` for each), so that its storage
+        // of pending edges is set up once.
+        let mut beam = SensorBeam::new(center, heading, cfg.half_angle_rad, None);
         for (k, (((mount, off), dirs), reach_k)) in cfg
             .layout
             .iter()
@@ -349,8 +372,7 @@ impl UltrasonicArray {
             // Every point is within the mount's distance from the centre of
             // its distance from the sensor (plus rounding, far below 1e-6 m).
             let reach_k = *reach_k;
-            let mut beam =
-                SensorBeam::new(origin, heading + mount.angle_rad, cfg.half_angle_rad, cheap);
+            beam.reset(origin, heading + mount.angle_rad, cfg.half_angle_rad, cheap);
             // `best`: the least exact distance so far; `upper`: a bound of
             // the reading, the least of `best` and of the bounds of the
             // edges the beam keeps pending (see `SensorBeam::finish`).
@@ -360,7 +382,12 @@ impl UltrasonicArray {
                 let (bc, br) = body.shape.bounding_circle();
                 let d = ((bc[0] - origin[0]).powi(2) + (bc[1] - origin[1]).powi(2)).sqrt();
                 let limit = upper.min(cfg.max_range_m);
-                if d - br < limit {
+                // A polygon inside a disc wholly beside the wedge reads
+                // nothing (`distance_to` would give infinity).
+                if d - br < limit
+                    && !(matches!(body.shape, ConvexShape::Polygon { .. })
+                        && beam.disc_outside(bc, br))
+                {
                     *best = best.min(beam.distance_to(&body.shape, limit));
                     *upper = best.min(beam.pending_upper());
                 }

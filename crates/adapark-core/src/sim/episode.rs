@@ -27,6 +27,16 @@ pub const MAX_SUBSTEP_M: f64 = 0.05;
 /// the footprint nor be nearer than a clearance already known to within it.
 const BOUND_MARGIN_M: f64 = 1e-6;
 
+/// Bodies whose point bounds [`Episode::sense`] hands on.
+const POINT_BOUNDS: usize = 32;
+
+/// `point_distance_lower_bound(center)` of the first bodies (infinite for
+/// inactive ones), with the centre it was computed for.
+struct PointBounds {
+    center: [f64; 2],
+    bounds: [f64; POINT_BOUNDS],
+}
+
 /// `sin_cos` of a heading, kept with the heading it was computed for.
 #[derive(Debug, Clone, Copy)]
 struct HeadingTrig {
@@ -281,18 +291,32 @@ impl Episode {
             .map(|(x, y)| [c[0] + co * x - s * y, c[1] + s * x + co * y])
     }
 
-    fn sense(&mut self) {
+    /// Takes the readings and group distances at the current pose, and
+    /// returns what it computed on the way that [`clearance_below`]
+    /// (Self::clearance_below) needs too: `point_distance_lower_bound` of
+    /// the body centre for each active body among the first
+    /// [`POINT_BOUNDS`] (infinite for the rest).
+    fn sense(&mut self) -> PointBounds {
         let (s, co) = self.heading_sin_cos();
         let c = self.center_with(s, co);
-        self.sensors.read_oriented(
+        let mut bounds = [f64::INFINITY; POINT_BOUNDS];
+        let n = self.world.bodies.len().min(POINT_BOUNDS);
+        for (b, body) in bounds.iter_mut().zip(&self.world.bodies) {
+            if body.active {
+                *b = body.shape.point_distance_lower_bound(c);
+            }
+        }
+        self.sensors.read_bounded(
             &self.world,
             c,
             self.pose.heading,
             (s, co),
+            &bounds[..n],
             &mut self.rng,
             &mut self.readings,
         );
         self.groups = group_distances(&self.readings, self.config.reverse);
+        PointBounds { center: c, bounds }
     }
 
     /// The footprint's parry pose, its centre and the heading's sine and
@@ -322,8 +346,28 @@ impl Episode {
         axis: [f64; 2],
         threshold: f64,
     ) -> f64 {
+        self.lower_bound_from(
+            body,
+            body.shape.point_distance_lower_bound(c),
+            c,
+            axis,
+            threshold,
+        )
+    }
+
+    /// [`lower_bound`](Self::lower_bound) given `point` =
+    /// `body.shape.point_distance_lower_bound(c)`.
+    #[inline]
+    fn lower_bound_from(
+        &self,
+        body: &crate::world::Body,
+        point: f64,
+        c: [f64; 2],
+        axis: [f64; 2],
+        threshold: f64,
+    ) -> f64 {
         let (hl, hw) = (0.5 * self.vehicle.length_m, 0.5 * self.vehicle.width_m);
-        let quick = body.shape.point_distance_lower_bound(c) - (hl * hl + hw * hw).sqrt();
+        let quick = point - (hl * hl + hw * hw).sqrt();
         if quick > threshold {
             return quick;
         }
@@ -370,7 +414,17 @@ impl Episode {
     /// lower bound does not already exceed the smallest distance so far:
     /// those cannot lower the result.
     fn clearance_below(&self, known: f64) -> f64 {
+        self.clearance_below_from(known, None)
+    }
+
+    /// [`clearance_below`](Self::clearance_below) reusing the point bounds
+    /// that [`sense`](Self::sense) returned for the current pose and world
+    /// (used only when their centre is the footprint's).
+    fn clearance_below_from(&self, known: f64, sensed: Option<&PointBounds>) -> f64 {
         let (fp, c, axis) = self.footprint_frame();
+        let sensed = sensed.filter(|p| {
+            p.center[0].to_bits() == c[0].to_bits() && p.center[1].to_bits() == c[1].to_bits()
+        });
         // Bounds of the first bodies, kept for the second pass.
         let mut bounds = [f64::NEG_INFINITY; 32];
         // The most promising body first, so that it prunes the others.
@@ -378,7 +432,11 @@ impl Episode {
         let mut first_bound = f64::INFINITY;
         for (i, body) in self.world.bodies.iter().enumerate() {
             if body.active {
-                let lb = self.lower_bound(body, c, axis, known + BOUND_MARGIN_M);
+                let threshold = known + BOUND_MARGIN_M;
+                let lb = match sensed.and_then(|p| p.bounds.get(i)) {
+                    Some(&point) => self.lower_bound_from(body, point, c, axis, threshold),
+                    None => self.lower_bound(body, c, axis, threshold),
+                };
                 if let Some(b) = bounds.get_mut(i) {
                     *b = lb;
                 }
@@ -587,11 +645,11 @@ impl Episode {
         if self.mode == Mode::Avoiding {
             self.metrics.avoiding_ticks += 1;
         }
-        self.sense();
+        let sensed = self.sense();
         self.metrics.min_clearance_m = if collided.is_some() {
             self.metrics.min_clearance_m.min(0.0)
         } else {
-            self.clearance_below(self.metrics.min_clearance_m)
+            self.clearance_below_from(self.metrics.min_clearance_m, Some(&sensed))
         };
 
         let w = &self.config.reward;

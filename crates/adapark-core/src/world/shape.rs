@@ -166,18 +166,24 @@ impl ShapeSpec {
 }
 
 /// A convex obstacle in world coordinates, ready for sensing and collision.
+///
+/// `repr(C)` with `center` and `radius` first in both variants: they sit
+/// at the same place whatever the variant, so that
+/// [`bounding_circle`](Self::bounding_circle), asked some forty times a
+/// tick, is two loads without a branch.
 #[derive(Debug, Clone)]
+#[repr(C)]
 pub enum ConvexShape {
     /// Counter-clockwise convex polygon.
     Polygon {
-        /// Vertices, counter-clockwise, metres.
-        vertices: Vec<[f64; 2]>,
-        /// Outward unit normal of the edge from vertex i to i+1.
-        normals: Vec<[f64; 2]>,
         /// Centre of the bounding circle, metres.
         center: [f64; 2],
         /// Radius of the bounding circle, metres.
         radius: f64,
+        /// Vertices, counter-clockwise, metres.
+        vertices: Vec<[f64; 2]>,
+        /// Outward unit normal of the edge from vertex i to i+1.
+        normals: Vec<[f64; 2]>,
         /// Smallest width across the polygon, metres.
         min_width: f64,
     },
