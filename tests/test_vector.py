@@ -290,3 +290,31 @@ def test_iterate_actions_like_gymnasium():
     actions = env.action_space.sample()
     rows = list(iterate(env.action_space, actions))
     assert len(rows) == 3 and data_equivalence(rows[0], actions[0])
+
+
+def test_native_actions_of_any_memory_layout_step_alike():
+    """C-ordered, Fortran-ordered and strided action arrays are read (and clipped) alike, and a
+    bad entry is named by its lane and column in each."""
+    rng = np.random.default_rng(3)
+    rows = rng.uniform(-0.01, 0.03, size=(5, 3)).astype(np.float32)  # some outside [0, 0.02]
+    layouts = {
+        "c": np.ascontiguousarray(rows),
+        "fortran": np.asfortranarray(rows),
+        "strided": np.repeat(rows, 2, axis=1)[:, ::2],
+    }
+    results = {}
+    for name, actions in layouts.items():
+        batch = adapark.NativeBatch(
+            5, action_mode="eta", action_low=[0.0] * 3, action_high=[0.02] * 3
+        )
+        batch.reset([10, 11, 12, 13, 14])
+        for _ in range(3):
+            obs, rewards, _, _ = batch.step(actions)
+        results[name] = (obs.copy(), rewards.copy())
+        bad = actions.copy(order="K")
+        bad[3, 2] = np.inf
+        with pytest.raises(adapark.InvalidActionError, match=r"action \[3, 2\] is inf"):
+            batch.step(bad)
+    for name in ("fortran", "strided"):
+        np.testing.assert_array_equal(results[name][0], results["c"][0])
+        np.testing.assert_array_equal(results[name][1], results["c"][1])

@@ -374,13 +374,29 @@ impl NativeBatch {
                 ),
             ));
         }
+        let not_finite = |lane: usize, j: usize, v: f32| {
+            Error::new(
+                ErrorKind::Action,
+                format!("action [{lane}, {j}] is {v}; actions must be finite numbers"),
+            )
+        };
         let mut out = Vec::with_capacity(n * dim);
+        if let (Some(flat), true) = (view.as_slice(), dim > 0) {
+            // C-contiguous (the usual case): row by row, without the
+            // per-element indexing of `indexed_iter`; the same values.
+            for (lane, row) in flat.chunks_exact(dim).enumerate() {
+                for (j, ((&v, &lo), &hi)) in row.iter().zip(&self.low).zip(&self.high).enumerate() {
+                    if !v.is_finite() {
+                        return Err(not_finite(lane, j, v));
+                    }
+                    out.push(v.clamp(lo, hi));
+                }
+            }
+            return Ok(out);
+        }
         for ((lane, j), v) in view.indexed_iter() {
             if !v.is_finite() {
-                return Err(Error::new(
-                    ErrorKind::Action,
-                    format!("action [{lane}, {j}] is {v}; actions must be finite numbers"),
-                ));
+                return Err(not_finite(lane, j, *v));
             }
             out.push(v.clamp(self.low[j], self.high[j]));
         }
