@@ -134,11 +134,6 @@ pub(crate) const CHEAP_ANGLE_LIMIT: f64 = 10.0;
 /// lie this far outside one edge of the wedge by the cheap directions.
 pub(crate) const CULL_MARGIN_M: f64 = 1e-9;
 
-/// Margin of [`SensorBeam::disc_outside`] over the disc's radius, metres:
-/// far above [`CULL_MARGIN_M`], the cheap directions' error (below 1e-12 of
-/// distances under 100 m) and the rounding of a bounding circle's radius.
-const DISC_CULL_MARGIN_M: f64 = 1e-6;
-
 /// Outcome of the cheap evaluation of one edge.
 enum Cheap {
     /// Certainly no point of the edge is inside the wedge.
@@ -273,23 +268,6 @@ impl SensorBeam {
         self.exact = [None; 3];
         self.pending_len = 0;
         self.pending_upper = f64::INFINITY;
-    }
-
-    /// True when the cheap directions certainly put the disc of centre `c`
-    /// and radius `r` (metres) outside the wedge, beyond one of its edges by
-    /// more than [`CULL_MARGIN_M`] plus a margin far above the rounding of
-    /// the cheap directions and of a bounding circle: then no point of a
-    /// shape inside the disc is in the wedge, and
-    /// [`distance_to`](Self::distance_to) of it would be infinite, with
-    /// nothing left pending.
-    #[inline]
-    pub(crate) fn disc_outside(&self, c: [f64; 2], r: f64) -> bool {
-        if !self.cheap_ok {
-            return false;
-        }
-        let rel = [c[0] - self.origin[0], c[1] - self.origin[1]];
-        let m = r + DISC_CULL_MARGIN_M;
-        cross(self.cheap[0], rel) < -m || cross(rel, self.cheap[1]) < -m
     }
 
     /// An upper bound of the least distance of the edges left pending by

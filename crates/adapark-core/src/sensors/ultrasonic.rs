@@ -384,10 +384,7 @@ impl UltrasonicArray {
                 let limit = upper.min(cfg.max_range_m);
                 // A polygon inside a disc wholly beside the wedge reads
                 // nothing (`distance_to` would give infinity).
-                if d - br < limit
-                    && !(matches!(body.shape, ConvexShape::Polygon { .. })
-                        && beam.disc_outside(bc, br))
-                {
+                if d - br < limit {
                     *best = best.min(beam.distance_to(&body.shape, limit));
                     *upper = best.min(beam.pending_upper());
                 }
