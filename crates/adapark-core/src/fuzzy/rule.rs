@@ -1,5 +1,7 @@
 //! Fuzzy rules: `IF x1 is A AND x2 is B ... THEN y is C`, with AND = min.
 
+use std::sync::Arc;
+
 use serde::{Deserialize, Serialize};
 
 use crate::fuzzy::{FuzzyError, LinguisticVariable};
@@ -108,6 +110,17 @@ const NONE: usize = usize::MAX;
 /// of its breadth-first walk, sized to the widest level, so firing allocates nothing.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct RuleIndex {
+    /// The tree, shared by the copies of an index (it never changes after
+    /// `new`), so that many episodes' controllers keep one copy in cache.
+    shared: Arc<RuleTables>,
+    /// `(node, minimum degree along the path)` of the current and the next level.
+    frontier: Vec<(usize, f64)>,
+    next: Vec<(usize, f64)>,
+}
+
+/// The read-only part of a [`RuleIndex`].
+#[derive(Debug, Default)]
+struct RuleTables {
     term_counts: Vec<usize>,
     /// Whether some rule has "don't care" at each depth (otherwise that link is never followed).
     dont_cares: Vec<bool>,
@@ -116,9 +129,6 @@ pub(crate) struct RuleIndex {
     tables: Vec<usize>,
     leaves: Vec<(usize, usize)>,
     leaf_rules: Vec<(usize, f64)>,
-    /// `(node, minimum degree along the path)` of the current and the next level.
-    frontier: Vec<(usize, f64)>,
-    next: Vec<(usize, f64)>,
     /// The rules indexed, to catch edits after indexing in debug builds.
     #[cfg(debug_assertions)]
     rules: Vec<Rule>,
@@ -182,17 +192,19 @@ impl RuleIndex {
         // a missing link after a full level.
         let widest = nodes_per_depth.iter().copied().max().unwrap_or(0) + 1;
         Self {
-            term_counts,
-            dont_cares,
-            output_terms: output.terms.len(),
-            rule_count: rules.len(),
-            tables,
-            leaves,
-            leaf_rules,
+            shared: Arc::new(RuleTables {
+                term_counts,
+                dont_cares,
+                output_terms: output.terms.len(),
+                rule_count: rules.len(),
+                tables,
+                leaves,
+                leaf_rules,
+                #[cfg(debug_assertions)]
+                rules: rules.to_vec(),
+            }),
             frontier: vec![(0, 0.0); widest],
             next: vec![(0, 0.0); widest],
-            #[cfg(debug_assertions)]
-            rules: rules.to_vec(),
         }
     }
 
@@ -204,16 +216,17 @@ impl RuleIndex {
         output: &LinguisticVariable,
         rules: &[Rule],
     ) -> bool {
-        let fits = self.rule_count == rules.len()
-            && self.output_terms == output.terms.len()
-            && self.term_counts.len() == inputs.len()
+        let t = &*self.shared;
+        let fits = t.rule_count == rules.len()
+            && t.output_terms == output.terms.len()
+            && t.term_counts.len() == inputs.len()
             && inputs
                 .iter()
-                .zip(&self.term_counts)
+                .zip(&t.term_counts)
                 .all(|(v, &n)| v.terms.len() == n);
         #[cfg(debug_assertions)]
         debug_assert!(
-            !fits || self.rules == rules,
+            !fits || t.rules == rules,
             "the rules changed after the EvalScratch was built; rebuild it with EvalScratch::new"
         );
         fits
@@ -228,15 +241,18 @@ impl RuleIndex {
     /// slot is written, the count only advances for a real link).
     pub(crate) fn fire(&mut self, active: &[(usize, f64)], ends: &[usize], strengths: &mut [f64]) {
         let Self {
+            shared,
+            frontier,
+            next,
+        } = self;
+        let RuleTables {
             term_counts,
             dont_cares,
             tables,
             leaves,
             leaf_rules,
-            frontier,
-            next,
             ..
-        } = self;
+        } = &**shared;
         if term_counts.is_empty() || ends.len() != term_counts.len() {
             return;
         }
