@@ -248,6 +248,28 @@ impl SensorBeam {
         }
     }
 
+    /// Makes this the beam [`new`](Self::new) gives for these arguments,
+    /// keeping the storage of the pending edges (none is pending after
+    /// [`finish`](Self::finish), and entries past the count are never read),
+    /// so that the readings of one array reuse one beam.
+    #[inline]
+    pub(crate) fn reset(
+        &mut self,
+        origin: [f64; 2],
+        angle_rad: f64,
+        half_angle_rad: f64,
+        cheap: Option<[[f64; 2]; 3]>,
+    ) {
+        self.origin = origin;
+        self.angle_rad = angle_rad;
+        self.half_angle_rad = half_angle_rad;
+        self.cheap_ok = cheap.is_some();
+        self.cheap = cheap.unwrap_or([[0.0; 2]; 3]);
+        self.exact = [None; 3];
+        self.pending_len = 0;
+        self.pending_upper = f64::INFINITY;
+    }
+
     /// An upper bound of the least distance of the edges left pending by
     /// [`distance_to`](Self::distance_to), metres (infinite when none is
     /// certain to count).
