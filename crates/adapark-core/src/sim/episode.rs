@@ -27,14 +27,16 @@ pub const MAX_SUBSTEP_M: f64 = 0.05;
 /// the footprint nor be nearer than a clearance already known to within it.
 const BOUND_MARGIN_M: f64 = 1e-6;
 
-/// Bodies whose point bounds [`Episode::sense`] hands on.
-const POINT_BOUNDS: usize = 32;
+/// Bodies whose per-tick distance bounds are kept in fixed-size arrays (the
+/// point bounds [`Episode::sense`] hands on, the clearance's and the
+/// collision sweep's); those of further bodies are computed where needed.
+const BOUNDED_BODIES: usize = 32;
 
 /// `point_distance_lower_bound(center)` of the first bodies (infinite for
 /// inactive ones), with the centre it was computed for.
 struct PointBounds {
     center: [f64; 2],
-    bounds: [f64; POINT_BOUNDS],
+    bounds: [f64; BOUNDED_BODIES],
 }
 
 /// `sin_cos` of a heading, kept with the heading it was computed for.
@@ -295,12 +297,12 @@ impl Episode {
     /// returns what it computed on the way that [`clearance_below`]
     /// (Self::clearance_below) needs too: `point_distance_lower_bound` of
     /// the body centre for each active body among the first
-    /// [`POINT_BOUNDS`] (infinite for the rest).
+    /// [`BOUNDED_BODIES`] (infinite for the rest).
     fn sense(&mut self) -> PointBounds {
         let (s, co) = self.heading_sin_cos();
         let c = self.center_with(s, co);
-        let mut bounds = [f64::INFINITY; POINT_BOUNDS];
-        let n = self.world.bodies.len().min(POINT_BOUNDS);
+        let mut bounds = [f64::INFINITY; BOUNDED_BODIES];
+        let n = self.world.bodies.len().min(BOUNDED_BODIES);
         for (b, body) in bounds.iter_mut().zip(&self.world.bodies) {
             if body.active {
                 *b = body.shape.point_distance_lower_bound(c);
@@ -426,7 +428,7 @@ impl Episode {
             p.center[0].to_bits() == c[0].to_bits() && p.center[1].to_bits() == c[1].to_bits()
         });
         // Bounds of the first bodies, kept for the second pass.
-        let mut bounds = [f64::NEG_INFINITY; 32];
+        let mut bounds = [f64::NEG_INFINITY; BOUNDED_BODIES];
         // The most promising body first, so that it prunes the others.
         let mut first = None;
         let mut first_bound = f64::INFINITY;
@@ -619,7 +621,7 @@ impl Episode {
         // No point of the footprint moves farther than `sweep` during the
         // tick, nor any obstacle farther than its share of it: a body whose
         // distance bound now exceeds it cannot be touched at any sub-step.
-        let mut cleared = [false; 32];
+        let mut cleared = [false; BOUNDED_BODIES];
         {
             let (_, c, axis) = self.footprint_frame();
             let reach = sweep + BOUND_MARGIN_M;
