@@ -16,6 +16,8 @@ CONFIGS = [
     ("native", 256),
     ("native", 1024),
     ("sb3", 256),
+    ("engine", 1),
+    ("engine", 1024),
 ]
 
 
@@ -34,7 +36,9 @@ def test_speed_json_schema(capsys):
     for r in report["results"]:
         assert set(r) == {"name", "kind", "num_envs", "env_steps_per_s", "calls", "elapsed_s"}
         assert r["env_steps_per_s"] > 0 and r["calls"] >= 1 and r["elapsed_s"] >= 0.2
-    assert report["ratios"]["native_256_vs_sync_256"] > 0
+    ratios = report["ratios"]
+    assert ratios["native_256_vs_sync_256"] > 0
+    assert ratios["engine_1024_vs_sync_256"] > 0 and ratios["native_1024_vs_engine_1024"] > 0
     has_highway = importlib.util.find_spec("highway_env") is not None
     assert (report["highway_env"] is not None) == has_highway
     assert (("highway", 1) in seen) == has_highway
@@ -52,17 +56,33 @@ def test_speed_table_names_the_machine_and_ratios():
         "seconds": 1.0,
         "highway_env": None,
         "results": [r.__dict__ for r in results],
-        "ratios": {"native_256_vs_sync_256": 100.0, "single_vs_highway_env": None},
+        "ratios": {
+            "native_256_vs_sync_256": 100.0,
+            "single_vs_highway_env": None,
+            "engine_1024_vs_sync_256": 240.0,
+            "native_1024_vs_engine_1024": 0.5,
+        },
     }
     text = speed.table(report)
     assert report["machine"]["cpu"] in text
     assert "| native make_vec | 256 | 50,000 |" in text
     assert "100.0×" in text and "highway-env not installed" in text
+    assert "240.0×" in text and "50 %" in text
 
 
 def test_speed_rejects_a_bad_duration(capsys):
     assert main(["speed", "--seconds", "0"]) == 2
     assert "--seconds" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("n", [1, 3])
+def test_engine_measurement_counts_ticks_of_whole_episodes(n):
+    m = speed.engine(n, 0.01)
+    assert (m.kind, m.num_envs) == ("engine", n)
+    assert m.calls >= 1 and m.elapsed_s > 0
+    # Every lane ran an episode to its end: at least one tick each, at most the time limit.
+    ticks = m.env_steps_per_s * m.elapsed_s
+    assert n * m.calls <= round(ticks) <= n * m.calls * 2400
 
 
 @pytest.mark.parametrize("n", [1, 3])

@@ -5,6 +5,12 @@ control tick per step, under random actions of the action space sampled once bef
 starts. Each configuration runs for ``seconds`` of wall time after a warm-up; episodes reset as
 they end (inside the timing, as they would in training). When highway-env is importable its
 ``parking-v0`` single env (default configuration) is measured in the same run for comparison.
+
+The ``engine`` rows are the ceiling the environments stand under: whole episodes of the same
+scenario and car run to their end inside one native call by the planner (``run_to_end``), with
+no Python between ticks, on the calling thread (1 lane) and on rayon's pool (1,024 lanes).
+Their rate is ticks per second; an env-step of the workload is one tick, so no vector env can
+step faster than the 1,024-lane row on this machine.
 """
 
 from __future__ import annotations
@@ -28,6 +34,8 @@ WORKLOAD: dict[str, Any] = {
 }
 #: Action batches sampled up front and cycled through.
 ACTION_POOL = 64
+#: Lane counts of the engine's ceiling: the calling thread alone, and every core.
+ENGINE_LANES = (1, 1024)
 
 
 @dataclass
@@ -138,6 +146,38 @@ def sb3_env(env: Any, name: str, seconds: float) -> Measurement:
     return Measurement(name, "sb3", n, calls * n / elapsed, calls, elapsed)
 
 
+def engine(num_lanes: int, seconds: float) -> Measurement:
+    """The engine's ceiling: ``num_lanes`` episodes run to their end in Rust, ticks per second.
+
+    Rounds of one ``reset`` and one ``run_to_end`` of every lane (``action_mode="planner"``,
+    the workload's scenario and the envs' default car and planner) repeat until ``seconds`` of
+    ``run_to_end`` time have passed; only that call is timed. ``calls`` counts the rounds.
+    """
+    from adapark.envs._base import native_spec
+
+    none = np.zeros(0, dtype=np.float32)
+    batch = native_spec(
+        action_mode="planner", action_low=none, action_high=none, scenario=WORKLOAD["scenario"]
+    ).batch(num_lanes)
+    ticks, calls, elapsed = 0, 0, 0.0
+    while calls == 0 or elapsed < seconds:
+        batch.reset(list(range(calls * num_lanes, (calls + 1) * num_lanes)))
+        start = time.perf_counter()
+        batch.run_to_end()
+        elapsed += time.perf_counter() - start
+        ticks += sum(int(batch.lane_info(i)["ticks"]) for i in range(num_lanes))
+        calls += 1
+    batch.close()
+    return Measurement(
+        "engine: episodes run to the end in Rust",
+        "engine",
+        num_lanes,
+        ticks / elapsed,
+        calls,
+        elapsed,
+    )
+
+
 def run(seconds: float = 2.0, progress: Callable[[str], None] | None = None) -> dict[str, Any]:
     """Measures every configuration; returns the report (see ``adapark speed --json``)."""
     import adapark  # noqa: F401  (registers the envs)
@@ -178,6 +218,8 @@ def run(seconds: float = 2.0, progress: Callable[[str], None] | None = None) -> 
         plans.append(
             ("sb3-256", lambda: sb3_env(ParkingVecEnv(256, **kwargs), "adapark.sb3", seconds))
         )
+    for n in ENGINE_LANES:
+        plans.append((f"engine-{n}", lambda n=n: engine(n, seconds)))
     highway = _highway_env()
     if highway is not None:
         plans.append(
@@ -197,6 +239,8 @@ def run(seconds: float = 2.0, progress: Callable[[str], None] | None = None) -> 
     ratios = {
         "native_256_vs_sync_256": _ratio(by.get(("native", 256)), by.get(("sync", 256))),
         "single_vs_highway_env": _ratio(by.get(("single", 1)), by.get(("highway", 1))),
+        "engine_1024_vs_sync_256": _ratio(by.get(("engine", 1024)), by.get(("sync", 256))),
+        "native_1024_vs_engine_1024": _ratio(by.get(("native", 1024)), by.get(("engine", 1024))),
     }
     return {
         "machine": machine(),
@@ -245,7 +289,19 @@ def table(report: dict[str, Any]) -> str:
         )
     ratios = report["ratios"]
     lines.append("")
+    lines.append(
+        "engine rows: ticks/s of whole episodes run in Rust (one tick = one env-step here), "
+        "the ceiling of every row above"
+    )
     lines.append(f"native N=256 / SyncVectorEnv N=256: {_fmt(ratios['native_256_vs_sync_256'])}")
+    lines.append(
+        "engine N=1024 / SyncVectorEnv N=256 (the most a vector env could reach here): "
+        f"{_fmt(ratios.get('engine_1024_vs_sync_256'))}"
+    )
+    share = ratios.get("native_1024_vs_engine_1024")
+    lines.append(
+        "native N=1024 / engine N=1024: " + ("n/a" if share is None else f"{100 * share:.0f} %")
+    )
     if report["highway_env"] is None:
         lines.append("single / highway-env parking-v0: highway-env not installed")
     else:
