@@ -1,9 +1,35 @@
 """Native module of adapark (Rust, pyo3). Private: use the package ``adapark``."""
 
-from typing import Any, Final
+from typing import Any, Final, Self, final
 
 import numpy as np
 import numpy.typing as npt
+
+__all__ = [
+    "DEFAULT_ETA",
+    "OBS_NAMES",
+    "OBS_SIZE",
+    "OUTCOME_NAMES",
+    "REWARD_TERM_NAMES",
+    "AdaparkError",
+    "CallOrderError",
+    "InvalidActionError",
+    "InvalidConfigError",
+    "InvalidScenarioError",
+    "InvalidVehicleError",
+    "MamdaniSystem",
+    "NativeBatch",
+    "__version__",
+    "default_config_json",
+    "generate_scenario",
+    "membership_degrees",
+    "scenario_json",
+    "scenario_names",
+    "simulate",
+    "validate_scenario",
+    "vehicle_presets",
+    "vehicle_spec",
+]
 
 __version__: Final[str]
 OBS_SIZE: Final[int]
@@ -12,7 +38,7 @@ REWARD_TERM_NAMES: Final[list[str]]
 OUTCOME_NAMES: Final[list[str]]
 DEFAULT_ETA: Final[float]
 
-VehicleLike = str | tuple[float, float]
+_VehicleLike = str | tuple[float, float]
 
 class AdaparkError(Exception):
     """Base class of every error raised by adapark."""
@@ -32,6 +58,7 @@ class InvalidConfigError(AdaparkError, ValueError):
 class CallOrderError(AdaparkError, RuntimeError):
     """Methods called in the wrong order (step before reset, after the end)."""
 
+@final
 class NativeBatch:
     """Lanes of parking episodes stepped together in Rust.
 
@@ -52,18 +79,18 @@ class NativeBatch:
     raises ``CallOrderError``.
     """
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         num_lanes: int,
         scenario: str = "paper-static",
-        vehicle: VehicleLike = "i20",
+        vehicle: _VehicleLike = "i20",
         config_json: str = "{}",
         action_mode: str = "eta",
         action_low: list[float] = ...,
         action_high: list[float] = ...,
         ticks_per_step: int = 1,
         generator: str | None = None,
-    ) -> None: ...
+    ) -> Self: ...
     @property
     def num_lanes(self) -> int: ...
     @property
@@ -91,7 +118,7 @@ class NativeBatch:
         self,
         seeds: list[int],
         lanes: list[int] | None = None,
-        vehicles: list[VehicleLike] | None = None,
+        vehicles: list[_VehicleLike] | None = None,
     ) -> npt.NDArray[np.float32]:
         """Starts the lanes (all, or ``lanes``) with one seed each; returns the observations."""
 
@@ -100,7 +127,7 @@ class NativeBatch:
         actions: npt.NDArray[np.float32] | None = None,
         restart: npt.NDArray[np.bool_] | None = None,
         seeds: list[int] | None = None,
-        vehicles: list[VehicleLike] | None = None,
+        vehicles: list[_VehicleLike] | None = None,
     ) -> tuple[
         npt.NDArray[np.float32],
         npt.NDArray[np.float32],
@@ -129,7 +156,7 @@ class NativeBatch:
         """Drops the episodes; every later call but the array getters raises CallOrderError."""
     @property
     def closed(self) -> bool: ...
-    def check_vehicles(self, vehicles: list[VehicleLike]) -> None:
+    def check_vehicles(self, vehicles: list[_VehicleLike]) -> None:
         """Raises ``InvalidScenarioError`` naming the vehicle and the scenario unless every one of
         ``vehicles`` can start an episode in the batch's scenario (the episode seeded 0;
         generated scenarios drawn again as at a reset), ``InvalidVehicleError`` for an
@@ -147,10 +174,11 @@ class NativeBatch:
     def __copy__(self) -> NativeBatch: ...
     def __deepcopy__(self, memo: Any) -> NativeBatch: ...
 
+@final
 class MamdaniSystem:
     """A Mamdani fuzzy system built from the JSON text of its serde form."""
 
-    def __init__(self, spec_json: str) -> None: ...
+    def __new__(cls, spec_json: str) -> Self: ...
     @property
     def num_inputs(self) -> int: ...
     def to_json(self) -> str: ...
@@ -163,7 +191,7 @@ class MamdaniSystem:
 def membership_degrees(mf_json: str, x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
 def simulate(
     scenario: str = "paper-static",
-    vehicle: VehicleLike = "i20",
+    vehicle: _VehicleLike = "i20",
     config_json: str = "{}",
     seed: int = 0,
     generator: str | None = None,
@@ -178,4 +206,4 @@ def scenario_json(name_or_path: str) -> str: ...
 def generate_scenario(generator_json: str = "{}", seed: int = 0) -> str: ...
 def validate_scenario(text: str, source: str = "scenario JSON") -> str: ...
 def default_config_json() -> str: ...
-def vehicle_spec(vehicle: VehicleLike) -> dict[str, Any]: ...
+def vehicle_spec(vehicle: _VehicleLike) -> dict[str, Any]: ...

@@ -755,7 +755,7 @@ impl NativeBatch {
         action_high = Vec::new(),
         ticks_per_step = 1,
         generator = None,
-    ))]
+    ), text_signature = "(num_lanes, scenario='paper-static', vehicle='i20', config_json='{}', action_mode='eta', action_low=[], action_high=[], ticks_per_step=1, generator=None)")]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,

@@ -75,7 +75,10 @@ fn bodies<'py>(py: Python<'py>, ep: &Episode) -> PyResult<Bound<'py, PyList>> {
 /// Runs one episode to its end under the planner and returns everything
 /// about it; see the stub file for the keys.
 #[pyfunction]
-#[pyo3(signature = (scenario = "paper-static".to_string(), vehicle = VehicleArg::Name("i20".to_string()), config_json = "{}".to_string(), seed = 0, generator = None, frame_size = None))]
+#[pyo3(
+    signature = (scenario = "paper-static".to_string(), vehicle = VehicleArg::Name("i20".to_string()), config_json = "{}".to_string(), seed = 0, generator = None, frame_size = None),
+    text_signature = "(scenario='paper-static', vehicle='i20', config_json='{}', seed=0, generator=None, frame_size=None)"
+)]
 pub fn simulate<'py>(
     py: Python<'py>,
     scenario: String,
