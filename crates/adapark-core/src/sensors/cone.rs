@@ -303,12 +303,12 @@ impl SensorBeam {
             let Some((k, p)) = next else { break };
             // Beyond the reading so far, or beyond the range (clamped away):
             // so are the rest.
-            if p.lower > best.min(max_range) {
+            if p.lower > least(best, max_range) {
                 break;
             }
             self.pending[k] = None;
             if let Some(d) = self.on_wedge_edge(p.rel, p.e, p.source) {
-                best = best.min(d);
+                best = least(best, d);
             }
         }
         best
@@ -453,7 +453,7 @@ impl SensorBeam {
             inside = false;
             let (a, b) = (vertices[i], vertices[(i + 1) % N]);
             if let Some(d) = self.front_edge(rels[i], [b[0] - a[0], b[1] - a[1]]) {
-                best = best.min(d);
+                best = least(best, d);
             }
         }
         if inside {
@@ -474,7 +474,7 @@ impl SensorBeam {
                 if let Some(slot) = self.pending.get_mut(self.pending_len) {
                     *slot = Some(p);
                     self.pending_len += 1;
-                    self.pending_upper = self.pending_upper.min(p.upper);
+                    self.pending_upper = least(self.pending_upper, p.upper);
                     None
                 } else {
                     self.on_wedge_edge(p.rel, p.e, p.source)
@@ -645,6 +645,19 @@ fn exact_direction(which: usize, angle_rad: f64, half_angle_rad: f64) -> [f64; 2
         0 => right_edge(angle_rad, half_angle_rad),
         1 => left_edge(angle_rad, half_angle_rad),
         _ => unit(angle_rad),
+    }
+}
+
+/// `acc.min(x)` for an accumulator `acc` that is not NaN, in one
+/// instruction: `x` when it is below `acc`, else `acc` (so `acc` never
+/// becomes NaN, and a NaN `x` is ignored as `f64::min` ignores it). Equal
+/// values give `acc`, which `f64::min` may also give.
+#[inline(always)]
+pub(crate) fn least(acc: f64, x: f64) -> f64 {
+    if x < acc {
+        x
+    } else {
+        acc
     }
 }
 
@@ -959,6 +972,31 @@ mod tests {
             assert_eq!(got.clamp(0.15, range), best.clamp(0.15, range));
             assert!(b.exact.iter().all(Option::is_none));
         }
+    }
+
+    #[test]
+    fn least_is_f64_min_for_an_accumulator_that_is_not_nan() {
+        let values = [
+            f64::NEG_INFINITY,
+            -3.5,
+            -1e-300,
+            1e-300,
+            0.15,
+            2.0,
+            5.0,
+            f64::MAX,
+            f64::INFINITY,
+            f64::NAN,
+        ];
+        for acc in values.into_iter().filter(|a| !a.is_nan()) {
+            for x in values {
+                let got = least(acc, x);
+                assert_eq!(got.to_bits(), acc.min(x).to_bits(), "{acc} {x}");
+                assert!(!got.is_nan());
+            }
+        }
+        // A tie of zeros keeps the accumulator.
+        assert_eq!(least(0.0, -0.0).to_bits(), 0.0f64.to_bits());
     }
 
     #[test]

@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 #[cfg(doc)]
 use super::cone::Beam;
-use super::cone::{SensorBeam, CHEAP_ANGLE_LIMIT, CULL_MARGIN_M};
+use super::cone::{least, SensorBeam, CHEAP_ANGLE_LIMIT, CULL_MARGIN_M};
 use crate::vehicle::VehicleSpec;
 use crate::world::{ConvexShape, World};
 
@@ -373,32 +373,32 @@ impl UltrasonicArray {
             // its distance from the sensor (plus rounding, far below 1e-6 m).
             let reach_k = *reach_k;
             beam.reset(origin, heading + mount.angle_rad, cfg.half_angle_rad, cheap);
-            // `best`: the least exact distance so far; `upper`: a bound of
-            // the reading, the least of `best` and of the bounds of the
-            // edges the beam keeps pending (see `SensorBeam::finish`).
+            // `best`: the least exact distance so far; `limit`: a bound of
+            // the reading, the least of the range, of `best` and of the
+            // bounds of the edges the beam keeps pending (see
+            // `SensorBeam::finish`).
             let mut best = f64::INFINITY;
-            let mut upper = f64::INFINITY;
-            let mut consider = |best: &mut f64, upper: &mut f64, body: &crate::world::Body| {
+            let mut limit = cfg.max_range_m;
+            let mut consider = |best: &mut f64, limit: &mut f64, body: &crate::world::Body| {
                 let (bc, br) = body.shape.bounding_circle();
                 let d = ((bc[0] - origin[0]).powi(2) + (bc[1] - origin[1]).powi(2)).sqrt();
-                let limit = upper.min(cfg.max_range_m);
                 // A polygon inside a disc wholly beside the wedge reads
                 // nothing (`distance_to` would give infinity).
-                if d - br < limit {
-                    *best = best.min(beam.distance_to(&body.shape, limit));
-                    *upper = best.min(beam.pending_upper());
+                if d - br < *limit {
+                    *best = least(*best, beam.distance_to(&body.shape, *limit));
+                    *limit = least(least(*limit, *best), beam.pending_upper());
                 }
             };
             if overflow {
                 world
                     .active()
-                    .for_each(|body| consider(&mut best, &mut upper, body));
+                    .for_each(|body| consider(&mut best, &mut limit, body));
             } else {
                 for &(bound, i) in &near[..count] {
-                    if bound - reach_k > upper.min(cfg.max_range_m) + CULL_MARGIN_M {
+                    if bound - reach_k > limit + CULL_MARGIN_M {
                         break;
                     }
-                    consider(&mut best, &mut upper, &world.bodies[i]);
+                    consider(&mut best, &mut limit, &world.bodies[i]);
                 }
             }
             let best = beam.finish(best, cfg.max_range_m);
