@@ -7,6 +7,7 @@ mod ultrasonic;
 
 pub use cone::Beam;
 pub use groups::{group_distances, FORWARD_GROUPS, REVERSE_GROUPS};
+pub(crate) use ultrasonic::ReadingOrder;
 pub use ultrasonic::{
     standard_normal, SensorConfig, SensorMount, UltrasonicArray, DEFAULT_LAYOUT, SENSOR_COUNT,
 };

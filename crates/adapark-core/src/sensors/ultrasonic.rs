@@ -212,6 +212,27 @@ fn rotate(v: [f64; 2], s: f64, c: f64) -> [f64; 2] {
     [c * v[0] - s * v[1], s * v[0] + c * v[1]]
 }
 
+/// No body, in a [`ReadingOrder`].
+const NO_BODY: u32 = u32::MAX;
+
+/// For each sensor, the index of the body that bounded its reading last
+/// time ([`NO_BODY`] when none did), measured first next time. A reading is
+/// the least distance over the candidate bodies, whatever the order they
+/// are measured in, so this changes only the work: it is a hint, right or
+/// stale, never a cause of a different reading.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct ReadingOrder {
+    first: [u32; SENSOR_COUNT],
+}
+
+impl Default for ReadingOrder {
+    fn default() -> Self {
+        ReadingOrder {
+            first: [NO_BODY; SENSOR_COUNT],
+        }
+    }
+}
+
 /// Bodies near enough to be seen that a reading sorts by distance; beyond
 /// that many, every active body is considered in index order.
 const NEAR_CAPACITY: usize = 32;
@@ -278,12 +299,14 @@ impl UltrasonicArray {
         rng: &mut R,
         out: &mut [f64; SENSOR_COUNT],
     ) {
-        self.read_bounded(world, center, heading, sin_cos, &[], rng, out);
+        let mut order = ReadingOrder::default();
+        self.read_bounded(world, center, heading, sin_cos, &[], &mut order, rng, out);
     }
 
     /// [`read_oriented`](Self::read_oriented) given `point_bounds[i]` =
     /// `world.bodies[i].shape.point_distance_lower_bound(center)` for the
-    /// active bodies the slice covers (the rest are computed here).
+    /// active bodies the slice covers (the rest are computed here), taking
+    /// first for each sensor the body `order` names and updating it.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn read_bounded<R: Rng>(
         &self,
@@ -292,6 +315,7 @@ impl UltrasonicArray {
         heading: f64,
         sin_cos: (f64, f64),
         point_bounds: &[f64],
+        order: &mut ReadingOrder,
         rng: &mut R,
         out: &mut [f64; SENSOR_COUNT],
     ) {
@@ -379,28 +403,47 @@ impl UltrasonicArray {
             // `SensorBeam::finish`).
             let mut best = f64::INFINITY;
             let mut limit = cfg.max_range_m;
-            let mut consider = |best: &mut f64, limit: &mut f64, body: &crate::world::Body| {
+            // The body that last lowered `limit`.
+            let mut setter = NO_BODY;
+            let mut consider = |best: &mut f64, limit: &mut f64, i: usize| {
+                let body = &world.bodies[i];
                 let (bc, br) = body.shape.bounding_circle();
                 let d = ((bc[0] - origin[0]).powi(2) + (bc[1] - origin[1]).powi(2)).sqrt();
                 // A polygon inside a disc wholly beside the wedge reads
                 // nothing (`distance_to` would give infinity).
                 if d - br < *limit {
                     *best = least(*best, beam.distance_to(&body.shape, *limit));
-                    *limit = least(least(*limit, *best), beam.pending_upper());
+                    let lowered = least(least(*limit, *best), beam.pending_upper());
+                    if lowered < *limit {
+                        *limit = lowered;
+                        setter = i as u32;
+                    }
                 }
             };
             if overflow {
-                world
-                    .active()
-                    .for_each(|body| consider(&mut best, &mut limit, body));
+                for (i, body) in world.bodies.iter().enumerate() {
+                    if body.active {
+                        consider(&mut best, &mut limit, i);
+                    }
+                }
             } else {
+                // The body that bounded this sensor's reading last time
+                // first: most often it bounds it again, and the others are
+                // then culled by their first, cheapest tests.
+                let first = order.first[k] as usize;
+                if world.bodies.get(first).is_some_and(|b| b.active) {
+                    consider(&mut best, &mut limit, first);
+                }
                 for &(bound, i) in &near[..count] {
                     if bound - reach_k > limit + CULL_MARGIN_M {
                         break;
                     }
-                    consider(&mut best, &mut limit, &world.bodies[i]);
+                    if i != first {
+                        consider(&mut best, &mut limit, i);
+                    }
                 }
             }
+            order.first[k] = setter;
             let best = beam.finish(best, cfg.max_range_m);
             let mut reading = best.clamp(cfg.min_range_m, cfg.max_range_m);
             if cfg.noise_std_m > 0.0 && reading < cfg.max_range_m {
@@ -421,4 +464,62 @@ pub fn standard_normal<R: Rng>(rng: &mut R) -> f64 {
     let u1: f64 = 1.0 - rng.random::<f64>();
     let u2: f64 = rng.random::<f64>();
     (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use rand::SeedableRng;
+
+    use super::*;
+    use crate::vehicle::preset;
+    use crate::world::embedded;
+
+    #[test]
+    fn readings_do_not_depend_on_the_reading_order() {
+        let mut world = World::new(Arc::new(embedded("paper-static").unwrap()));
+        // Bring in the road works (the world's only obstacle) half the time.
+        let obstacle = world.bodies.len() - 1;
+        let array = UltrasonicArray::new(SensorConfig::default(), &preset("range-rover").unwrap());
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(3);
+        let mut seed = 99u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64) / ((1u64 << 53) as f64)
+        };
+        let mut learned = ReadingOrder::default();
+        let mut hinted = 0;
+        for case in 0..3000 {
+            world.bodies[obstacle].active = case % 2 == 0;
+            let center = [1.0 + rnd() * 18.0, 5.5 + rnd() * 6.0];
+            let heading = (rnd() - 0.5) * 2.0 * std::f64::consts::PI;
+            let sin_cos = heading.sin_cos();
+            let read = |order: &mut ReadingOrder, rng: &mut rand_pcg::Pcg64Mcg| {
+                let mut out = [0.0; SENSOR_COUNT];
+                array.read_bounded(&world, center, heading, sin_cos, &[], order, rng, &mut out);
+                out.map(f64::to_bits)
+            };
+            let want = read(&mut ReadingOrder::default(), &mut rng);
+            // Whatever body comes first (one from a nearby pose, any index,
+            // an inactive body, no body), the readings are the same.
+            let mut arbitrary = ReadingOrder {
+                first: [0; SENSOR_COUNT].map(|_| (rnd() * (world.bodies.len() + 2) as f64) as u32),
+            };
+            arbitrary.first[0] = NO_BODY;
+            arbitrary.first[1] = obstacle as u32;
+            assert_eq!(read(&mut learned, &mut rng), want, "case {case}");
+            assert_eq!(read(&mut arbitrary, &mut rng), want, "case {case}");
+            // What the array learned names active bodies only.
+            for &i in &learned.first {
+                if i != NO_BODY {
+                    assert!(world.bodies[i as usize].active);
+                    hinted += 1;
+                }
+            }
+        }
+        assert!(hinted > 10_000, "{hinted}");
+    }
 }

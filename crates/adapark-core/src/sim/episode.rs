@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{EpisodeConfig, Metrics, RewardTerms, SimError, TraceRow};
 use crate::control::{Adaptation, Mode, Planner};
-use crate::sensors::{group_distances, UltrasonicArray, SENSOR_COUNT};
+use crate::sensors::{group_distances, ReadingOrder, UltrasonicArray, SENSOR_COUNT};
 use crate::vehicle::{wrap_angle, Pose, VehicleSpec};
 use crate::world::{Scenario, World};
 
@@ -139,6 +139,7 @@ pub struct Episode {
     max_obstacle_speed: f64,
     corner_radius: f64,
     trig: HeadingTrig,
+    reading_order: ReadingOrder,
 }
 
 impl Episode {
@@ -202,6 +203,7 @@ impl Episode {
             max_obstacle_speed,
             corner_radius,
             trig: HeadingTrig::of(pose.heading),
+            reading_order: ReadingOrder::default(),
             config,
         };
         if let Some(i) = ep.colliding_body() {
@@ -314,6 +316,7 @@ impl Episode {
             self.pose.heading,
             (s, co),
             &bounds[..n],
+            &mut self.reading_order,
             &mut self.rng,
             &mut self.readings,
         );
