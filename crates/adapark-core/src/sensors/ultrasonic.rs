@@ -3,7 +3,7 @@
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
 
-#[cfg(doc)]
+#[cfg(any(doc, test))]
 use super::cone::Beam;
 use super::cone::{least, SensorBeam, CHEAP_ANGLE_LIMIT, CULL_MARGIN_M};
 use crate::vehicle::VehicleSpec;
@@ -233,6 +233,20 @@ impl Default for ReadingOrder {
     }
 }
 
+/// A body near enough to be seen, as a reading takes it.
+#[derive(Debug, Clone, Copy, Default)]
+struct NearBody {
+    /// Lower bound of its distance from the body centre, metres.
+    bound: f64,
+    /// For a polygon, the signed distance of the centre beyond the edge
+    /// line that gives its point bound (metres), and that line's outward
+    /// unit normal; minus infinity for a disc.
+    line: f64,
+    normal: [f64; 2],
+    /// Index in the world's bodies.
+    index: usize,
+}
+
 /// Bodies near enough to be seen that a reading sorts by distance; beyond
 /// that many, every active body is considered in index order.
 const NEAR_CAPACITY: usize = 32;
@@ -300,13 +314,25 @@ impl UltrasonicArray {
         out: &mut [f64; SENSOR_COUNT],
     ) {
         let mut order = ReadingOrder::default();
-        self.read_bounded(world, center, heading, sin_cos, &[], &mut order, rng, out);
+        self.read_bounded(
+            world,
+            center,
+            heading,
+            sin_cos,
+            &[],
+            &[],
+            &mut order,
+            rng,
+            out,
+        );
     }
 
     /// [`read_oriented`](Self::read_oriented) given `point_bounds[i]` =
-    /// `world.bodies[i].shape.point_distance_lower_bound(center)` for the
-    /// active bodies the slice covers (the rest are computed here), taking
-    /// first for each sensor the body `order` names and updating it.
+    /// `world.bodies[i].shape.point_distance_lower_bound(center)` and, for
+    /// polygons, `bound_normals[i]` the normal `nearest_edge_line` gives
+    /// with it, for the active bodies both slices cover (the rest are
+    /// computed here), taking first for each sensor the body `order` names
+    /// and updating it.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn read_bounded<R: Rng>(
         &self,
@@ -315,6 +341,7 @@ impl UltrasonicArray {
         heading: f64,
         sin_cos: (f64, f64),
         point_bounds: &[f64],
+        bound_normals: &[[f64; 2]],
         order: &mut ReadingOrder,
         rng: &mut R,
         out: &mut [f64; SENSOR_COUNT],
@@ -329,7 +356,7 @@ impl UltrasonicArray {
         // first: a body whose bound, less the mount's distance from the
         // centre, exceeds the reading so far cannot lower it, nor can any
         // after it.
-        let mut near = [(0.0f64, 0usize); NEAR_CAPACITY];
+        let mut near = [NearBody::default(); NEAR_CAPACITY];
         let mut count = 0;
         let mut overflow = false;
         for (i, body) in world.bodies.iter().enumerate() {
@@ -342,23 +369,35 @@ impl UltrasonicArray {
             if bound > reach {
                 continue;
             }
+            // No line for a disc: its bound above is the sensors' test.
+            let (mut line, mut normal) = (f64::NEG_INFINITY, [0.0; 2]);
             if matches!(body.shape, ConvexShape::Polygon { .. }) {
-                let edges = match point_bounds.get(i) {
-                    Some(&b) => b,
-                    None => body.shape.point_distance_lower_bound(center),
+                let edges = match (point_bounds.get(i), bound_normals.get(i)) {
+                    (Some(&b), Some(&n)) => (b, n),
+                    _ => body
+                        .shape
+                        .nearest_edge_line(center)
+                        .unwrap_or((f64::NEG_INFINITY, [0.0; 2])),
                 };
-                if edges > reach + CULL_MARGIN_M {
+                if edges.0 > reach + CULL_MARGIN_M {
                     continue;
                 }
-                bound = bound.max(edges);
+                (line, normal) = edges;
+                bound = bound.max(line);
             }
+            let entry = NearBody {
+                bound,
+                line,
+                normal,
+                index: i,
+            };
             if count < near.len() {
                 let mut j = count;
-                while j > 0 && near[j - 1].0 > bound {
+                while j > 0 && near[j - 1].bound > bound {
                     near[j] = near[j - 1];
                     j -= 1;
                 }
-                near[j] = (bound, i);
+                near[j] = entry;
                 count += 1;
             } else {
                 overflow = true;
@@ -434,12 +473,21 @@ impl UltrasonicArray {
                 if world.bodies.get(first).is_some_and(|b| b.active) {
                     consider(&mut best, &mut limit, first);
                 }
-                for &(bound, i) in &near[..count] {
-                    if bound - reach_k > limit + CULL_MARGIN_M {
+                // The mount's offset from the centre.
+                let w = [origin[0] - center[0], origin[1] - center[1]];
+                for body in &near[..count] {
+                    if body.bound - reach_k > limit + CULL_MARGIN_M {
                         break;
                     }
-                    if i != first {
-                        consider(&mut best, &mut limit, i);
+                    // Beyond the line that bounds the centre's distance, by
+                    // more than the limit (rounding, a few 1e-13 m at
+                    // most, is far inside the margin).
+                    let n = body.normal;
+                    if body.line + (n[0] * w[0] + n[1] * w[1]) > limit + CULL_MARGIN_M {
+                        continue;
+                    }
+                    if body.index != first {
+                        consider(&mut best, &mut limit, body.index);
                     }
                 }
             }
@@ -477,7 +525,7 @@ mod tests {
     use crate::world::embedded;
 
     #[test]
-    fn readings_do_not_depend_on_the_reading_order() {
+    fn readings_do_not_depend_on_the_reading_order_nor_the_bounds_given() {
         let mut world = World::new(Arc::new(embedded("paper-static").unwrap()));
         // Bring in the road works (the world's only obstacle) half the time.
         let obstacle = world.bodies.len() - 1;
@@ -497,12 +545,44 @@ mod tests {
             let center = [1.0 + rnd() * 18.0, 5.5 + rnd() * 6.0];
             let heading = (rnd() - 0.5) * 2.0 * std::f64::consts::PI;
             let sin_cos = heading.sin_cos();
-            let read = |order: &mut ReadingOrder, rng: &mut rand_pcg::Pcg64Mcg| {
+            // The bounds and normals the episode hands on.
+            let lines: Vec<_> = world
+                .bodies
+                .iter()
+                .map(|b| match b.shape.nearest_edge_line(center) {
+                    Some(line) => line,
+                    None => (b.shape.point_distance_lower_bound(center), [0.0; 2]),
+                })
+                .collect();
+            let bounds: Vec<f64> = lines.iter().map(|l| l.0).collect();
+            let normals: Vec<[f64; 2]> = lines.iter().map(|l| l.1).collect();
+            let read = |given: bool, order: &mut ReadingOrder, rng: &mut rand_pcg::Pcg64Mcg| {
+                let (b, n) = if given {
+                    (&bounds[..], &normals[..])
+                } else {
+                    (&[][..], &[][..])
+                };
                 let mut out = [0.0; SENSOR_COUNT];
-                array.read_bounded(&world, center, heading, sin_cos, &[], order, rng, &mut out);
+                array.read_bounded(&world, center, heading, sin_cos, b, n, order, rng, &mut out);
                 out.map(f64::to_bits)
             };
-            let want = read(&mut ReadingOrder::default(), &mut rng);
+            let want = read(false, &mut ReadingOrder::default(), &mut rng);
+            // The exact beam of each sensor over every active body, no cull.
+            let cfg = &array.config;
+            let (s, c) = sin_cos;
+            for (k, (mount, off)) in cfg.layout.iter().zip(&array.offsets).enumerate() {
+                let origin = [
+                    center[0] + c * off[0] - s * off[1],
+                    center[1] + s * off[0] + c * off[1],
+                ];
+                let beam = Beam::new(origin, heading + mount.angle_rad, cfg.half_angle_rad);
+                let exact = world
+                    .active()
+                    .map(|b| beam.distance_to(&b.shape))
+                    .fold(f64::INFINITY, f64::min);
+                let reading = exact.clamp(cfg.min_range_m, cfg.max_range_m);
+                assert_eq!(want[k], reading.to_bits(), "case {case} S{}", k + 1);
+            }
             // Whatever body comes first (one from a nearby pose, any index,
             // an inactive body, no body), the readings are the same.
             let mut arbitrary = ReadingOrder {
@@ -510,8 +590,8 @@ mod tests {
             };
             arbitrary.first[0] = NO_BODY;
             arbitrary.first[1] = obstacle as u32;
-            assert_eq!(read(&mut learned, &mut rng), want, "case {case}");
-            assert_eq!(read(&mut arbitrary, &mut rng), want, "case {case}");
+            assert_eq!(read(true, &mut learned, &mut rng), want, "case {case}");
+            assert_eq!(read(false, &mut arbitrary, &mut rng), want, "case {case}");
             // What the array learned names active bodies only.
             for &i in &learned.first {
                 if i != NO_BODY {

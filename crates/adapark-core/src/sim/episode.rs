@@ -304,10 +304,15 @@ impl Episode {
         let (s, co) = self.heading_sin_cos();
         let c = self.center_with(s, co);
         let mut bounds = [f64::INFINITY; BOUNDED_BODIES];
+        // The normal of the edge line giving each polygon's bound.
+        let mut normals = [[0.0; 2]; BOUNDED_BODIES];
         let n = self.world.bodies.len().min(BOUNDED_BODIES);
-        for (b, body) in bounds.iter_mut().zip(&self.world.bodies) {
+        for ((b, nrm), body) in bounds.iter_mut().zip(&mut normals).zip(&self.world.bodies) {
             if body.active {
-                *b = body.shape.point_distance_lower_bound(c);
+                match body.shape.nearest_edge_line(c) {
+                    Some(line) => (*b, *nrm) = line,
+                    None => *b = body.shape.point_distance_lower_bound(c),
+                }
             }
         }
         self.sensors.read_bounded(
@@ -316,6 +321,7 @@ impl Episode {
             self.pose.heading,
             (s, co),
             &bounds[..n],
+            &normals[..n],
             &mut self.reading_order,
             &mut self.rng,
             &mut self.readings,

@@ -307,6 +307,34 @@ impl ConvexShape {
         }
     }
 
+    /// For a polygon, [`point_distance_lower_bound`]
+    /// (Self::point_distance_lower_bound)`(point)` (bit for bit, metres)
+    /// with the outward unit normal of the first edge whose line gives it:
+    /// from `point + w` the distance is at least `bound + normal · w`
+    /// (less rounding), the signed distance beyond that same line. `None`
+    /// for a circle.
+    #[inline]
+    pub fn nearest_edge_line(&self, point: [f64; 2]) -> Option<(f64, [f64; 2])> {
+        match self {
+            ConvexShape::Polygon {
+                vertices, normals, ..
+            } => {
+                let mut best = f64::NEG_INFINITY;
+                let mut normal = [0.0; 2];
+                for (v, n) in vertices.iter().zip(normals) {
+                    // As `max` in `point_distance_lower_bound`.
+                    let beyond = n[0] * (point[0] - v[0]) + n[1] * (point[1] - v[1]);
+                    if beyond > best {
+                        best = beyond;
+                        normal = *n;
+                    }
+                }
+                Some((best, normal))
+            }
+            ConvexShape::Circle { .. } => None,
+        }
+    }
+
     /// A lower bound of the distance from the shape to the rectangle
     /// centred at `center` with unit x axis `axis` (`[cos, sin]` of its
     /// heading) and half extents `half` along its own x and y, metres; zero
@@ -426,6 +454,38 @@ fn min(a: f64, b: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn nearest_edge_line_bounds_the_distance_from_moved_points() {
+        let shape = ConvexShape::from_spec(&ShapeSpec::Polygon {
+            points: vec![[0.0, 0.0], [4.0, -1.0], [5.0, 2.0], [1.0, 3.0]],
+        })
+        .unwrap();
+        let mut seed = 5u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64) / ((1u64 << 53) as f64) * 20.0 - 10.0
+        };
+        for _ in 0..2000 {
+            let p = [rnd(), rnd()];
+            let (bound, n) = shape.nearest_edge_line(p).unwrap();
+            let want = shape.point_distance_lower_bound(p);
+            assert_eq!(bound.to_bits(), want.to_bits());
+            assert!((n[0].hypot(n[1]) - 1.0).abs() < 1e-12);
+            // From a moved point, at least the signed distance beyond the
+            // same line, which bounds its own lower bound from below.
+            let w = [rnd() * 0.3, rnd() * 0.3];
+            let moved = shape.point_distance_lower_bound([p[0] + w[0], p[1] + w[1]]);
+            assert!(bound + n[0] * w[0] + n[1] * w[1] <= moved + 1e-12);
+        }
+        let disc = ConvexShape::Circle {
+            center: [0.0, 0.0],
+            radius: 1.0,
+        };
+        assert_eq!(disc.nearest_edge_line([3.0, 0.0]), None);
+    }
 
     #[test]
     fn box_becomes_ccw_polygon() {
