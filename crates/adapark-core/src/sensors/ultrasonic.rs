@@ -3,9 +3,9 @@
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
 
-#[cfg(doc)]
+#[cfg(any(doc, test))]
 use super::cone::Beam;
-use super::cone::{SensorBeam, CHEAP_ANGLE_LIMIT, CULL_MARGIN_M};
+use super::cone::{least, SensorBeam, CHEAP_ANGLE_LIMIT, CULL_MARGIN_M};
 use crate::vehicle::VehicleSpec;
 use crate::world::{ConvexShape, World};
 
@@ -212,6 +212,41 @@ fn rotate(v: [f64; 2], s: f64, c: f64) -> [f64; 2] {
     [c * v[0] - s * v[1], s * v[0] + c * v[1]]
 }
 
+/// No body, in a [`ReadingOrder`].
+const NO_BODY: u32 = u32::MAX;
+
+/// For each sensor, the index of the body that bounded its reading last
+/// time ([`NO_BODY`] when none did), measured first next time. A reading is
+/// the least distance over the candidate bodies, whatever the order they
+/// are measured in, so this changes only the work: it is a hint, right or
+/// stale, never a cause of a different reading.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct ReadingOrder {
+    first: [u32; SENSOR_COUNT],
+}
+
+impl Default for ReadingOrder {
+    fn default() -> Self {
+        ReadingOrder {
+            first: [NO_BODY; SENSOR_COUNT],
+        }
+    }
+}
+
+/// A body near enough to be seen, as a reading takes it.
+#[derive(Debug, Clone, Copy, Default)]
+struct NearBody {
+    /// Lower bound of its distance from the body centre, metres.
+    bound: f64,
+    /// For a polygon, the signed distance of the centre beyond the edge
+    /// line that gives its point bound (metres), and that line's outward
+    /// unit normal; minus infinity for a disc.
+    line: f64,
+    normal: [f64; 2],
+    /// Index in the world's bodies.
+    index: usize,
+}
+
 /// Bodies near enough to be seen that a reading sorts by distance; beyond
 /// that many, every active body is considered in index order.
 const NEAR_CAPACITY: usize = 32;
@@ -278,12 +313,26 @@ impl UltrasonicArray {
         rng: &mut R,
         out: &mut [f64; SENSOR_COUNT],
     ) {
-        self.read_bounded(world, center, heading, sin_cos, &[], rng, out);
+        let mut order = ReadingOrder::default();
+        self.read_bounded(
+            world,
+            center,
+            heading,
+            sin_cos,
+            &[],
+            &[],
+            &mut order,
+            rng,
+            out,
+        );
     }
 
     /// [`read_oriented`](Self::read_oriented) given `point_bounds[i]` =
-    /// `world.bodies[i].shape.point_distance_lower_bound(center)` for the
-    /// active bodies the slice covers (the rest are computed here).
+    /// `world.bodies[i].shape.point_distance_lower_bound(center)` and, for
+    /// polygons, `bound_normals[i]` the normal `nearest_edge_line` gives
+    /// with it, for the active bodies both slices cover (the rest are
+    /// computed here), taking first for each sensor the body `order` names
+    /// and updating it.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn read_bounded<R: Rng>(
         &self,
@@ -292,6 +341,8 @@ impl UltrasonicArray {
         heading: f64,
         sin_cos: (f64, f64),
         point_bounds: &[f64],
+        bound_normals: &[[f64; 2]],
+        order: &mut ReadingOrder,
         rng: &mut R,
         out: &mut [f64; SENSOR_COUNT],
     ) {
@@ -305,7 +356,7 @@ impl UltrasonicArray {
         // first: a body whose bound, less the mount's distance from the
         // centre, exceeds the reading so far cannot lower it, nor can any
         // after it.
-        let mut near = [(0.0f64, 0usize); NEAR_CAPACITY];
+        let mut near = [NearBody::default(); NEAR_CAPACITY];
         let mut count = 0;
         let mut overflow = false;
         for (i, body) in world.bodies.iter().enumerate() {
@@ -318,23 +369,35 @@ impl UltrasonicArray {
             if bound > reach {
                 continue;
             }
+            // No line for a disc: its bound above is the sensors' test.
+            let (mut line, mut normal) = (f64::NEG_INFINITY, [0.0; 2]);
             if matches!(body.shape, ConvexShape::Polygon { .. }) {
-                let edges = match point_bounds.get(i) {
-                    Some(&b) => b,
-                    None => body.shape.point_distance_lower_bound(center),
+                let edges = match (point_bounds.get(i), bound_normals.get(i)) {
+                    (Some(&b), Some(&n)) => (b, n),
+                    _ => body
+                        .shape
+                        .nearest_edge_line(center)
+                        .unwrap_or((f64::NEG_INFINITY, [0.0; 2])),
                 };
-                if edges > reach + CULL_MARGIN_M {
+                if edges.0 > reach + CULL_MARGIN_M {
                     continue;
                 }
-                bound = bound.max(edges);
+                (line, normal) = edges;
+                bound = bound.max(line);
             }
+            let entry = NearBody {
+                bound,
+                line,
+                normal,
+                index: i,
+            };
             if count < near.len() {
                 let mut j = count;
-                while j > 0 && near[j - 1].0 > bound {
+                while j > 0 && near[j - 1].bound > bound {
                     near[j] = near[j - 1];
                     j -= 1;
                 }
-                near[j] = (bound, i);
+                near[j] = entry;
                 count += 1;
             } else {
                 overflow = true;
@@ -373,34 +436,62 @@ impl UltrasonicArray {
             // its distance from the sensor (plus rounding, far below 1e-6 m).
             let reach_k = *reach_k;
             beam.reset(origin, heading + mount.angle_rad, cfg.half_angle_rad, cheap);
-            // `best`: the least exact distance so far; `upper`: a bound of
-            // the reading, the least of `best` and of the bounds of the
-            // edges the beam keeps pending (see `SensorBeam::finish`).
+            // `best`: the least exact distance so far; `limit`: a bound of
+            // the reading, the least of the range, of `best` and of the
+            // bounds of the edges the beam keeps pending (see
+            // `SensorBeam::finish`).
             let mut best = f64::INFINITY;
-            let mut upper = f64::INFINITY;
-            let mut consider = |best: &mut f64, upper: &mut f64, body: &crate::world::Body| {
+            let mut limit = cfg.max_range_m;
+            // The body that last lowered `limit`.
+            let mut setter = NO_BODY;
+            let mut consider = |best: &mut f64, limit: &mut f64, i: usize| {
+                let body = &world.bodies[i];
                 let (bc, br) = body.shape.bounding_circle();
                 let d = ((bc[0] - origin[0]).powi(2) + (bc[1] - origin[1]).powi(2)).sqrt();
-                let limit = upper.min(cfg.max_range_m);
                 // A polygon inside a disc wholly beside the wedge reads
                 // nothing (`distance_to` would give infinity).
-                if d - br < limit {
-                    *best = best.min(beam.distance_to(&body.shape, limit));
-                    *upper = best.min(beam.pending_upper());
+                if d - br < *limit {
+                    *best = least(*best, beam.distance_to(&body.shape, *limit));
+                    let lowered = least(least(*limit, *best), beam.pending_upper());
+                    if lowered < *limit {
+                        *limit = lowered;
+                        setter = i as u32;
+                    }
                 }
             };
             if overflow {
-                world
-                    .active()
-                    .for_each(|body| consider(&mut best, &mut upper, body));
+                for (i, body) in world.bodies.iter().enumerate() {
+                    if body.active {
+                        consider(&mut best, &mut limit, i);
+                    }
+                }
             } else {
-                for &(bound, i) in &near[..count] {
-                    if bound - reach_k > upper.min(cfg.max_range_m) + CULL_MARGIN_M {
+                // The body that bounded this sensor's reading last time
+                // first: most often it bounds it again, and the others are
+                // then culled by their first, cheapest tests.
+                let first = order.first[k] as usize;
+                if world.bodies.get(first).is_some_and(|b| b.active) {
+                    consider(&mut best, &mut limit, first);
+                }
+                // The mount's offset from the centre.
+                let w = [origin[0] - center[0], origin[1] - center[1]];
+                for body in &near[..count] {
+                    if body.bound - reach_k > limit + CULL_MARGIN_M {
                         break;
                     }
-                    consider(&mut best, &mut upper, &world.bodies[i]);
+                    // Beyond the line that bounds the centre's distance, by
+                    // more than the limit (rounding, a few 1e-13 m at
+                    // most, is far inside the margin).
+                    let n = body.normal;
+                    if body.line + (n[0] * w[0] + n[1] * w[1]) > limit + CULL_MARGIN_M {
+                        continue;
+                    }
+                    if body.index != first {
+                        consider(&mut best, &mut limit, body.index);
+                    }
                 }
             }
+            order.first[k] = setter;
             let best = beam.finish(best, cfg.max_range_m);
             let mut reading = best.clamp(cfg.min_range_m, cfg.max_range_m);
             if cfg.noise_std_m > 0.0 && reading < cfg.max_range_m {
@@ -421,4 +512,94 @@ pub fn standard_normal<R: Rng>(rng: &mut R) -> f64 {
     let u1: f64 = 1.0 - rng.random::<f64>();
     let u2: f64 = rng.random::<f64>();
     (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use rand::SeedableRng;
+
+    use super::*;
+    use crate::vehicle::preset;
+    use crate::world::embedded;
+
+    #[test]
+    fn readings_do_not_depend_on_the_reading_order_nor_the_bounds_given() {
+        let mut world = World::new(Arc::new(embedded("paper-static").unwrap()));
+        // Bring in the road works (the world's only obstacle) half the time.
+        let obstacle = world.bodies.len() - 1;
+        let array = UltrasonicArray::new(SensorConfig::default(), &preset("range-rover").unwrap());
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(3);
+        let mut seed = 99u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64) / ((1u64 << 53) as f64)
+        };
+        let mut learned = ReadingOrder::default();
+        let mut hinted = 0;
+        for case in 0..3000 {
+            world.bodies[obstacle].active = case % 2 == 0;
+            let center = [1.0 + rnd() * 18.0, 5.5 + rnd() * 6.0];
+            let heading = (rnd() - 0.5) * 2.0 * std::f64::consts::PI;
+            let sin_cos = heading.sin_cos();
+            // The bounds and normals the episode hands on.
+            let lines: Vec<_> = world
+                .bodies
+                .iter()
+                .map(|b| match b.shape.nearest_edge_line(center) {
+                    Some(line) => line,
+                    None => (b.shape.point_distance_lower_bound(center), [0.0; 2]),
+                })
+                .collect();
+            let bounds: Vec<f64> = lines.iter().map(|l| l.0).collect();
+            let normals: Vec<[f64; 2]> = lines.iter().map(|l| l.1).collect();
+            let read = |given: bool, order: &mut ReadingOrder, rng: &mut rand_pcg::Pcg64Mcg| {
+                let (b, n) = if given {
+                    (&bounds[..], &normals[..])
+                } else {
+                    (&[][..], &[][..])
+                };
+                let mut out = [0.0; SENSOR_COUNT];
+                array.read_bounded(&world, center, heading, sin_cos, b, n, order, rng, &mut out);
+                out.map(f64::to_bits)
+            };
+            let want = read(false, &mut ReadingOrder::default(), &mut rng);
+            // The exact beam of each sensor over every active body, no cull.
+            let cfg = &array.config;
+            let (s, c) = sin_cos;
+            for (k, (mount, off)) in cfg.layout.iter().zip(&array.offsets).enumerate() {
+                let origin = [
+                    center[0] + c * off[0] - s * off[1],
+                    center[1] + s * off[0] + c * off[1],
+                ];
+                let beam = Beam::new(origin, heading + mount.angle_rad, cfg.half_angle_rad);
+                let exact = world
+                    .active()
+                    .map(|b| beam.distance_to(&b.shape))
+                    .fold(f64::INFINITY, f64::min);
+                let reading = exact.clamp(cfg.min_range_m, cfg.max_range_m);
+                assert_eq!(want[k], reading.to_bits(), "case {case} S{}", k + 1);
+            }
+            // Whatever body comes first (one from a nearby pose, any index,
+            // an inactive body, no body), the readings are the same.
+            let mut arbitrary = ReadingOrder {
+                first: [0; SENSOR_COUNT].map(|_| (rnd() * (world.bodies.len() + 2) as f64) as u32),
+            };
+            arbitrary.first[0] = NO_BODY;
+            arbitrary.first[1] = obstacle as u32;
+            assert_eq!(read(true, &mut learned, &mut rng), want, "case {case}");
+            assert_eq!(read(false, &mut arbitrary, &mut rng), want, "case {case}");
+            // What the array learned names active bodies only.
+            for &i in &learned.first {
+                if i != NO_BODY {
+                    assert!(world.bodies[i as usize].active);
+                    hinted += 1;
+                }
+            }
+        }
+        assert!(hinted > 10_000, "{hinted}");
+    }
 }

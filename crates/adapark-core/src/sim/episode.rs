@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{EpisodeConfig, Metrics, RewardTerms, SimError, TraceRow};
 use crate::control::{Adaptation, Mode, Planner};
-use crate::sensors::{group_distances, UltrasonicArray, SENSOR_COUNT};
+use crate::sensors::{group_distances, ReadingOrder, UltrasonicArray, SENSOR_COUNT};
 use crate::vehicle::{wrap_angle, Pose, VehicleSpec};
 use crate::world::{Scenario, World};
 
@@ -139,6 +139,7 @@ pub struct Episode {
     max_obstacle_speed: f64,
     corner_radius: f64,
     trig: HeadingTrig,
+    reading_order: ReadingOrder,
 }
 
 impl Episode {
@@ -202,6 +203,7 @@ impl Episode {
             max_obstacle_speed,
             corner_radius,
             trig: HeadingTrig::of(pose.heading),
+            reading_order: ReadingOrder::default(),
             config,
         };
         if let Some(i) = ep.colliding_body() {
@@ -302,10 +304,15 @@ impl Episode {
         let (s, co) = self.heading_sin_cos();
         let c = self.center_with(s, co);
         let mut bounds = [f64::INFINITY; BOUNDED_BODIES];
+        // The normal of the edge line giving each polygon's bound.
+        let mut normals = [[0.0; 2]; BOUNDED_BODIES];
         let n = self.world.bodies.len().min(BOUNDED_BODIES);
-        for (b, body) in bounds.iter_mut().zip(&self.world.bodies) {
+        for ((b, nrm), body) in bounds.iter_mut().zip(&mut normals).zip(&self.world.bodies) {
             if body.active {
-                *b = body.shape.point_distance_lower_bound(c);
+                match body.shape.nearest_edge_line(c) {
+                    Some(line) => (*b, *nrm) = line,
+                    None => *b = body.shape.point_distance_lower_bound(c),
+                }
             }
         }
         self.sensors.read_bounded(
@@ -314,6 +321,8 @@ impl Episode {
             self.pose.heading,
             (s, co),
             &bounds[..n],
+            &normals[..n],
+            &mut self.reading_order,
             &mut self.rng,
             &mut self.readings,
         );
