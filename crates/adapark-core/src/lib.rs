@@ -16,3 +16,6 @@ pub mod sensors;
 pub mod sim;
 pub mod vehicle;
 pub mod world;
+
+#[cfg(test)]
+mod testing;

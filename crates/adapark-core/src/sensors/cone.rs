@@ -791,13 +791,7 @@ mod tests {
     #[test]
     fn brute_force_agrees() {
         // Compare with a dense fan of rays against boxes at random places.
-        let mut seed = 12345u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64) / ((1u64 << 53) as f64)
-        };
+        let mut rnd = crate::testing::uniform(12345);
         for _ in 0..200 {
             let shape = ConvexShape::from_spec(&ShapeSpec::Box {
                 center: [rnd() * 8.0 - 4.0, rnd() * 8.0 - 4.0],
@@ -851,13 +845,7 @@ mod tests {
 
     #[test]
     fn sensor_beam_is_the_exact_beam_bit_for_bit() {
-        let mut seed = 424242u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64) / ((1u64 << 53) as f64)
-        };
+        let mut rnd = crate::testing::uniform(424242);
         let mounts = [0.0, 0.5, -1.0, 1.5, 3.0, -2.6];
         let (mut finite, mut on_edge) = (0, 0);
         for i in 0..40_000 {

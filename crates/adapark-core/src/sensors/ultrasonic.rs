@@ -531,13 +531,7 @@ mod tests {
         let obstacle = world.bodies.len() - 1;
         let array = UltrasonicArray::new(SensorConfig::default(), &preset("range-rover").unwrap());
         let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(3);
-        let mut seed = 99u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64) / ((1u64 << 53) as f64)
-        };
+        let mut rnd = crate::testing::uniform(99);
         let mut learned = ReadingOrder::default();
         let mut hinted = 0;
         for case in 0..3000 {

@@ -722,13 +722,7 @@ mod tests {
     fn fused_advance_is_advance_bit_for_bit() {
         let mut ep = episode();
         let wheelbase = ep.vehicle.wheelbase_m;
-        let mut seed = 7u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64) / ((1u64 << 53) as f64)
-        };
+        let mut rnd = crate::testing::uniform(7);
         for i in 0..20_000 {
             let steer = match i % 4 {
                 0 => 0.0,
@@ -798,13 +792,7 @@ mod tests {
     #[test]
     fn pruned_clearance_and_collision_match_parry() {
         let mut ep = episode();
-        let mut seed = 11u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64) / ((1u64 << 53) as f64)
-        };
+        let mut rnd = crate::testing::uniform(11);
         let mut hits = 0;
         for _ in 0..5_000 {
             ep.pose = Pose {

@@ -461,13 +461,8 @@ mod tests {
             points: vec![[0.0, 0.0], [4.0, -1.0], [5.0, 2.0], [1.0, 3.0]],
         })
         .unwrap();
-        let mut seed = 5u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64) / ((1u64 << 53) as f64) * 20.0 - 10.0
-        };
+        let mut unit = crate::testing::uniform(5);
+        let mut rnd = || unit() * 20.0 - 10.0;
         for _ in 0..2000 {
             let p = [rnd(), rnd()];
             let (bound, n) = shape.nearest_edge_line(p).unwrap();
@@ -515,13 +510,7 @@ mod tests {
     #[test]
     fn lower_bounds_never_exceed_the_distance() {
         // Dense boundary sampling gives an upper bound of the true distance.
-        let mut seed = 99u64;
-        let mut rnd = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64) / ((1u64 << 53) as f64)
-        };
+        let mut rnd = crate::testing::uniform(99);
         for i in 0..300 {
             let shape = if i % 3 == 0 {
                 ConvexShape::Circle {
