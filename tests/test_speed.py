@@ -3,6 +3,7 @@
 import importlib.util
 import json
 
+import adapark
 import pytest
 from adapark import speed
 from adapark.cli import main
@@ -22,10 +23,18 @@ CONFIGS = [
 
 
 def test_speed_json_schema(capsys):
-    assert main(["speed", "--seconds", "0.2", "--json"]) == 0
+    assert main(["speed", "--seconds", "0.2", "--rounds", "2", "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
-    assert set(report) >= {"machine", "workload", "seconds", "highway_env", "results", "ratios"}
-    assert report["seconds"] == 0.2
+    assert set(report) >= {
+        "machine",
+        "workload",
+        "seconds",
+        "rounds",
+        "highway_env",
+        "results",
+        "ratios",
+    }
+    assert report["seconds"] == 0.2 and report["rounds"] == 2
     machine = report["machine"]
     assert isinstance(machine["cpu"], str) and machine["logical_cores"] >= 1
     assert report["workload"]["scenario"] == "paper-static"
@@ -34,8 +43,18 @@ def test_speed_json_schema(capsys):
     seen = [(r["kind"], r["num_envs"]) for r in report["results"]]
     assert seen[: len(CONFIGS)] == CONFIGS
     for r in report["results"]:
-        assert set(r) == {"name", "kind", "num_envs", "env_steps_per_s", "calls", "elapsed_s"}
-        assert r["env_steps_per_s"] > 0 and r["calls"] >= 1 and r["elapsed_s"] >= 0.2
+        assert set(r) == {
+            "name",
+            "kind",
+            "num_envs",
+            "env_steps_per_s",
+            "calls",
+            "elapsed_s",
+            "per_round",
+        }
+        assert r["env_steps_per_s"] > 0 and r["calls"] >= 2 and r["elapsed_s"] >= 0.4
+        assert len(r["per_round"]) == 2
+        assert min(r["per_round"]) <= r["env_steps_per_s"] <= max(r["per_round"])
     ratios = report["ratios"]
     assert ratios["native_256_vs_sync_256"] > 0
     assert ratios["engine_1024_vs_sync_256"] > 0 and ratios["native_1024_vs_engine_1024"] > 0
@@ -73,6 +92,31 @@ def test_speed_table_names_the_machine_and_ratios():
 def test_speed_rejects_a_bad_duration(capsys):
     assert main(["speed", "--seconds", "0"]) == 2
     assert "--seconds" in capsys.readouterr().err
+
+
+def test_speed_rejects_a_bad_round_count(capsys):
+    assert main(["speed", "--rounds", "0"]) == 2
+    assert "--rounds" in capsys.readouterr().err
+    with pytest.raises(adapark.InvalidConfigError, match="rounds"):
+        speed.run(0.01, rounds=0)
+
+
+def test_rounds_merge_into_medians_and_ratios_within_a_round():
+    def round_of(native: float, sync: float) -> list[speed.Measurement]:
+        return [
+            speed.Measurement("native make_vec", "native", 256, native, 10, 1.0),
+            speed.Measurement("SyncVectorEnv", "sync", 256, sync, 1, 1.0),
+        ]
+
+    rounds = [round_of(100.0, 10.0), round_of(300.0, 10.0), round_of(50.0, 1.0)]
+    merged = speed._merged([r[0] for r in rounds])
+    assert merged.env_steps_per_s == 100.0 and merged.per_round == [100.0, 300.0, 50.0]
+    assert (merged.calls, merged.elapsed_s) == (30, 3.0)
+    # Each ratio is taken within its round (10, 30, 50), then the median: not 100 / 10.
+    ratios = [speed._ratios(r)["native_256_vs_sync_256"] for r in rounds]
+    assert ratios == [10.0, 30.0, 50.0] and speed._median(ratios) == 30.0
+    assert speed._ratios(rounds[0])["single_vs_highway_env"] is None
+    assert speed._median([1.0, None]) is None
 
 
 @pytest.mark.parametrize("n", [1, 3])

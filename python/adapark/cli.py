@@ -126,6 +126,8 @@ def _cmd_speed(args: argparse.Namespace) -> int:
 
     if not (args.seconds > 0):
         raise _config.InvalidConfigError(f"--seconds must be > 0, got {args.seconds}")
+    if args.rounds < 1:
+        raise _config.InvalidConfigError(f"--rounds must be >= 1, got {args.rounds}")
 
     def progress(label: str) -> None:
         if not args.json:
@@ -134,7 +136,7 @@ def _cmd_speed(args: argparse.Namespace) -> int:
     with warnings.catch_warnings():
         # highway-env and the env checker warn about deprecations; they do not change speeds.
         warnings.simplefilter("ignore")
-        report = speed.run(args.seconds, progress)
+        report = speed.run(args.seconds, progress, rounds=args.rounds)
     if args.json:
         print(json.dumps(report))
     else:
@@ -201,7 +203,16 @@ def parser() -> argparse.ArgumentParser:
     sp = sub.add_parser("speed", help="env-steps per second of this machine, single and vectorised")
     sp.add_argument("--json", action="store_true", help="print one JSON object")
     sp.add_argument(
-        "--seconds", type=float, default=2.0, help="wall time per configuration (default 2)"
+        "--seconds",
+        type=float,
+        default=2.0,
+        help="wall time per configuration and round (default 2)",
+    )
+    sp.add_argument(
+        "--rounds",
+        type=int,
+        default=1,
+        help="measure everything this many times; report medians (default 1)",
     )
     sp.set_defaults(run=_cmd_speed)
     return p

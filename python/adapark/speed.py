@@ -17,9 +17,10 @@ from __future__ import annotations
 
 import os
 import platform
+import statistics
 import time
 from collections.abc import Callable
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field, replace
 from typing import Any
 
 import gymnasium as gym
@@ -38,9 +39,18 @@ ACTION_POOL = 64
 ENGINE_LANES = (1, 1024)
 
 
+#: The ratios of a report: name -> (kind, lanes) of the numerator and of the denominator.
+RATIOS: dict[str, tuple[tuple[str, int], tuple[str, int]]] = {
+    "native_256_vs_sync_256": (("native", 256), ("sync", 256)),
+    "single_vs_highway_env": (("single", 1), ("highway", 1)),
+    "engine_1024_vs_sync_256": (("engine", 1024), ("sync", 256)),
+    "native_1024_vs_engine_1024": (("native", 1024), ("engine", 1024)),
+}
+
+
 @dataclass
 class Measurement:
-    """One configuration's throughput."""
+    """One configuration's throughput (over several rounds: the median round's)."""
 
     name: str
     kind: str
@@ -48,6 +58,8 @@ class Measurement:
     env_steps_per_s: float
     calls: int
     elapsed_s: float
+    #: The rate of each round, in the order measured.
+    per_round: list[float] = field(default_factory=list)
 
 
 def machine() -> dict[str, Any]:
@@ -178,9 +190,21 @@ def engine(num_lanes: int, seconds: float) -> Measurement:
     )
 
 
-def run(seconds: float = 2.0, progress: Callable[[str], None] | None = None) -> dict[str, Any]:
-    """Measures every configuration; returns the report (see ``adapark speed --json``)."""
+def run(
+    seconds: float = 2.0, progress: Callable[[str], None] | None = None, rounds: int = 1
+) -> dict[str, Any]:
+    """Measures every configuration; returns the report (see ``adapark speed --json``).
+
+    With ``rounds`` > 1 the whole sequence is measured that many times, each configuration for
+    ``seconds`` a round; a row's rate is the median of its rounds and a ratio the median of the
+    rounds' ratios, each taken within one round. A load that comes and goes on a shared
+    machine then moves one round of a ratio, not the report.
+    """
     import adapark  # noqa: F401  (registers the envs)
+    from adapark._adapark import InvalidConfigError
+
+    if isinstance(rounds, bool) or not isinstance(rounds, int) or rounds < 1:
+        raise InvalidConfigError(f"rounds must be an int >= 1, got {rounds!r}")
 
     kwargs = {k: v for k, v in WORKLOAD.items() if k != "env_id"}
     plans: list[tuple[str, Callable[[], Measurement]]] = [
@@ -230,26 +254,50 @@ def run(seconds: float = 2.0, progress: Callable[[str], None] | None = None) -> 
                 ),
             )
         )
-    results: list[Measurement] = []
-    for label, plan in plans:
-        if progress is not None:
-            progress(label)
-        results.append(plan())
-    by = {(m.kind, m.num_envs): m.env_steps_per_s for m in results}
-    ratios = {
-        "native_256_vs_sync_256": _ratio(by.get(("native", 256)), by.get(("sync", 256))),
-        "single_vs_highway_env": _ratio(by.get(("single", 1)), by.get(("highway", 1))),
-        "engine_1024_vs_sync_256": _ratio(by.get(("engine", 1024)), by.get(("sync", 256))),
-        "native_1024_vs_engine_1024": _ratio(by.get(("native", 1024)), by.get(("engine", 1024))),
-    }
+    measured: list[list[Measurement]] = []
+    for r in range(rounds):
+        done: list[Measurement] = []
+        for label, plan in plans:
+            if progress is not None:
+                progress(label if rounds == 1 else f"{label} (round {r + 1} of {rounds})")
+            done.append(plan())
+        measured.append(done)
+    results = [_merged([done[k] for done in measured]) for k in range(len(plans))]
+    ratios = {name: _median([_ratios(done)[name] for done in measured]) for name in RATIOS}
     return {
         "machine": machine(),
         "workload": {**WORKLOAD, "actions": "uniform in the action space, sampled up front"},
         "seconds": seconds,
+        "rounds": rounds,
         "highway_env": highway,
         "results": [asdict(m) for m in results],
         "ratios": ratios,
     }
+
+
+def _merged(rounds: list[Measurement]) -> Measurement:
+    """One configuration's rounds as one row: the median rate, calls and time summed."""
+    rates = [m.env_steps_per_s for m in rounds]
+    return replace(
+        rounds[0],
+        env_steps_per_s=statistics.median(rates),
+        calls=sum(m.calls for m in rounds),
+        elapsed_s=sum(m.elapsed_s for m in rounds),
+        per_round=rates,
+    )
+
+
+def _ratios(done: list[Measurement]) -> dict[str, float | None]:
+    """The ratios of one round."""
+    by = {(m.kind, m.num_envs): m.env_steps_per_s for m in done}
+    return {name: _ratio(by.get(a), by.get(b)) for name, (a, b) in RATIOS.items()}
+
+
+def _median(values: list[float | None]) -> float | None:
+    """The median, or None when a round had no value (highway-env not installed)."""
+    if any(v is None for v in values):
+        return None
+    return statistics.median(v for v in values if v is not None)
 
 
 def _ratio(a: float | None, b: float | None) -> float | None:
@@ -273,20 +321,27 @@ def _highway_env() -> str | None:
 def table(report: dict[str, Any]) -> str:
     """The report as a Markdown table with the machine and the ratios."""
     m = report["machine"]
+    rounds = int(report.get("rounds", 1))
     lines = [
         f"Machine: {m['cpu']}, {m['usable_cores']} usable cores ({m['logical_cores']} logical), "
         f"{m['platform']}, Python {m['python']}",
         f"Workload: {ENV_ID}, scenario paper-static, action_mode eta, 1 tick per step, "
-        f"{report['seconds']:g} s per configuration",
+        f"{report['seconds']:g} s per configuration"
+        + (f" and round, median of {rounds} rounds" if rounds > 1 else ""),
         "",
-        "| environment | lanes | env-steps/s | calls/s |",
-        "|---|---:|---:|---:|",
+        "| environment | lanes | env-steps/s | calls/s |"
+        + (" rounds (min-max) |" if rounds > 1 else ""),
+        "|---|---:|---:|---:|" + ("---:|" if rounds > 1 else ""),
     ]
     for r in report["results"]:
-        lines.append(
+        line = (
             f"| {r['name']} | {r['num_envs']} | {r['env_steps_per_s']:,.0f} | "
             f"{r['calls'] / r['elapsed_s']:,.0f} |"
         )
+        if rounds > 1:
+            per = r.get("per_round") or [r["env_steps_per_s"]]
+            line += f" {min(per):,.0f}-{max(per):,.0f} |"
+        lines.append(line)
     ratios = report["ratios"]
     lines.append("")
     lines.append(
