@@ -3,8 +3,8 @@
 //!
 //! Inputs, all in the frame of the direction of travel:
 //! - d1, d2, d3: the left, front and right group distances (metres), each
-//!   with the terms Near, Medium, Far of eqs. (3)-(7) for radius R = 1,
-//!   scaled at run time by Ri·Ki (eqs. 9-11): Near = trap(−R, 0, 0.75R, R),
+//!   with the terms Near, Medium, Far of [`distance_variable`] for radius
+//!   R = 1, scaled at run time by Ri·Ki: Near = trap(−R, 0, 0.75R, R),
 //!   Medium = tri(0.75R, R, 1.25R), Far = trap(R, 1.25R, 3R, 4R) on [0, 3R];
 //! - target steer: the bearing of the parking controller's pursuit point
 //!   (radians, positive to the left), terms NB, NS, Z, PS, PB.
@@ -46,12 +46,15 @@ const FAR: usize = 2;
 /// Output term index of "straight ahead".
 const Z: usize = 3;
 
-/// The Near, Medium, Far terms of eqs. (3)-(7) for radius `r` (metres).
+/// The Near, Medium, Far terms of a group distance for radius `r` (metres):
+/// R1 for d1 and d3, R2 for d2 (see [`r1`](crate::control::r1) and
+/// [`r2`](crate::control::r2)).
 pub fn distance_variable(name: &str, r: f64) -> LinguisticVariable {
     LinguisticVariable::new(
         name,
         (0.0, 3.0 * r),
         vec![
+            // eq. (2) with r = R1, eq. (5) with r = R2.
             Term::new(
                 "near",
                 MembershipFunction::Trapezoid {
@@ -61,6 +64,9 @@ pub fn distance_variable(name: &str, r: f64) -> LinguisticVariable {
                     d: r,
                 },
             ),
+            // eq. (3) with r = R1, eq. (6) with r = R2; printed
+            // "trig(R, −R/4, R, R + R/4)", read as a triangle centred on R of
+            // half-width R/4.
             Term::new(
                 "medium",
                 MembershipFunction::Triangle {
@@ -69,6 +75,7 @@ pub fn distance_variable(name: &str, r: f64) -> LinguisticVariable {
                     c: 1.25 * r,
                 },
             ),
+            // eq. (4) with r = R1, eq. (7) with r = R2.
             Term::new(
                 "far",
                 MembershipFunction::Trapezoid {

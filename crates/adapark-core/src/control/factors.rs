@@ -1,5 +1,5 @@
-//! Vehicle-adapted membership radii (eqs. 2-7), factor bounds (eq. 8) and
-//! the potential-field update of the factors (eq. 12).
+//! Vehicle-adapted membership radii R1 and R2 (under eqs. (2)-(7)), factor
+//! bounds (eq. (8)) and the potential-field update of the factors (eq. (12)).
 
 use serde::{Deserialize, Serialize};
 
@@ -18,14 +18,14 @@ pub enum R2Reading {
     FrontClearance,
 }
 
-/// R1 = ½·√(L² + W²) − W/2 (eq. 2), metres, for length and width in metres:
+/// R1 = ½·√(L² + W²) − W/2 (printed under eq. (4)), metres, for length and width in metres:
 /// the circumscribed circle's radius less half the width.
 #[inline]
 pub fn r1(length_m: f64, width_m: f64) -> f64 {
     0.5 * length_m.hypot(width_m) - 0.5 * width_m
 }
 
-/// R2 under the chosen reading, metres.
+/// R2 under the chosen reading (printed under eq. (7)), metres.
 #[inline]
 pub fn r2(length_m: f64, width_m: f64, reading: R2Reading) -> f64 {
     match reading {
@@ -34,7 +34,7 @@ pub fn r2(length_m: f64, width_m: f64, reading: R2Reading) -> f64 {
     }
 }
 
-/// Bounds of every factor, W/(2L) ≤ Ki ≤ L/W (eq. 8), dimensionless.
+/// Bounds of every factor, W/(2L) ≤ Ki ≤ L/W, dimensionless: eq. (8).
 #[inline]
 pub fn k_bounds(length_m: f64, width_m: f64) -> (f64, f64) {
     (width_m / (2.0 * length_m), length_m / width_m)

@@ -1,5 +1,5 @@
 //! Controllers: the parking controller, the adaptive motion-planning
-//! controller, the decision module and the adaptive factors (eqs. 2-12).
+//! controller, the decision module and the adaptive factors (eqs. (2)-(12)).
 
 mod avoidance;
 mod decision;

@@ -49,7 +49,7 @@ pub struct PlannerConfig {
     pub r2_reading: R2Reading,
     /// Learning rates η1..η3 of eq. (12), square metres.
     pub eta: [f64; 3],
-    /// Initial K1..K3 (clamped into eq. 8), dimensionless.
+    /// Initial K1..K3 (clamped into eq. (8)), dimensionless.
     pub initial_k: [f64; 3],
     /// Safe distances d1s, d2s, d3s of eq. (12), metres.
     pub safe_distance_m: [f64; 3],
@@ -143,7 +143,7 @@ pub enum Adaptation {
     Configured,
     /// Use these η1..η3 this tick (square metres).
     Eta([f64; 3]),
-    /// Bypass eq. (12): add these ΔK1..ΔK3 this tick (clamped by eq. 8).
+    /// Bypass eq. (12): add these ΔK1..ΔK3 this tick (clamped by eq. (8)).
     DeltaK([f64; 3]),
 }
 

@@ -182,7 +182,7 @@ impl MamdaniSystem {
     }
 
     /// Allocation-free evaluation with every membership function of input `i` scaled by
-    /// `scales[i]` (eqs. 9-11: `trap(K·a, K·b, K·c, K·d)`), universe included.
+    /// `scales[i]` (eqs. (9)-(11): `trap(K·a, K·b, K·c, K·d)`), universe included.
     ///
     /// Uses the identity `mf.scaled(k).degree(x) == mf.degree(x / k)`: each `x[i] / scales[i]` is
     /// clamped to the unscaled universe, which equals clamping `x[i]` to the scaled one.

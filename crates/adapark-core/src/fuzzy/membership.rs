@@ -88,7 +88,8 @@ impl MembershipFunction {
         }
     }
 
-    /// The same shape stretched by `k` about the origin (eqs. 9-11: `trap(k·a, k·b, k·c, k·d)`).
+    /// The same shape stretched by `k` about the origin: eq. (9) (Near,
+    /// `trap(k·a, k·b, k·c, k·d)`), eq. (10) (Medium, `tri(k·a, k·b, k·c)`) and eq. (11) (Far).
     ///
     /// Every location and width parameter is multiplied by `k` (Gaussian `mean` and `sigma`, bell
     /// `a` and `c`, sigmoid `center`); the sigmoid `gain` is divided by `k` and the bell exponent

@@ -1,10 +1,10 @@
-//! Grouping of the sensors into d1, d2, d3 (eq. 1).
+//! Grouping of the sensors into d1, d2, d3.
 
 use super::SENSOR_COUNT;
 
 /// Indices (0-based: S1 is 0) of the sensors in the left, front and right
 /// groups for forward motion: d1 = min(S1, S2, S3), d2 = min(S3, S4, S5),
-/// d3 = min(S5, S6, S7) (eq. 1).
+/// d3 = min(S5, S6, S7): eq. (1).
 pub const FORWARD_GROUPS: [[usize; 3]; 3] = [[0, 1, 2], [2, 3, 4], [4, 5, 6]];
 
 /// The same for reverse motion, in the frame of the direction of travel:

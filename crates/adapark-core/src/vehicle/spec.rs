@@ -85,13 +85,13 @@ impl VehicleSpec {
                 ));
             }
         }
-        // Eq. (8) bounds each factor by W/(2L) <= Ki <= L/W, an empty range
+        // eq. (8) bounds each factor by W/(2L) <= Ki <= L/W, an empty range
         // once W > √2·L; a car is longer than it is wide.
         if self.width_m > self.length_m {
             return Err(VehicleError::new(
                 "width_m",
                 format!(
-                    "{} m exceeds the length {} m; the body must be at least as long as it is wide (eq. 8)",
+                    "{} m exceeds the length {} m; the body must be at least as long as it is wide (eq. (8))",
                     self.width_m, self.length_m
                 ),
             ));
