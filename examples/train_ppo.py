@@ -1,6 +1,6 @@
 """Train PPO (stable-baselines3) to choose η of eq. (12) each step, on the native vector env.
 
-    python examples/train_ppo.py                      # 200k steps, a few minutes on 2 cores
+    python examples/train_ppo.py                      # 200k steps, about a minute on 2 cores
     python examples/train_ppo.py --timesteps 4096     # a smoke run
     python examples/evaluate.py --model runs/example/ppo_eta.zip
 
