@@ -1,0 +1,146 @@
+"""Running a group of episodes under a planner, and one flat record per episode.
+
+Heuristic planners run every episode to its end in Rust (``run_to_end``); learned ones step
+the native batch from Python with the policy's ``predict``. Every episode has a fixed seed.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from adapark import _adapark, _config
+from adapark.bench.planners import Planner
+from adapark.bench.suites import Group
+
+METRIC_FIELDS = (
+    "min_clearance_m",
+    "path_length_m",
+    "final_position_error_m",
+    "final_heading_error_rad",
+    "steering_effort_rad",
+)
+
+
+def _batch(
+    group: Group, planner: Planner, sensor_noise: float, trace: bool = False, eta: float = 0.0
+) -> Any:
+    scen = _config.resolve_scenario(group.scenario)
+    cfg = _config.episode_config(
+        planner=planner.variant if not planner.learned else "adaptive",
+        reverse=group.reverse,
+        sensor_noise=sensor_noise,
+        record_trace=trace,
+        config=None,
+    )
+    if not planner.learned:
+        cfg["planner"]["eta"] = [eta] * 3
+        mode, low, high, ticks = "planner", [], [], 1
+    else:
+        pol = planner.policy
+        mode = pol.action_mode
+        low, high = pol.action_low.tolist(), pol.action_high.tolist()
+        ticks = int(pol.env_kwargs.get("ticks_per_step", 1)) if mode != "initial_k" else 1
+    return _adapark.NativeBatch(
+        len(group.seeds),
+        scenario=scen.scenario,
+        vehicle=group.vehicles[0],
+        config_json=json.dumps(cfg),
+        action_mode=mode,
+        action_low=low,
+        action_high=high,
+        ticks_per_step=ticks,
+        generator=scen.generator,
+    )
+
+
+def run_group(
+    group: Group, planner: Planner, sensor_noise: float = 0.0, trace: bool = False
+) -> tuple[list[str], list[dict[str, Any]], Any]:
+    """Runs the group's episodes under ``planner``: outcomes, metrics per lane, the batch."""
+    seeds, vehicles = list(group.seeds), list(group.vehicles)
+    n = len(seeds)
+    if not planner.learned:
+        etas = [planner.eta_for(v) for v in vehicles]
+        outcomes: list[str | None] = [None] * n
+        metrics: list[dict[str, Any] | None] = [None] * n
+        batch = None
+        for eta in sorted(set(etas)):
+            lanes = [i for i in range(n) if etas[i] == eta]
+            batch = _batch(_subgroup(group, lanes), planner, sensor_noise, trace, eta)
+            batch.reset([seeds[i] for i in lanes], vehicles=[vehicles[i] for i in lanes])
+            batch.run_to_end()
+            names = batch.outcomes()
+            for j, i in enumerate(lanes):
+                outcomes[i] = names[j]
+                metrics[i] = batch.metrics(j)
+        return [str(o) for o in outcomes], [m for m in metrics if m is not None], batch
+    batch = _batch(group, planner, sensor_noise, trace)
+    obs = batch.reset(seeds, vehicles=vehicles)
+    policy = planner.policy
+    if policy.action_mode == "initial_k":
+        actions, _ = policy.predict(obs)
+        batch.step(np.ascontiguousarray(actions, dtype=np.float32))
+        return batch.outcomes(), [batch.metrics(i) for i in range(n)], batch
+    outcomes = [None] * n
+    metrics = [None] * n
+    restart = np.zeros(n, dtype=bool)
+    while any(o is None for o in outcomes):
+        actions, _ = policy.predict(obs)
+        lanes = np.flatnonzero(restart)
+        obs, _, terminated, truncated = batch.step(
+            np.ascontiguousarray(actions, dtype=np.float32),
+            restart=restart if lanes.size else None,
+            seeds=[seeds[i] for i in lanes] if lanes.size else None,
+            vehicles=[vehicles[i] for i in lanes] if lanes.size else None,
+        )
+        ended = np.logical_or(terminated, truncated)
+        names = batch.outcomes() if ended.any() else None
+        for i in np.flatnonzero(ended):
+            if outcomes[i] is None:
+                outcomes[i] = names[i]
+                metrics[i] = batch.metrics(int(i))
+        # Lanes that ended restart (and are ignored) so that the batch can keep stepping.
+        restart = ended
+    return [str(o) for o in outcomes], [m for m in metrics if m is not None], batch
+
+
+def _subgroup(group: Group, lanes: Sequence[int]) -> Group:
+    return Group(
+        group.suite,
+        group.scenario,
+        group.scenario_label,
+        group.reverse,
+        tuple(group.vehicles[i] for i in lanes),
+        tuple(group.labels[i] for i in lanes),
+        tuple(group.seeds[i] for i in lanes),
+    )
+
+
+def episode_rows(
+    group: Group, planner: Planner, outcomes: Sequence[str], metrics: Sequence[dict[str, Any]]
+) -> list[dict[str, Any]]:
+    """One flat record per episode."""
+    rows = []
+    for i, (o, m) in enumerate(zip(outcomes, metrics, strict=True)):
+        v = group.vehicles[i]
+        spec = v if isinstance(v, tuple) else None
+        row = {
+            "suite": group.suite,
+            "scenario": group.scenario_label,
+            "direction": "reverse" if group.reverse else "forward",
+            "planner": planner.name,
+            "vehicle": group.labels[i],
+            "vehicle_name": v if isinstance(v, str) else f"{v[0]:.3f}x{v[1]:.3f}",
+            "length_m": spec[0] if spec else None,
+            "seed": group.seeds[i],
+            "outcome": o,
+            "steps": int(m["steps"]),
+        }
+        for f in METRIC_FIELDS:
+            row[f] = float(m[f])
+        rows.append(row)
+    return rows

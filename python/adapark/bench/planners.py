@@ -1,0 +1,123 @@
+"""The rows of ``adapark bench``: heuristic planners and learned policies, resolved from names.
+
+Any planner can also be a path to an SB3 zip saved by ``adapark train``, or ``NAME=PATH.zip``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from adapark import _adapark
+from adapark._adapark import DEFAULT_ETA, InvalidConfigError
+from adapark.bench.suites import preset_lengths
+
+if TYPE_CHECKING:
+    from adapark.bench.config import BenchConfig
+
+#: Default planners, in table order.
+DEFAULT_PLANNERS = (
+    "static",
+    "dimension-aware",
+    "paper-adaptive",
+    "tuned-adaptive",
+    "learned-eta",
+    "learned-initial-k",
+)
+HEURISTICS: dict[str, tuple[str, float]] = {
+    "static": ("static", 0.0),
+    "dimension-aware": ("dimension-aware", 0.0),
+    "paper-adaptive": ("adaptive", DEFAULT_ETA),
+}
+
+
+@dataclass
+class Planner:
+    """A row of the benchmark: a heuristic (variant, η) or a learned policy."""
+
+    name: str
+    variant: str = "adaptive"
+    eta: float = 0.0
+    policy: Any = None
+    model_path: str | None = None
+    #: η per preset (m²), overriding ``eta``; other sizes take the η of the preset nearest in
+    #: length.
+    eta_by_vehicle: dict[str, float] | None = None
+
+    @property
+    def learned(self) -> bool:
+        return self.policy is not None
+
+    def eta_for(self, vehicle: Any) -> float:
+        """The η this heuristic uses for ``vehicle`` (a preset name or (L, W))."""
+        table = self.eta_by_vehicle
+        if not table:
+            return self.eta
+        if isinstance(vehicle, str) and vehicle in table:
+            return table[vehicle]
+        length = (
+            vehicle[0] if isinstance(vehicle, tuple) else _adapark.vehicle_spec(vehicle)["length_m"]
+        )
+        lengths = {n: x for n, x in preset_lengths().items() if n in table}
+        nearest = min(lengths, key=lambda n: abs(lengths[n] - length))
+        return table[nearest]
+
+    def describe(self) -> dict[str, Any]:
+        if self.learned:
+            prov = self.policy.provenance
+            return {
+                "name": self.name,
+                "kind": self.policy.kind,
+                "model": self.model_path,
+                "trained": {
+                    k: prov.get(k)
+                    for k in ("command", "seed", "commit", "timesteps", "wall_time_s")
+                },
+            }
+        if self.eta_by_vehicle:
+            return {"name": self.name, "variant": self.variant, "eta_m2": self.eta_by_vehicle}
+        return {"name": self.name, "variant": self.variant, "eta_m2": self.eta}
+
+
+def resolve_planners(
+    config: BenchConfig, tuning: dict[str, Any] | None
+) -> tuple[list[Planner], list[str]]:
+    """The planners to run and notes on those skipped (a shipped model that is missing)."""
+    from adapark import policy as policy_mod
+
+    planners, notes = [], []
+    entries = [(p, None) for p in config.planners] + list(config.extra.items())
+    for name, path in entries:
+        if path is None and (name.endswith(".zip") or "/" in name):
+            name, path = Path(name).stem, name
+        if path is None and name in HEURISTICS:
+            variant, eta = HEURISTICS[name]
+            planners.append(Planner(name, variant, eta))
+        elif path is None and name == "tuned-adaptive":
+            if tuning is None:
+                raise InvalidConfigError("tuned-adaptive needs the η sweep")
+            planners.append(
+                Planner(name, "adaptive", tuning["eta_m2"], eta_by_vehicle=tuning["eta_by_vehicle"])
+            )
+        else:
+            if path is None:
+                if name not in policy_mod.SHIPPED_MODELS:
+                    raise InvalidConfigError(
+                        f"unknown planner {name!r}: use {DEFAULT_PLANNERS}, a path to an SB3 "
+                        "zip, or NAME=PATH.zip"
+                    )
+                shipped = policy_mod.shipped_model(name)
+                if shipped is None:
+                    notes.append(f"{name}: no model ships with this package; skipped")
+                    continue
+                path = str(shipped)
+            try:
+                pol = policy_mod.load_policy(path)
+            except InvalidConfigError as e:
+                if name in policy_mod.SHIPPED_MODELS and "stable-baselines3" in str(e):
+                    notes.append(f"{name}: {e}; skipped")
+                    continue
+                raise
+            planners.append(Planner(name, policy=pol, model_path=str(path)))
+    return planners, notes

@@ -1,0 +1,143 @@
+"""The report of ``adapark bench``: Markdown, CSV and JSON tables and the terminal summary."""
+
+from __future__ import annotations
+
+import csv
+import json
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from adapark.bench.episodes import METRIC_FIELDS
+from adapark.bench.suites import SIZE_CLASSES, SUITES
+
+TABLE_COLUMNS = (
+    ("suite", "suite"),
+    ("vehicle", "vehicle"),
+    ("planner", "planner"),
+    ("n", "n"),
+    ("parked", "parked % [95% CI]"),
+    ("collision", "collision %"),
+    ("timeout", "timeout %"),
+    ("min_clearance_m", "min clearance m"),
+    ("path_length_m", "path m"),
+    ("time_to_park_s", "time to park s"),
+    ("final_position_error_m", "pose error m"),
+    ("steering_effort_rad", "steering rad"),
+)
+
+
+def _cell(row: dict[str, Any], key: str) -> str:
+    v = row[key]
+    if key == "parked":
+        lo, hi = row["parked_ci95"]
+        return f"{100 * v:.1f} [{100 * lo:.0f}-{100 * hi:.0f}]"
+    if key in ("collision", "timeout"):
+        return f"{100 * v:.1f}"
+    if v is None:
+        return "-"
+    if isinstance(v, float):
+        return f"{v:.2f}"
+    return str(v)
+
+
+def markdown_table(rows: Sequence[dict[str, Any]], suite: str | None = None) -> str:
+    """The rows (of one suite, if given) as a Markdown table."""
+    picked = [r for r in rows if suite is None or r["suite"] == suite]
+    head = "| " + " | ".join(h for _, h in TABLE_COLUMNS) + " |"
+    sep = "|" + "|".join("---" for _ in TABLE_COLUMNS) + "|"
+    body = ["| " + " | ".join(_cell(r, k) for k, _ in TABLE_COLUMNS) + " |" for r in picked]
+    return "\n".join([head, sep, *body])
+
+
+def summary_table(rows: Sequence[dict[str, Any]]) -> str:
+    """Success rate (%) of each planner per suite (all vehicles) and on the largest ones."""
+    suites = [s for s in SUITES if any(r["suite"] == s for r in rows)]
+    planners = list(dict.fromkeys(r["planner"] for r in rows))
+    big = ("pickup", "van", SIZE_CLASSES[-1][2])
+    cols = [(s, "all") for s in suites] + [
+        (s, v)
+        for s in suites
+        for v in big
+        if any(r["suite"] == s and r["vehicle"] == v for r in rows)
+    ]
+    index = {(r["suite"], r["planner"], r["vehicle"]): r for r in rows}
+    head = "| planner | " + " | ".join(f"{s} · {v}" for s, v in cols) + " |"
+    sep = "|---|" + "|".join("---" for _ in cols) + "|"
+    lines = [head, sep]
+    for p in planners:
+        cells = []
+        for s, v in cols:
+            r = index.get((s, p, v))
+            cells.append(_cell(r, "parked") if r else "-")
+        lines.append(f"| {p} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def write_episodes_csv(path: Path, episodes: Sequence[dict[str, Any]]) -> None:
+    if not episodes:
+        path.write_text("")
+        return
+    with path.open("w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(episodes[0]))
+        w.writeheader()
+        w.writerows(episodes)
+
+
+def write_outputs(out: Path, report: dict[str, Any]) -> None:
+    """``bench.json``, ``bench.csv`` and ``bench.md`` in ``out``."""
+    (out / "bench.json").write_text(json.dumps(report, indent=1) + "\n")
+    rows = report["rows"]
+    fields = ["suite", "planner", "vehicle", "n"]
+    for o in ("parked", "collision", "timeout"):
+        fields += [o, f"{o}_ci95_lo", f"{o}_ci95_hi"]
+    fields += ["time_to_park_s", *METRIC_FIELDS]
+    with (out / "bench.csv").open("w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields)
+        w.writeheader()
+        for r in rows:
+            flat = {k: r.get(k) for k in fields if k in r}
+            for o in ("parked", "collision", "timeout"):
+                flat[f"{o}_ci95_lo"], flat[f"{o}_ci95_hi"] = r[f"{o}_ci95"]
+            w.writerow(flat)
+    (out / "bench.md").write_text(markdown_report(report))
+
+
+def markdown_report(report: dict[str, Any]) -> str:
+    """The report as Markdown: summary, η sweep, one table per suite, the plots."""
+    parts = ["# adapark bench", ""]
+    parts += [f"{report['episodes']} episodes in {report['wall_time_s']} s.", ""]
+    for note in report["skipped"]:
+        parts.append(f"- {note}")
+    parts += ["## Success rate (%, 95% Wilson interval)", "", summary_table(report["rows"]), ""]
+    if report["tuning"]:
+        t = report["tuning"]
+        sweep = ", ".join(f"{float(e):g}: {100 * r:.1f} %" for e, r in t["success_by_eta"].items())
+        per = ", ".join(f"{v} {e:g}" for v, e in t["eta_by_vehicle"].items())
+        parts += [
+            f"tuned-adaptive: the best η per preset of a sweep on {t['episodes']} tuning "
+            f"episodes (m²: {per}; sizes between presets take the η of the nearest length). "
+            f"Success over all presets by η: {sweep}.",
+            "",
+        ]
+    for suite in SUITES:
+        if any(r["suite"] == suite for r in report["rows"]):
+            parts += [f"## Suite `{suite}`", "", markdown_table(report["rows"], suite), ""]
+    for name in report.get("plots", []):
+        parts += [f"![{name}]({name})", ""]
+    return "\n".join(parts)
+
+
+def terminal_table(report: dict[str, Any]) -> str:
+    """What ``adapark bench`` prints: the summary and where the files went."""
+    lines = [summary_table(report["rows"]), ""]
+    if report["tuning"]:
+        per = ", ".join(f"{v} {e:g}" for v, e in report["tuning"]["eta_by_vehicle"].items())
+        lines.append(f"tuned-adaptive η per preset (m²): {per}")
+    for note in report["skipped"]:
+        lines.append(note)
+    lines.append(
+        f"{report['episodes']} episodes in {report['wall_time_s']} s; "
+        f"tables in {report['config']['out_dir']}/bench.md, .csv, .json"
+    )
+    return "\n".join(lines)
