@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from adapark._adapark import InvalidConfigError
+from adapark._rescale import from_unit
 from adapark.baselines import observation_batch
 
 #: Directory of the models that ship with the package.
@@ -110,8 +111,7 @@ class LearnedPolicy:
         raw, _ = self.model.predict(self.normalize(batch), deterministic=deterministic)
         raw = np.asarray(raw, dtype=np.float32).reshape(len(batch), -1)
         if self.rescale:
-            raw = np.clip(raw, -1.0, 1.0)
-            raw = self.action_low + (raw + 1.0) * 0.5 * (self.action_high - self.action_low)
+            raw = from_unit(raw, self.action_low, self.action_high)
         actions = np.clip(raw, self.action_low, self.action_high).astype(np.float32)
         return (actions[0] if single else actions), None
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import threading
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
@@ -13,6 +12,7 @@ import numpy as np
 
 from adapark import _adapark, _config
 from adapark._adapark import CallOrderError, InvalidActionError, InvalidConfigError, NativeBatch
+from adapark._guard import ExclusiveGuard
 
 REWARD_TERM_NAMES: tuple[str, ...] = tuple(_adapark.REWARD_TERM_NAMES)
 OUTCOME_NAMES: tuple[str, ...] = tuple(_adapark.OUTCOME_NAMES)
@@ -119,14 +119,6 @@ def native_spec(
     )
 
 
-def busy_error(what: str) -> CallOrderError:
-    """The error of a call on an env that another thread is inside a call on."""
-    return CallOrderError(
-        f"this {what} is in use by another thread (a step or reset is running); "
-        "an environment is not thread-safe: give each thread its own, or guard it with a lock"
-    )
-
-
 def checked_actions(
     actions: Any, shape: tuple[int, ...], low: np.ndarray, high: np.ndarray, what: str = "action"
 ) -> np.ndarray:
@@ -203,19 +195,15 @@ class NativeEnv(gym.Env[np.ndarray, np.ndarray]):
         self._frame_size = (int(frame_size[0]), int(frame_size[1]))
         self.metadata = {**self.metadata, "render_fps": spec.render_fps}
         self._window: Any = None
-        self._lock = threading.RLock()
+        self._guard = ExclusiveGuard("environment")
         self._closed = False
 
     def _exclusive(self, call: Callable[[], Any]) -> Any:
         """Runs ``call`` holding the env's lock: another thread inside the env is an error."""
         if self._closed:
             raise CallOrderError("this environment is closed; make a new one to simulate again")
-        if not self._lock.acquire(blocking=False):
-            raise busy_error("environment")
-        try:
+        with self._guard:
             return call()
-        finally:
-            self._lock.release()
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
@@ -302,12 +290,7 @@ class NativeEnv(gym.Env[np.ndarray, np.ndarray]):
     def __getstate__(self) -> dict[str, Any]:
         state = self.__dict__.copy()
         state["_window"] = None
-        del state["_lock"]
         return state
-
-    def __setstate__(self, state: dict[str, Any]) -> None:
-        self.__dict__.update(state)
-        self._lock = threading.RLock()
 
     @property
     def native(self) -> NativeBatch:

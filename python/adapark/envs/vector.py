@@ -8,9 +8,7 @@ released; from 64 lanes up the core spreads the lanes over the machine's cores.
 
 from __future__ import annotations
 
-import threading
-from collections.abc import Iterator, Sequence
-from contextlib import contextmanager
+from collections.abc import Sequence
 from typing import Any, ClassVar
 
 import gymnasium as gym
@@ -21,12 +19,12 @@ from gymnasium.vector.utils import batch_space
 
 from adapark import _config
 from adapark._adapark import CallOrderError, InvalidConfigError
+from adapark._guard import ExclusiveGuard
 from adapark.envs import initial_k, parking
 from adapark.envs._base import (
     OUTCOME_NAMES,
     REWARD_TERM_NAMES,
     NativeSpec,
-    busy_error,
     checked_actions,
     draw_episode,
     native_spec,
@@ -142,7 +140,7 @@ class NativeVectorEnv(VectorEnv):
         self.max_episode_steps = None if max_episode_steps is None else int(max_episode_steps)
         self.copy = bool(copy)
         self._frame_size = (int(frame_size[0]), int(frame_size[1]))
-        self._lock = threading.RLock()
+        self._guard = ExclusiveGuard("vector environment")
         self._spec_kwargs = dict(spec_kwargs)
         self._pending_spec: NativeSpec | None = None
         self._build(self._native_spec(self._spec_kwargs))
@@ -158,7 +156,7 @@ class NativeVectorEnv(VectorEnv):
         self._autoreset = np.zeros(n, dtype=np.bool_)
         self._obs = np.zeros((n, *self.single_observation_space.shape), dtype=np.float32)
         self._started = False
-        # The metrics of the lanes that ended at the last step, by lane (for adapark.sb3).
+        # The metrics of the lanes that ended at the last step, by lane (see ended_metrics).
         self._ended_metrics: dict[int, dict[str, Any]] = {}
         self._all = np.ones(n, dtype=np.bool_)
         self._all.flags.writeable = False
@@ -166,26 +164,13 @@ class NativeVectorEnv(VectorEnv):
 
     # -- threads ------------------------------------------------------------------------------
 
-    @contextmanager
-    def _exclusive(self) -> Iterator[None]:
-        """Holds the env's lock for a call: another thread inside the env is a
-        ``CallOrderError`` (the lock is reentrant, so the SB3 VecEnv can hold it around calls of
-        this env's methods)."""
-        if not self._lock.acquire(blocking=False):
-            raise busy_error("vector environment")
-        try:
-            yield
-        finally:
-            self._lock.release()
-
-    def __getstate__(self) -> dict[str, Any]:
-        state = self.__dict__.copy()
-        del state["_lock"]
-        return state
-
-    def __setstate__(self, state: dict[str, Any]) -> None:
-        self.__dict__.update(state)
-        self._lock = threading.RLock()
+    @property
+    def guard(self) -> ExclusiveGuard:
+        """The env's exclusion guard: every call holds it, and a call made while another thread
+        holds it raises ``CallOrderError``. Reentrant: ``with env.guard:`` makes several calls
+        of this thread one, which no other thread can come between (the SB3 VecEnv holds it
+        around ``step_async`` and ``step_wait``)."""
+        return self._guard
 
     # -- construction ------------------------------------------------------------------------
 
@@ -333,7 +318,7 @@ class NativeVectorEnv(VectorEnv):
         ``"vehicle"`` (any value of the ``vehicle`` keyword, for the episodes started by this
         call) and ``"reset_mask"`` (a bool array of the lanes to reset).
         """
-        with self._exclusive():
+        with self._guard:
             return self._reset(seed, options)
 
     def _reset(
@@ -384,13 +369,8 @@ class NativeVectorEnv(VectorEnv):
         self, actions: Any
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         """Steps every lane in one native call; see the class docstring for ``infos``."""
-        # The lock taken by hand, not with _exclusive(): this is the per-step path.
-        if not self._lock.acquire(blocking=False):
-            raise busy_error("vector environment")
-        try:
+        with self._guard:
             return self._step(actions)
-        finally:
-            self._lock.release()
 
     def _step(
         self, actions: Any
@@ -448,13 +428,13 @@ class NativeVectorEnv(VectorEnv):
         if self.render_mode is None:
             gym.logger.warn("render() called without a render_mode; pass render_mode to make_vec()")
             return None
-        with self._exclusive():
+        with self._guard:
             return tuple(self.render_lane(i) for i in range(self.num_envs))
 
     def render_lane(self, lane: int) -> np.ndarray:
         """The frame of one lane, a height × width × 3 uint8 array."""
         width, height = self._frame_size
-        with self._exclusive():
+        with self._guard:
             return self._native.render_rgb(int(lane), width, height)
 
     # -- what users set ----------------------------------------------------------------------
@@ -471,7 +451,7 @@ class NativeVectorEnv(VectorEnv):
         reset (automatic or not), and the observation bounds are not widened.
         """
         resolved = _config.resolve_vehicle(vehicle)
-        with self._exclusive():
+        with self._guard:
             self._spec.check_fits(self._native, resolved)
             for i in range(self.num_envs) if lanes is None else lanes:
                 self._lane_vehicles[int(i)] = resolved
@@ -485,7 +465,7 @@ class NativeVectorEnv(VectorEnv):
 
     def set_planner(self, planner: str) -> None:
         """Switches the planner variant of every lane from the next ``reset()``."""
-        with self._exclusive():
+        with self._guard:
             spec_kwargs = {**self._spec_kwargs, "planner": planner}
             self._pending_spec = self._native_spec(spec_kwargs)
             self._spec_kwargs = spec_kwargs
@@ -495,9 +475,55 @@ class NativeVectorEnv(VectorEnv):
         """The native batch under this env (``adapark.NativeBatch``)."""
         return self._native
 
+    # -- per-lane resets and results (what adapark.sb3 builds on) ---------------------------
+
+    def reset_lanes(
+        self,
+        seeds: Sequence[int | None],
+        vehicles: Sequence[Any | None] | None = None,
+    ) -> np.ndarray:
+        """Starts an episode in every lane, with per-lane seeds and vehicles; returns a copy of
+        the observations.
+
+        ``reset(seed=..., options=...)`` with what it cannot say: ``seeds[i]`` (not None)
+        reseeds lane ``i`` as ``reset(seed=[...])`` does; ``vehicles[i]`` (any value of the
+        ``vehicle`` keyword, or None for the lane's own) is the vehicle of lane ``i``'s new
+        episode only. A planner set since the last reset applies. ``episode_seeds`` then holds
+        the core's seeds of the new episodes.
+        """
+        with self._guard:
+            n = self.num_envs
+            if len(seeds) != n or (vehicles is not None and len(vehicles) != n):
+                raise InvalidConfigError(f"reset_lanes takes one seed (and vehicle) per lane ({n})")
+            self._apply_pending(every_lane=True)
+            resolved = None
+            if vehicles is not None:
+                resolved = [
+                    self._lane_vehicles[i] if v is None else _config.resolve_vehicle(v)
+                    for i, v in enumerate(vehicles)
+                ]
+                for v in set(resolved):
+                    self._spec.check_fits(self._native, v)
+            self._reset_lanes(np.arange(n), list(seeds), resolved)
+            self._started = True
+            return self._obs.copy()
+
+    @property
+    def episode_seeds(self) -> np.ndarray:
+        """The core's seed of every lane's current episode (uint64, a copy); the same values as
+        the ``"episode_seed"`` infos."""
+        return self._episode_seeds.copy()
+
+    @property
+    def ended_metrics(self) -> dict[int, dict[str, Any]]:
+        """The core's metrics of the lanes whose episode ended at the last ``step``, by lane
+        (empty when none ended); under ``SAME_STEP`` the lanes have been reset since, so these
+        are the ended episodes' metrics, as in ``infos["final_info"]["metrics"]``."""
+        return dict(self._ended_metrics)
+
     def close_extras(self, **kwargs: Any) -> None:
         """Frees the lanes; later calls raise ``CallOrderError``."""
-        with self._exclusive():
+        with self._guard:
             self._native.close()
 
 

@@ -1,15 +1,8 @@
-"""A stable-baselines3 ``VecEnv`` over the native batch: every lane stepped by one Rust call.
+"""``ParkingVecEnv``: a stable-baselines3 ``VecEnv`` over the native vector env.
 
-::
-
-    from stable_baselines3 import PPO
-    from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
-    from adapark.sb3 import ParkingVecEnv
-
-    env = VecNormalize(VecMonitor(ParkingVecEnv(256, vehicle="random")))
-    model = PPO("MlpPolicy", env).learn(100_000)
-
-Needs stable-baselines3 (``pip install adapark[sb3]``).
+It uses the vector env's public interface only (``guard``, ``reset_lanes``, ``step``,
+``episode_seeds``, ``ended_metrics``, ``lane_vehicle``, ``set_vehicle``, ``set_planner``,
+``render_lane``, ``native``).
 """
 
 from __future__ import annotations
@@ -27,7 +20,6 @@ from stable_baselines3.common.vec_env.base_vec_env import (
     VecEnvStepReturn,
 )
 
-from adapark import _config
 from adapark._adapark import OUTCOME_NAMES, CallOrderError, InvalidConfigError
 from adapark.envs.vector import InitialKVectorEnv, NativeVectorEnv, ParkingVectorEnv
 
@@ -99,44 +91,35 @@ class ParkingVecEnv(VecEnv):
     # -- VecEnv API -----------------------------------------------------------------------
 
     def reset(self) -> VecEnvObs:
-        with self.venv._exclusive():
+        with self.venv.guard:
             return self._reset()
 
     def _reset(self) -> VecEnvObs:
-        venv = self.venv
-        venv._apply_pending(every_lane=True)
-        lanes = np.arange(self.num_envs)
         vehicles = None
         if any(self._options):
             unknown = {k for o in self._options for k in o} - {"vehicle"}
             if unknown:
                 raise InvalidConfigError(f"unknown reset options {sorted(unknown)}; use 'vehicle'")
-            vehicles = [
-                _config.resolve_vehicle(o["vehicle"]) if "vehicle" in o else venv._lane_vehicles[i]
-                for i, o in enumerate(self._options)
-            ]
-            for v in set(vehicles):
-                venv._spec.check_fits(venv.native, v)
-        venv._reset_lanes(lanes, list(self._seeds), vehicles)
-        venv._started = True
-        self.reset_infos = [{"episode_seed": int(s)} for s in venv._episode_seeds]
+            vehicles = [o.get("vehicle") for o in self._options]
+        obs = self.venv.reset_lanes(list(self._seeds), vehicles)
+        self.reset_infos = [{"episode_seed": int(s)} for s in self.venv.episode_seeds]
         self._reset_seeds()
         self._reset_options()
-        return venv._obs.copy()
+        return obs
 
     def step(self, actions: np.ndarray) -> VecEnvStepReturn:
         """``step_async`` and ``step_wait`` under the env's lock, so that another thread cannot
         come between them."""
-        with self.venv._exclusive():
+        with self.venv.guard:
             self.step_async(actions)
             return self.step_wait()
 
     def step_async(self, actions: np.ndarray) -> None:
-        with self.venv._exclusive():
+        with self.venv.guard:
             self._actions = actions
 
     def step_wait(self) -> VecEnvStepReturn:
-        with self.venv._exclusive():
+        with self.venv.guard:
             return self._step_wait()
 
     def _step_wait(self) -> VecEnvStepReturn:
@@ -150,7 +133,7 @@ class ParkingVecEnv(VecEnv):
             final_obs = infos["final_obs"]
             outcomes = infos["final_info"]["outcome"]
             seeds = infos["episode_seed"]
-            ended = self.venv._ended_metrics
+            ended = self.venv.ended_metrics
             for i in np.flatnonzero(dones).tolist():
                 lane_infos[i] = {
                     "terminal_observation": final_obs[i],
@@ -162,13 +145,13 @@ class ParkingVecEnv(VecEnv):
         return obs, rewards.astype(np.float32), dones, lane_infos
 
     def close(self) -> None:
-        with self.venv._exclusive():
+        with self.venv.guard:
             self.venv.close()
 
     def get_images(self) -> Sequence[np.ndarray | None]:
         if self.render_mode != "rgb_array":
             return [None] * self.num_envs
-        with self.venv._exclusive():
+        with self.venv.guard:
             return [self.venv.render_lane(i) for i in range(self.num_envs)]
 
     def _lanes(self, indices: VecEnvIndices) -> list[int]:
@@ -192,7 +175,7 @@ class ParkingVecEnv(VecEnv):
         return [value] * len(lanes)
 
     def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
-        with self.venv._exclusive():
+        with self.venv.guard:
             self._set_attr(attr_name, value, indices)
 
     def _set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices) -> None:
@@ -215,7 +198,7 @@ class ParkingVecEnv(VecEnv):
         indices: VecEnvIndices = None,
         **method_kwargs: Any,
     ) -> list[Any]:
-        with self.venv._exclusive():
+        with self.venv.guard:
             return self._env_method(method_name, method_args, indices, method_kwargs)
 
     def _env_method(
