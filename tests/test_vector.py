@@ -148,9 +148,16 @@ def test_initial_k_lanes_equal_single_envs(mode):
     assert (resets >= 3).all()
 
 
+@pytest.mark.parametrize("autoreset", [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP])
 @pytest.mark.parametrize("mode", ["delta_k", "steer"])
-def test_other_action_modes_match_single_envs(mode):
-    compare_with_sync(PARKING, AutoresetMode.NEXT_STEP, n=3, steps=80, action_mode=mode, **VARIED)
+def test_other_action_modes_match_single_envs(mode, autoreset):
+    # Under random actions these episodes outlast 200 steps; the time limit makes every lane
+    # end and reset several times, so the lanes are compared across resets too.
+    resets, ends = compare_with_sync(
+        PARKING, autoreset, n=3, steps=200, max_episode_steps=60, action_mode=mode, **VARIED
+    )
+    assert (resets >= 3).all(), resets
+    assert ends["truncated"] > 0, ends
 
 
 def rollout(env, actions, seed):
