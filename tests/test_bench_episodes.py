@@ -1,0 +1,64 @@
+"""``adapark.bench.episodes``: running a group under a planner, one record per episode."""
+
+from typing import ClassVar
+
+import numpy as np
+from adapark import DEFAULT_ETA
+from adapark.bench import BenchConfig, Planner, episodes, suites
+
+
+def small(**kw):
+    base = {"episodes": 2, "random_vehicles": 3, "tuning_episodes": 1, "progress": False}
+    base.update(kw)
+    return BenchConfig(**base)
+
+
+#: An η near the paper's that float32 actions carry exactly (2^-9 m²).
+EXACT_ETA = 2.0**-9
+
+
+class ConstantEta:
+    """A stand-in for a learned policy: η = EXACT_ETA every step."""
+
+    kind = "eta"
+    action_mode = "eta"
+    env_kwargs: ClassVar[dict] = {}
+    provenance: ClassVar[dict] = {}
+    action_low = np.zeros(3, dtype=np.float32)
+    action_high = np.full(3, 5 * DEFAULT_ETA, dtype=np.float32)
+
+    def predict(self, obs, deterministic=True):
+        return np.full((len(obs), 3), EXACT_ETA, dtype=np.float32), None
+
+
+def test_stepped_constant_eta_policy_is_the_adaptive_planner_bit_for_bit():
+    """The Python stepping loop of learned planners adds nothing: with a constant η every
+    step it gives the episodes run_to_end gives the adaptive planner with that η."""
+    groups = [g for g in suites.build_suites(small(suites=("random",)))]
+    for g in groups:
+        o1, m1, _ = episodes.run_group(g, Planner("paper", "adaptive", EXACT_ETA))
+        o2, m2, _ = episodes.run_group(g, Planner("const", policy=ConstantEta()))
+        assert o1 == o2
+        assert m1 == m2
+
+
+def test_episode_rows_flatten_each_episode():
+    group = suites.Group(
+        "held-out",
+        "paper-static",
+        "paper-static",
+        True,
+        ("i20", (4.5, 1.8)),
+        ("i20", "L 4.2-4.8 m"),
+        (7, 8),
+    )
+    planner = Planner("paper", "adaptive", DEFAULT_ETA)
+    outcomes, metrics, _ = episodes.run_group(group, planner)
+    rows = episodes.episode_rows(group, planner, outcomes, metrics)
+    assert [r["vehicle_name"] for r in rows] == ["i20", "4.500x1.800"]
+    assert [r["length_m"] for r in rows] == [None, 4.5]
+    assert [r["seed"] for r in rows] == [7, 8]
+    for r, o, m in zip(rows, outcomes, metrics, strict=True):
+        assert (r["direction"], r["planner"], r["outcome"]) == ("reverse", "paper", o)
+        assert r["steps"] == m["steps"] > 0
+        assert all(isinstance(r[f], float) for f in episodes.METRIC_FIELDS)

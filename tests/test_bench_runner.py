@@ -1,0 +1,60 @@
+"""``adapark.bench.runner``: the whole job, its files and its determinism."""
+
+import json
+
+import pytest
+from adapark import bench
+
+PNG = b"\x89PNG\r\n\x1a\n"
+
+
+def small(**kw):
+    base = {"episodes": 2, "random_vehicles": 3, "tuning_episodes": 1, "progress": False}
+    base.update(kw)
+    return bench.BenchConfig(**base)
+
+
+def test_bench_writes_tables_and_plots_and_is_deterministic(tmp_path):
+    planners = ("static", "paper-adaptive", "tuned-adaptive")
+    cfg = small(planners=planners, suites=("paper", "held-out"), out_dir=str(tmp_path / "a"))
+    report = bench.run(cfg)
+    out = tmp_path / "a"
+    for name in ("bench.json", "bench.csv", "bench.md", "episodes.csv"):
+        assert (out / name).stat().st_size > 0
+    for name in report["plots"]:
+        assert (out / name).read_bytes()[:8] == PNG
+    assert any(p.startswith("trajectories_") for p in report["plots"])
+    assert any(p.startswith("success_by_size_") for p in report["plots"])
+    saved = json.loads((out / "bench.json").read_text())
+    assert saved["format"] == "adapark-bench/1"
+    assert [p["name"] for p in saved["planners"]] == list(planners)
+    row = saved["rows"][0]
+    for key in (
+        "suite",
+        "planner",
+        "vehicle",
+        "n",
+        "parked",
+        "parked_ci95",
+        "collision",
+        "timeout",
+        "min_clearance_m",
+        "path_length_m",
+        "time_to_park_s",
+        "final_position_error_m",
+        "steering_effort_rad",
+    ):
+        assert key in row
+    for r in saved["rows"]:
+        assert r["parked"] + r["collision"] + r["timeout"] == pytest.approx(1.0)
+        assert r["parked_ci95"][0] <= r["parked"] <= r["parked_ci95"][1]
+    assert saved["tuning"]["eta_m2"] in bench.ETA_SWEEP
+    again = bench.run(
+        small(
+            planners=planners,
+            suites=("paper", "held-out"),
+            plots=False,
+            out_dir=str(tmp_path / "b"),
+        )
+    )
+    assert again["rows"] == report["rows"]
