@@ -1,12 +1,12 @@
-"""``adapark train``: configs, the concatenated VecEnv, and a run end to end."""
+"""``adapark train``: configs, vehicle draws, and a run end to end."""
 
 import json
 
 import numpy as np
 import pytest
 from adapark import InvalidConfigError, policy, train
+from adapark._sizes import random_sizes
 from adapark.cli import main
-from adapark.sb3 import ParkingVecEnv
 
 PNG = b"\x89PNG\r\n\x1a\n"
 
@@ -48,38 +48,15 @@ def test_unreadable_config_file_is_an_error(tmp_path):
         train.load_config(bad)
 
 
-def test_concat_vec_env_lanes_are_the_lanes_of_its_parts():
-    kw = {"scenario": "paper-static", "vehicle": "random"}
-    whole = ParkingVecEnv(5, **kw)
-    parts = train.ConcatVecEnv([ParkingVecEnv(2, **kw), ParkingVecEnv(3, **kw)])
-    assert parts.num_envs == 5
-    whole.seed(7)
-    parts.seed(7)
-    a, b = whole.reset(), parts.reset()
-    np.testing.assert_array_equal(a, b)
-    rng = np.random.default_rng(0)
-    for _ in range(30):
-        act = rng.uniform(0, 0.01, (5, 3)).astype(np.float32)
-        whole.step_async(act)
-        parts.step_async(act)
-        (o1, r1, d1, _), (o2, r2, d2, _) = whole.step_wait(), parts.step_wait()
-        np.testing.assert_array_equal(o1, o2)
-        np.testing.assert_array_equal(r1, r2)
-        np.testing.assert_array_equal(d1, d2)
-    assert parts.get_attr("vehicle", [1, 3]) == [whole.get_attr("vehicle", [1])[0]] * 2
-    with pytest.raises(InvalidConfigError, match="action spaces differ"):
-        train.ConcatVecEnv([ParkingVecEnv(1), ParkingVecEnv(1, action_mode="steer")])
-
-
-def test_unit_actions_map_onto_the_box():
-    venv = train.UnitActionVecEnv(ParkingVecEnv(2))
-    assert venv.action_space.low.tolist() == [-1.0] * 3
-    np.testing.assert_allclose(venv.low, 0.0)
-    venv.reset()
-    venv.step_async(np.array([[-1, 0, 1], [5, -5, 0]], dtype=np.float32))
-    sent = venv.venv._actions
-    np.testing.assert_allclose(sent[0], [0.0, venv.high[1] / 2, venv.high[2]], rtol=1e-6)
-    np.testing.assert_allclose(sent[1], [venv.high[0], 0.0, venv.high[2] / 2], rtol=1e-6)
+def test_vehicles_dict_draws_sizes_from_the_seed():
+    spec = {"length_m": [3.5, 5.9], "width_m": [1.6, 2.2], "count": 5}
+    sizes = train.vehicle_choices(spec, seed=1)
+    assert sizes == random_sizes(5, ((3.5, 5.9), (1.6, 2.2)), 1)
+    assert all(3.5 <= length <= 5.9 and 1.6 <= width <= 2.2 for length, width in sizes)
+    assert train.vehicle_choices("presets", 0) == "random"
+    assert train.vehicle_choices(["van", [4.0, 1.8]], 0) == ["van", (4.0, 1.8)]
+    with pytest.raises(InvalidConfigError, match="vehicles dict"):
+        train.vehicle_choices({"length_m": 4.0}, 0)
 
 
 def test_train_save_load_and_bench_the_model(tmp_path, capsys):

@@ -325,3 +325,33 @@ def test_native_actions_of_any_memory_layout_step_alike():
     for name in ("fortran", "strided"):
         np.testing.assert_array_equal(results[name][0], results["c"][0])
         np.testing.assert_array_equal(results[name][1], results["c"][1])
+
+
+def test_reset_lanes_episode_seeds_and_ended_metrics():
+    """The interface adapark.sb3 builds on: per-lane seeds and vehicles at a reset, the
+    episodes' core seeds, and the metrics of the lanes that ended at the last step."""
+    env = native(n=3, autoreset_mode=AutoresetMode.SAME_STEP, vehicle="i20")
+    obs = env.reset_lanes([5, 6, 7], vehicles=[None, "van", None])
+    seeds = env.episode_seeds
+    assert seeds.dtype == np.uint64
+    assert env.native.lane_info(1)["vehicle"]["name"] == "van"
+    assert env.lane_vehicle(1) == "i20", "the vehicle applies to this episode only"
+    # The same episodes as reset(seed=[5, 6, 7]), but for lane 1's vehicle.
+    ref, infos = env.reset(seed=[5, 6, 7])
+    assert np.array_equal(infos["episode_seed"], seeds)
+    assert np.array_equal(obs[[0, 2]], ref[[0, 2]]) and obs[1, 23] > ref[1, 23]
+    # None keeps a lane's generator: its next episode is a new one.
+    env.reset_lanes([5, None, 7])
+    after = env.episode_seeds
+    assert after[0] == seeds[0] and after[2] == seeds[2] and after[1] != seeds[1]
+    assert env.ended_metrics == {}
+    with pytest.raises(adapark.InvalidConfigError, match="one seed"):
+        env.reset_lanes([1, 2])
+    short = native(n=2, autoreset_mode=AutoresetMode.SAME_STEP, config={"max_ticks": 5})
+    short.reset_lanes([0, 1])
+    for _ in range(5):
+        _, _, terminated, truncated, infos = short.step(np.zeros((2, 3), np.float32))
+    assert (terminated | truncated).all()
+    ended = short.ended_metrics
+    assert sorted(ended) == [0, 1]
+    assert [ended[i]["steps"] for i in (0, 1)] == infos["final_info"]["metrics"]["steps"].tolist()
