@@ -6,11 +6,20 @@ import numpy as np
 import numpy.typing as npt
 
 __all__ = [
+    "ACTION_MODES",
     "DEFAULT_ETA",
+    "DEFAULT_ETA_MAX",
+    "DELTA_K_MAX",
+    "INITIAL_K_RANGE",
+    "K_OBS_MAX",
+    "MAX_LANES",
+    "MAX_SCENARIO_DRAWS",
+    "MAX_TICKS_PER_STEP",
     "OBS_NAMES",
     "OBS_SIZE",
     "OUTCOME_NAMES",
     "REWARD_TERM_NAMES",
+    "SPEED_OBS_MAX",
     "AdaparkError",
     "CallOrderError",
     "InvalidActionError",
@@ -23,6 +32,7 @@ __all__ = [
     "default_config_json",
     "generate_scenario",
     "membership_degrees",
+    "observation_bounds",
     "scenario_json",
     "scenario_names",
     "simulate",
@@ -37,6 +47,25 @@ OBS_NAMES: Final[list[str]]
 REWARD_TERM_NAMES: Final[list[str]]
 OUTCOME_NAMES: Final[list[str]]
 DEFAULT_ETA: Final[float]
+#: Largest η (m²) of the ``"eta"`` action space by default: five times ``DEFAULT_ETA``.
+DEFAULT_ETA_MAX: Final[float]
+#: Bound of each ΔKi of the ``"delta_k"`` action space.
+DELTA_K_MAX: Final[float]
+#: Range of the initial Ki of the ``"initial_k"`` action space (eq. (8) then clamps them).
+INITIAL_K_RANGE: Final[tuple[float, float]]
+#: Upper bound of the K observations unless the vehicle's L/W is larger.
+K_OBS_MAX: Final[float]
+#: Bound of the speed observation, m/s (the largest cruise speed of a vehicle).
+SPEED_OBS_MAX: Final[float]
+#: Largest ``num_lanes`` of a ``NativeBatch``.
+MAX_LANES: Final[int]
+#: Largest ``ticks_per_step`` of a ``NativeBatch``.
+MAX_TICKS_PER_STEP: Final[int]
+#: Most generated scenarios drawn for one episode before a blocked start is an error.
+MAX_SCENARIO_DRAWS: Final[int]
+#: Each action mode's name to ``dim`` (int), ``low`` and ``high`` (default bounds, lists of
+#: float; η up to ``DEFAULT_ETA_MAX``) and ``agent`` (bool: a Gymnasium env exposes it).
+ACTION_MODES: Final[dict[str, dict[str, Any]]]
 
 _VehicleLike = str | tuple[float, float]
 
@@ -189,6 +218,11 @@ class MamdaniSystem:
     def __reduce__(self) -> tuple[Any, ...]: ...
 
 def membership_degrees(mf_json: str, x: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]: ...
+def observation_bounds(
+    max_range_m: float, world_size_m: tuple[float, float], max_aspect: float
+) -> tuple[list[float], list[float]]:
+    """Lower and upper bounds of the 26 observations (float64; see ``OBS_NAMES``)."""
+
 def simulate(
     scenario: str = "paper-static",
     vehicle: _VehicleLike = "i20",

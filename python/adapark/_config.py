@@ -17,20 +17,14 @@ from adapark._adapark import InvalidConfigError, InvalidScenarioError, InvalidVe
 #: Planner variants of the paper's experiments, as the ``planner`` keyword spells them.
 PLANNER_VARIANTS = ("adaptive", "dimension-aware", "static")
 
-#: Largest η of the ``"eta"`` action space by default: five times the paper planner's η.
-DEFAULT_ETA_MAX = 5.0 * _adapark.DEFAULT_ETA
-
-#: Bound of each ΔKi in the ``"delta_k"`` action space.
-DELTA_K_MAX = 0.05
-
-#: Range of the initial Ki in ``InitialK-v0`` (eq. 8 then clamps them per vehicle).
-INITIAL_K_RANGE = (0.2, 3.0)
-
-#: Upper bound of the K observations unless the vehicle's L/W is larger.
-K_OBS_MAX = 20.0
-
-#: Bound of the speed observation, metres per second (the core's cruise-speed limit).
-SPEED_OBS_MAX = 10.0
+#: Shared with the native module (one definition, in the Rust core): the largest η of the
+#: ``"eta"`` action space by default, the bound of each ΔKi of ``"delta_k"``, the range of the
+#: initial Ki of ``InitialK-v0``, the K and speed observation bounds.
+DEFAULT_ETA_MAX = _adapark.DEFAULT_ETA_MAX
+DELTA_K_MAX = _adapark.DELTA_K_MAX
+INITIAL_K_RANGE = _adapark.INITIAL_K_RANGE
+K_OBS_MAX = _adapark.K_OBS_MAX
+SPEED_OBS_MAX = _adapark.SPEED_OBS_MAX
 
 
 @dataclass(frozen=True)
@@ -157,11 +151,9 @@ def observation_bounds(
     config: Mapping[str, Any], world_size_m: tuple[float, float], max_aspect: float
 ) -> tuple[np.ndarray, np.ndarray]:
     """Lower and upper bounds of the 26 observations (see ``OBS_NAMES``)."""
-    rng = float(config["sensors"]["max_range_m"])
-    k_max = max(K_OBS_MAX, max_aspect)
-    diag = math.hypot(*world_size_m)
-    low = [0.0] * 15 + [0.0] * 3 + [0.0, -math.pi, -math.pi, -SPEED_OBS_MAX, -1.0, 0.3, 0.3, 0.0]
-    high = [rng] * 15 + [k_max] * 3 + [diag, math.pi, math.pi, SPEED_OBS_MAX, 1.0, 20.0, 4.0, 1.0]
+    low, high = _adapark.observation_bounds(
+        float(config["sensors"]["max_range_m"]), world_size_m, max_aspect
+    )
     return np.asarray(low, dtype=np.float32), np.asarray(high, dtype=np.float32)
 
 

@@ -1,7 +1,10 @@
 //! `NativeBatch`: a `adapark_core::batch::Batch` of lanes behind
 //! preallocated numpy arrays.
 
-use adapark_core::batch::{step_lane, Batch, LaneStep};
+use adapark_core::batch::{
+    check_lane_memory, check_sizes, outcome_code, reward_term_row, step_lane, ActionBounds,
+    ActionMode, Batch, LaneStep, ScenarioSource, REWARD_TERM_NAMES,
+};
 use adapark_core::control::{k_bounds, Adaptation};
 use adapark_core::sim::{Control, Episode, EpisodeConfig, Outcome, RewardTerms, OBS_SIZE};
 use numpy::prelude::*;
@@ -10,85 +13,9 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple, PyType};
 use rayon::prelude::*;
 
-use crate::convert::{self, episode_config, to_py, ScenarioSource, VehicleArg};
+use crate::convert::{self, check_fits, episode_config, to_py, VehicleArg};
 use crate::errors::{Error, ErrorKind, Result};
 use crate::render;
-
-/// Names of the reward terms, in the column order of `reward_terms`.
-pub const REWARD_TERM_NAMES: [&str; 5] = ["progress", "clearance", "time", "success", "collision"];
-
-/// Names of the outcomes, indexed by the codes of `outcome_codes`.
-pub const OUTCOME_NAMES: [&str; 4] = ["running", "parked", "collision", "timeout"];
-
-/// The code of an outcome in `OUTCOME_NAMES`.
-fn outcome_code(outcome: Outcome) -> u8 {
-    match outcome {
-        Outcome::Running => 0,
-        Outcome::Parked => 1,
-        Outcome::Collision => 2,
-        Outcome::Timeout => 3,
-    }
-}
-
-/// What an action row means.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ActionMode {
-    /// No action: the planner adapts with its configured η.
-    Planner,
-    /// η1..η3 of eq. (12) for this step.
-    Eta,
-    /// ΔK1..ΔK3 for this step (eq. 12 bypassed).
-    DeltaK,
-    /// Steering and speed fractions (the planner is bypassed).
-    Steer,
-    /// Initial K1..K3 and η1..η3; the step runs the episode to its end.
-    InitialK,
-}
-
-impl ActionMode {
-    /// Parses the Python name of a mode.
-    pub fn parse(name: &str) -> Result<Self> {
-        Ok(match name {
-            "planner" => ActionMode::Planner,
-            "eta" => ActionMode::Eta,
-            "delta_k" => ActionMode::DeltaK,
-            "steer" => ActionMode::Steer,
-            "initial_k" => ActionMode::InitialK,
-            other => {
-                return Err(Error::new(
-                    ErrorKind::Config,
-                    format!(
-                        "unknown action_mode {other:?}; use \"eta\", \"delta_k\", \"steer\", \"initial_k\" or \"planner\""
-                    ),
-                ))
-            }
-        })
-    }
-
-    /// Values per action row.
-    pub fn dim(self) -> usize {
-        match self {
-            ActionMode::Planner => 0,
-            ActionMode::Eta | ActionMode::DeltaK => 3,
-            ActionMode::Steer => 2,
-            ActionMode::InitialK => 6,
-        }
-    }
-
-    /// The control of one (clipped) action row.
-    fn control(self, row: &[f32]) -> Control {
-        let v = |i: usize| row.get(i).copied().unwrap_or(0.0) as f64;
-        match self {
-            ActionMode::Planner | ActionMode::InitialK => Control::Planner(Adaptation::Configured),
-            ActionMode::Eta => Control::Planner(Adaptation::Eta([v(0), v(1), v(2)])),
-            ActionMode::DeltaK => Control::Planner(Adaptation::DeltaK([v(0), v(1), v(2)])),
-            ActionMode::Steer => Control::Direct {
-                steer: v(0),
-                speed: v(1),
-            },
-        }
-    }
-}
 
 /// How a lane was started and what it was given since: enough to replay
 /// it exactly (pickling).
@@ -130,8 +57,7 @@ pub struct NativeBatch {
     source: ScenarioSource,
     config: EpisodeConfig,
     mode: ActionMode,
-    low: Vec<f32>,
-    high: Vec<f32>,
+    bounds: ActionBounds,
     batch: Batch,
     /// A fresh episode of the fixed scenario and the batch's vehicle, which
     /// new episodes of that vehicle copy (`Episode::reseeded`) instead of
@@ -155,62 +81,22 @@ fn call_order(message: impl Into<String>) -> Error {
 
 impl NativeBatch {
     fn build(py: Python<'_>, args: Args) -> Result<Self> {
-        if args.num_lanes == 0 || args.num_lanes > 1_000_000 {
-            return Err(Error::new(
-                ErrorKind::Config,
-                format!("num_lanes must be in [1, 1000000], got {}", args.num_lanes),
-            ));
-        }
-        if args.ticks_per_step == 0 || args.ticks_per_step > 10_000 {
-            return Err(Error::new(
-                ErrorKind::Config,
-                format!(
-                    "ticks_per_step must be in [1, 10000], got {}",
-                    args.ticks_per_step
-                ),
-            ));
-        }
+        check_sizes(args.num_lanes, args.ticks_per_step)?;
         let mode = ActionMode::parse(&args.action_mode)?;
-        let dim = mode.dim();
-        let low = if args.action_low.is_empty() {
-            vec![f32::NEG_INFINITY; dim]
-        } else {
-            args.action_low.clone()
-        };
-        let high = if args.action_high.is_empty() {
-            vec![f32::INFINITY; dim]
-        } else {
-            args.action_high.clone()
-        };
-        if low.len() != dim
-            || high.len() != dim
-            || low
-                .iter()
-                .zip(&high)
-                .any(|(l, h)| l.is_nan() || h.is_nan() || l > h)
-        {
-            return Err(Error::new(
-                ErrorKind::Config,
-                format!(
-                    "action_low and action_high need {dim} values each with low <= high for action_mode {:?}, got {:?} and {:?}",
-                    args.action_mode, low, high
-                ),
-            ));
-        }
+        let bounds = ActionBounds::new(mode, &args.action_low, &args.action_high)?;
         let source = ScenarioSource::parse(&args.scenario, args.generator.as_deref())?;
         let config = episode_config(&args.config_json)?;
-        crate::convert::check_lane_memory(args.num_lanes, &config)?;
+        check_lane_memory(args.num_lanes, &config)?;
         // Fail at construction, not at the first reset, on a bad vehicle or
         // a start pose that overlaps an obstacle.
-        let probe = source.check_fits(&args.vehicle, &config)?;
+        let probe = check_fits(&source, &args.vehicle, &config)?;
         let template = matches!(source, ScenarioSource::Fixed(_)).then_some(probe);
         let n = args.num_lanes;
         Ok(NativeBatch {
             source,
             config,
             mode,
-            low,
-            high,
+            bounds,
             batch: Batch::default(),
             template,
             records: Vec::new(),
@@ -263,7 +149,7 @@ impl NativeBatch {
                 config.planner.eta[i] = a[3 + i] as f64;
             }
         }
-        self.source.episode(seed, spec, config)
+        Ok(self.source.episode(seed, spec, config)?)
     }
 
     /// New episodes, one per `(seed, vehicle)`, built with the GIL released
@@ -337,70 +223,30 @@ impl NativeBatch {
                 .map_or(0, |l| outcome_code(l.outcome));
             te[i] = res.terminated;
             tr[i] = res.truncated;
-            tm[i * k..(i + 1) * k].copy_from_slice(&[
-                t.progress,
-                t.clearance,
-                t.time,
-                t.success,
-                t.collision,
-            ]);
+            tm[i * k..(i + 1) * k].copy_from_slice(&reward_term_row(&t));
         }
         Ok(())
     }
 
     /// Validates and clips an action array into rows of `dim` values.
     fn clipped_actions(&self, actions: Option<PyReadonlyArray2<'_, f32>>) -> Result<Vec<f32>> {
-        let (n, dim) = (self.args.num_lanes, self.mode.dim());
         let Some(actions) = actions else {
-            if dim == 0 {
-                return Ok(Vec::new());
-            }
-            return Err(Error::new(
-                ErrorKind::Action,
-                format!(
-                    "action_mode {:?} needs actions of shape ({n}, {dim}), got None",
-                    self.args.action_mode
-                ),
-            ));
+            return Ok(self.bounds.clip(self.args.num_lanes, None)?);
         };
         let view = actions.as_array();
-        if view.shape() != [n, dim] {
-            return Err(Error::new(
-                ErrorKind::Action,
-                format!(
-                    "action_mode {:?} needs actions of shape ({n}, {dim}), got {:?}",
-                    self.args.action_mode,
-                    view.shape()
-                ),
-            ));
-        }
-        let not_finite = |lane: usize, j: usize, v: f32| {
-            Error::new(
-                ErrorKind::Action,
-                format!("action [{lane}, {j}] is {v}; actions must be finite numbers"),
-            )
+        // C-contiguous (the usual case) without a copy; otherwise in
+        // row-major order, which is the order of the checks.
+        let copied;
+        let values = match view.as_slice() {
+            Some(flat) => flat,
+            None => {
+                copied = view.iter().copied().collect::<Vec<f32>>();
+                &copied
+            }
         };
-        let mut out = Vec::with_capacity(n * dim);
-        if let (Some(flat), true) = (view.as_slice(), dim > 0) {
-            // C-contiguous (the usual case): row by row, without the
-            // per-element indexing of `indexed_iter`; the same values.
-            for (lane, row) in flat.chunks_exact(dim).enumerate() {
-                for (j, ((&v, &lo), &hi)) in row.iter().zip(&self.low).zip(&self.high).enumerate() {
-                    if !v.is_finite() {
-                        return Err(not_finite(lane, j, v));
-                    }
-                    out.push(v.clamp(lo, hi));
-                }
-            }
-            return Ok(out);
-        }
-        for ((lane, j), v) in view.indexed_iter() {
-            if !v.is_finite() {
-                return Err(not_finite(lane, j, *v));
-            }
-            out.push(v.clamp(self.low[j], self.high[j]));
-        }
-        Ok(out)
+        Ok(self
+            .bounds
+            .clip(self.args.num_lanes, Some((view.shape(), values)))?)
     }
 
     /// Fails after `close()`.
@@ -918,7 +764,7 @@ impl NativeBatch {
         let this = shared(slf)?;
         this.check_open()?;
         for v in &vehicles {
-            this.source.check_fits(v, &this.config)?;
+            check_fits(&this.source, v, &this.config)?;
         }
         Ok(())
     }
@@ -1062,8 +908,7 @@ impl NativeBatch {
             source: self.source.clone(),
             config: self.config.clone(),
             mode: self.mode,
-            low: self.low.clone(),
-            high: self.high.clone(),
+            bounds: self.bounds.clone(),
             batch: self.batch.clone(),
             template: self.template.clone(),
             records: self.records.clone(),

@@ -1,140 +1,41 @@
 //! Conversions between Python arguments and core types.
 
-use std::sync::Arc;
-
-use adapark_core::sim::{Episode, EpisodeConfig, SimError};
+use adapark_core::batch::{ScenarioSource, MAX_LANES, MAX_TICKS_PER_STEP};
+use adapark_core::sim::{Episode, EpisodeConfig};
 use adapark_core::vehicle::{preset, preset_names, VehicleSpec};
-use adapark_core::world::{load, GeneratorConfig, Scenario};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyBytes, PyDict, PyList, PyString};
 
 use crate::errors::{Error, ErrorKind, Result};
 
-/// Where the scenario of each episode comes from.
-#[derive(Debug, Clone)]
-pub enum ScenarioSource {
-    /// The same scenario every episode.
-    Fixed(Arc<Scenario>),
-    /// A fresh scenario from the generator, seeded by the episode's seed.
-    Generated(GeneratorConfig),
-}
-
-impl ScenarioSource {
-    /// `scenario` is an embedded name, a path to a JSON file or JSON text
-    /// (starting with `{`); `generator`, when given, is the JSON text of a
-    /// generator configuration and takes precedence.
-    pub fn parse(scenario: &str, generator: Option<&str>) -> Result<Self> {
-        if let Some(text) = generator {
-            let config: GeneratorConfig = serde_json::from_str(text).map_err(|e| {
-                Error::new(ErrorKind::Config, format!("generator configuration: {e}"))
-            })?;
-            config.validate()?;
-            return Ok(ScenarioSource::Generated(config));
-        }
-        let parsed = if scenario.trim_start().starts_with('{') {
-            Scenario::from_json(scenario, "scenario JSON")?
-        } else {
-            load(scenario)?
-        };
-        Ok(ScenarioSource::Fixed(Arc::new(parsed)))
-    }
-
-    /// The scenario of an episode seeded by `seed`.
-    pub fn get(&self, seed: u64) -> Result<Arc<Scenario>> {
-        match self {
-            ScenarioSource::Fixed(s) => Ok(Arc::clone(s)),
-            ScenarioSource::Generated(g) => Ok(Arc::new(g.generate(seed)?)),
-        }
-    }
-
-    /// A new episode of `vehicle` seeded by `seed`. A generated scenario
-    /// whose start overlaps an obstacle or wall for this vehicle is drawn
-    /// again, from seeds derived from `seed` and the attempt (so the same
-    /// seed still gives the same episode), up to [`MAX_SCENARIO_DRAWS`]
-    /// times: one bad draw must not end a long training run. A fixed
-    /// scenario with a blocked start is an error at once.
-    pub fn episode(
-        &self,
-        seed: u64,
-        vehicle: VehicleSpec,
-        config: EpisodeConfig,
-    ) -> Result<Episode> {
-        let mut attempt = 0;
-        loop {
-            let scenario_seed = redraw_seed(seed, attempt);
-            match Episode::new(self.get(scenario_seed)?, vehicle.clone(), config.clone(), seed) {
-                Err(SimError::StartBlocked { .. })
-                    if matches!(self, ScenarioSource::Generated(_))
-                        && attempt + 1 < MAX_SCENARIO_DRAWS =>
-                {
-                    attempt += 1
-                }
-                Err(SimError::StartBlocked { what }) if attempt > 0 => {
-                    return Err(Error::new(
-                        ErrorKind::Scenario,
-                        format!(
-                            "{MAX_SCENARIO_DRAWS} generated scenarios in a row put the start of the {} m × {} m vehicle on {what}; \
-                             loosen the generator's start_clearance_m or obstacle ranges",
-                            vehicle.length_m, vehicle.width_m
-                        ),
-                    ))
-                }
-                other => return Ok(other?),
-            }
-        }
-    }
-}
-
-impl ScenarioSource {
-    /// What the scenario is called in an error message.
-    pub fn label(&self) -> String {
-        match self {
-            ScenarioSource::Fixed(s) => format!("scenario {:?}", s.name),
-            ScenarioSource::Generated(_) => "the generated scenarios".to_string(),
-        }
-    }
-
-    /// Fails unless an episode of `vehicle` can start in this scenario
-    /// (the episode seeded 0; generated scenarios are drawn again as at any
-    /// reset), with an error naming the vehicle and the scenario.
-    pub fn check_fits(&self, vehicle: &VehicleArg, config: &EpisodeConfig) -> Result<Episode> {
-        vehicle
-            .spec()
-            .and_then(|spec| self.episode(0, spec, config.clone()))
-            .map_err(|e| match e {
-                Error::Adapark {
-                    kind: ErrorKind::Scenario,
-                    message,
-                } => Error::new(
-                    ErrorKind::Scenario,
-                    format!(
-                        "vehicle {} does not fit {}: {message}",
-                        vehicle.describe(),
-                        self.label()
-                    ),
+/// Fails unless an episode of `vehicle` can start in `source` (the episode
+/// seeded 0; generated scenarios are drawn again as at any reset), with an
+/// error naming the vehicle and the scenario.
+pub fn check_fits(
+    source: &ScenarioSource,
+    vehicle: &VehicleArg,
+    config: &EpisodeConfig,
+) -> Result<Episode> {
+    vehicle
+        .spec()
+        .and_then(|spec| Ok(source.episode(0, spec, config.clone())?))
+        .map_err(|e| match e {
+            Error::Adapark {
+                kind: ErrorKind::Scenario,
+                message,
+            } => Error::new(
+                ErrorKind::Scenario,
+                format!(
+                    "vehicle {} does not fit {}: {message}",
+                    vehicle.describe(),
+                    source.label()
                 ),
-                Error::Adapark { kind, message } => {
-                    Error::new(kind, format!("vehicle {}: {message}", vehicle.describe()))
-                }
-                other => other,
-            })
-    }
-}
-
-/// Most generated scenarios drawn for one episode before a blocked start is
-/// an error (see [`ScenarioSource::episode`]).
-pub const MAX_SCENARIO_DRAWS: u32 = 64;
-
-/// The scenario seed of draw `attempt` for an episode seeded `seed`: `seed`
-/// itself first, then a SplitMix64 mix of both.
-pub fn redraw_seed(seed: u64, attempt: u32) -> u64 {
-    if attempt == 0 {
-        return seed;
-    }
-    let mut z = seed ^ (attempt as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
+            ),
+            Error::Adapark { kind, message } => {
+                Error::new(kind, format!("vehicle {}: {message}", vehicle.describe()))
+            }
+            other => other,
+        })
 }
 
 /// A vehicle as Python gives it: a preset name, `(L, W)` in metres, or a
@@ -236,53 +137,6 @@ pub fn to_py<'py, T: serde::Serialize>(py: Python<'py>, value: &T) -> PyResult<B
         .map_err(|e| PyErr::from(Error::new(ErrorKind::Base, format!("serialisation: {e}"))))?;
     json_to_py(py, &v)
 }
-
-/// Memory of one lane after its reset, bytes: an episode of an embedded or
-/// generated scenario measures about 18 KiB (RSS over 20000 lanes), with
-/// margin; a recorded trace adds one row per tick.
-pub const LANE_BYTES: usize = 24 * 1024;
-
-/// Fails, before anything is allocated, when `num_lanes` episodes of
-/// `config` would need more memory than the machine has available now
-/// (`MemAvailable` of `/proc/meminfo`; no check where that cannot be read).
-pub fn check_lane_memory(num_lanes: usize, config: &EpisodeConfig) -> Result<()> {
-    let trace = if config.record_trace {
-        std::mem::size_of::<adapark_core::sim::TraceRow>() * config.max_ticks as usize
-    } else {
-        0
-    };
-    let per_lane = LANE_BYTES.saturating_add(trace);
-    let need = per_lane.saturating_mul(num_lanes);
-    let Some(available) = available_memory_bytes() else {
-        return Ok(());
-    };
-    if need as u64 > available {
-        return Err(Error::new(
-            ErrorKind::Config,
-            format!(
-                "{num_lanes} lanes need about {} MiB ({per_lane} bytes each{}), more than the {} MiB available; use fewer lanes",
-                need >> 20,
-                if trace > 0 { ", with the recorded trace" } else { "" },
-                available >> 20
-            ),
-        ));
-    }
-    Ok(())
-}
-
-/// `MemAvailable` of `/proc/meminfo`, bytes.
-fn available_memory_bytes() -> Option<u64> {
-    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
-    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kib.saturating_mul(1024))
-}
-
-/// Largest number of lanes of a batch.
-pub const MAX_LANES: u64 = 1_000_000;
-
-/// Largest number of control ticks per step.
-pub const MAX_TICKS_PER_STEP: u64 = 10_000;
 
 /// The range `[lo, hi]` as an error message says it.
 fn range_text(lo: u64, hi: u64) -> String {

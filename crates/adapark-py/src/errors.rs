@@ -6,6 +6,7 @@
 //! `type(name, (AdaparkError, ValueError), ...)`, as a Python class
 //! statement would.
 
+use adapark_core::batch::BatchError;
 use adapark_core::fuzzy::FuzzyError;
 use adapark_core::sim::SimError;
 use adapark_core::world::ScenarioError;
@@ -138,6 +139,19 @@ impl From<SimError> for Error {
             SimError::Finished { .. } => ErrorKind::CallOrder,
         };
         Error::new(kind, e.to_string())
+    }
+}
+
+impl From<BatchError> for Error {
+    fn from(e: BatchError) -> Self {
+        match e {
+            BatchError::Config(m) => Error::new(ErrorKind::Config, m),
+            BatchError::Action(m) => Error::new(ErrorKind::Action, m),
+            BatchError::CallOrder(m) => Error::new(ErrorKind::CallOrder, m),
+            BatchError::Scenario(m) => Error::new(ErrorKind::Scenario, m),
+            BatchError::Vehicle(m) => Error::new(ErrorKind::Vehicle, m),
+            BatchError::Sim(e) => e.into(),
+        }
     }
 }
 

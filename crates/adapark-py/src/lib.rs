@@ -11,9 +11,47 @@ pub mod fuzzy;
 pub mod render;
 pub mod simulate;
 
+use adapark_core::batch::{
+    ActionMode, DEFAULT_ETA_MAX, DELTA_K_MAX, INITIAL_K_RANGE, MAX_LANES, MAX_SCENARIO_DRAWS,
+    MAX_TICKS_PER_STEP, OUTCOME_NAMES, REWARD_TERM_NAMES,
+};
 use adapark_core::control::DEFAULT_ETA;
-use adapark_core::sim::{OBS_NAMES, OBS_SIZE};
+use adapark_core::sim::{K_OBS_MAX, OBS_NAMES, OBS_SIZE, SPEED_OBS_MAX};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// Lower and upper bounds of the observations (see `OBS_NAMES`):
+/// `adapark_core::sim::observation_bounds`.
+#[pyfunction]
+fn observation_bounds(
+    max_range_m: f64,
+    world_size_m: (f64, f64),
+    max_aspect: f64,
+) -> (Vec<f64>, Vec<f64>) {
+    let (low, high) = adapark_core::sim::observation_bounds(
+        max_range_m,
+        [world_size_m.0, world_size_m.1],
+        max_aspect,
+    );
+    (low.to_vec(), high.to_vec())
+}
+
+/// `ACTION_MODES`: each mode's name to its `dim`, default bounds (`low`,
+/// `high`; η up to `DEFAULT_ETA_MAX`) and whether an env exposes it
+/// (`agent`).
+fn action_modes(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let modes = PyDict::new(py);
+    for mode in ActionMode::ALL {
+        let (low, high) = mode.default_bounds(DEFAULT_ETA_MAX);
+        let d = PyDict::new(py);
+        d.set_item("dim", mode.dim())?;
+        d.set_item("low", low)?;
+        d.set_item("high", high)?;
+        d.set_item("agent", mode.agent())?;
+        modes.set_item(mode.name(), d)?;
+    }
+    Ok(modes)
+}
 
 /// The native module.
 #[pymodule]
@@ -32,9 +70,19 @@ fn _adapark(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate::vehicle_spec, m)?)?;
     m.add("OBS_SIZE", OBS_SIZE)?;
     m.add("OBS_NAMES", OBS_NAMES.to_vec())?;
-    m.add("REWARD_TERM_NAMES", batch::REWARD_TERM_NAMES.to_vec())?;
-    m.add("OUTCOME_NAMES", batch::OUTCOME_NAMES.to_vec())?;
+    m.add_function(wrap_pyfunction!(observation_bounds, m)?)?;
+    m.add("REWARD_TERM_NAMES", REWARD_TERM_NAMES.to_vec())?;
+    m.add("OUTCOME_NAMES", OUTCOME_NAMES.to_vec())?;
     m.add("DEFAULT_ETA", DEFAULT_ETA)?;
+    m.add("DEFAULT_ETA_MAX", DEFAULT_ETA_MAX)?;
+    m.add("DELTA_K_MAX", DELTA_K_MAX)?;
+    m.add("INITIAL_K_RANGE", INITIAL_K_RANGE)?;
+    m.add("K_OBS_MAX", K_OBS_MAX)?;
+    m.add("SPEED_OBS_MAX", SPEED_OBS_MAX)?;
+    m.add("MAX_LANES", MAX_LANES)?;
+    m.add("MAX_TICKS_PER_STEP", MAX_TICKS_PER_STEP)?;
+    m.add("MAX_SCENARIO_DRAWS", MAX_SCENARIO_DRAWS)?;
+    m.add("ACTION_MODES", action_modes(m.py())?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -9,7 +9,9 @@ use numpy::{PyArray1, PyArray2, PyArray3};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::convert::{episode_config, to_py, ScenarioSource, VehicleArg};
+use adapark_core::batch::ScenarioSource;
+
+use crate::convert::{episode_config, to_py, VehicleArg};
 use crate::errors::{Error, ErrorKind, Result};
 
 /// The per-tick trace of `ep` as columns of numpy arrays.

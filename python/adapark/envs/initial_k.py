@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from adapark import _config
+from adapark import _adapark, _config
 from adapark._adapark import InvalidConfigError
 from adapark.envs._base import NativeEnv
 
@@ -18,8 +18,9 @@ def action_bounds(eta_max: float, kwargs: dict[str, Any]) -> tuple[np.ndarray, n
     for key in ("action_mode", "ticks_per_step"):
         if key in kwargs:
             raise InvalidConfigError(f"InitialK-v0 does not take {key}")
-    k_lo, k_hi = _config.INITIAL_K_RANGE
-    return np.array([k_lo] * 3 + [0.0] * 3), np.array([k_hi] * 3 + [eta_max] * 3)
+    mode = _adapark.ACTION_MODES["initial_k"]
+    k_hi = mode["high"][:3]
+    return np.array(mode["low"]), np.array(k_hi + [eta_max] * 3)
 
 
 class InitialKEnv(NativeEnv):

@@ -6,24 +6,27 @@ from typing import Any
 
 import numpy as np
 
-from adapark import _config
+from adapark import _adapark, _config
 from adapark._adapark import InvalidConfigError
 from adapark.envs._base import NativeEnv
 
-ACTION_MODES = ("eta", "delta_k", "steer")
+#: The action modes of ``Parking-v0`` (``initial_k`` is ``InitialK-v0``'s).
+ACTION_MODES = tuple(
+    name for name, mode in _adapark.ACTION_MODES.items() if mode["agent"] and name != "initial_k"
+)
 
 
 def action_bounds(action_mode: str, eta_max: float) -> tuple[np.ndarray, np.ndarray]:
     """Bounds of the actions of ``Parking-v0`` in ``action_mode``."""
+    if action_mode not in ACTION_MODES:
+        raise InvalidConfigError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
+    mode = _adapark.ACTION_MODES[action_mode]
+    low, high = np.asarray(mode["low"]), np.asarray(mode["high"])
     if action_mode == "eta":
         if not (np.isfinite(eta_max) and 0.0 < eta_max <= 10.0):
             raise InvalidConfigError(f"eta_max must be in (0, 10], got {eta_max!r}")
-        return np.zeros(3), np.full(3, eta_max)
-    if action_mode == "delta_k":
-        return np.full(3, -_config.DELTA_K_MAX), np.full(3, _config.DELTA_K_MAX)
-    if action_mode == "steer":
-        return -np.ones(2), np.ones(2)
-    raise InvalidConfigError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
+        high = np.full(mode["dim"], eta_max)
+    return low, high
 
 
 class ParkingEnv(NativeEnv):

@@ -5,6 +5,20 @@
 //! are stepped on rayon's pool when there are at least
 //! [`PARALLEL_MIN_LANES`] of them.
 
+mod action_mode;
+mod codes;
+mod error;
+mod limits;
+mod scenario_source;
+
+pub use action_mode::{ActionBounds, ActionMode, DEFAULT_ETA_MAX, DELTA_K_MAX, INITIAL_K_RANGE};
+pub use codes::{outcome_code, reward_term_row, OUTCOME_NAMES, REWARD_TERM_NAMES};
+pub use error::BatchError;
+pub use limits::{
+    check_lane_memory, check_sizes, lane_bytes, LANE_BYTES, MAX_LANES, MAX_TICKS_PER_STEP,
+};
+pub use scenario_source::{redraw_seed, ScenarioSource, MAX_SCENARIO_DRAWS};
+
 use rayon::prelude::*;
 
 use crate::sim::{Control, Episode, Outcome, RewardTerms, SimError, OBS_SIZE};

@@ -12,5 +12,5 @@ pub use config::EpisodeConfig;
 pub use episode::{Control, Episode, Outcome, MAX_SUBSTEP_M};
 pub use error::SimError;
 pub use metrics::{Metrics, TraceRow};
-pub use observation::{OBS_NAMES, OBS_SIZE};
+pub use observation::{observation_bounds, K_OBS_MAX, OBS_NAMES, OBS_SIZE, SPEED_OBS_MAX};
 pub use reward::{RewardConfig, RewardTerms};

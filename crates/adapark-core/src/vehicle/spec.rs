@@ -38,6 +38,9 @@ pub const MAX_WIDTH_M: f64 = 4.0;
 /// Smallest body dimension accepted, metres.
 pub const MIN_DIMENSION_M: f64 = 0.3;
 
+/// Largest cruise speed a vehicle may have, metres per second.
+pub const MAX_CRUISE_SPEED_M_S: f64 = 10.0;
+
 impl VehicleSpec {
     /// Distance from the front axle to the front bumper, metres.
     pub fn front_overhang_m(&self) -> f64 {
@@ -136,11 +139,11 @@ impl VehicleSpec {
                 format!("must be positive, got {}", self.max_steer_rate_rad_s),
             ));
         }
-        if !(0.05..=10.0).contains(&self.cruise_speed_m_s) {
+        if !(0.05..=MAX_CRUISE_SPEED_M_S).contains(&self.cruise_speed_m_s) {
             return Err(VehicleError::new(
                 "cruise_speed_m_s",
                 format!(
-                    "must be between 0.05 and 10 m/s, got {}",
+                    "must be between 0.05 and {MAX_CRUISE_SPEED_M_S} m/s, got {}",
                     self.cruise_speed_m_s
                 ),
             ));
