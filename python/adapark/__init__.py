@@ -15,6 +15,7 @@ parking planner of Nakrani & Joshi (2021).
 
 from __future__ import annotations
 
+import json
 from typing import Any
 
 from gymnasium.envs.registration import register, registry
@@ -33,6 +34,7 @@ from adapark._adapark import (
     InvalidVehicleError,
     NativeBatch,
     __version__,
+    default_config_json,
     scenario_json,
     scenario_names,
     simulate,
@@ -70,8 +72,8 @@ def vehicle_presets() -> list[dict[str, Any]]:
     return _vehicle_presets()
 
 
-#: Steps after which the registered envs are truncated (the core's default ``max_ticks``).
-PARKING_MAX_EPISODE_STEPS = 2400
+#: Steps after which the registered envs are truncated (the core's default ``max_ticks``, 2400).
+PARKING_MAX_EPISODE_STEPS: int = json.loads(default_config_json())["max_ticks"]
 
 if "adapark/Parking-v0" not in registry:
     register(

@@ -9,7 +9,7 @@ import sys
 from collections.abc import Sequence
 from typing import Any
 
-from adapark import _adapark, _config
+from adapark import _adapark, _config, policy
 from adapark._adapark import AdaparkError, InvalidVehicleError
 
 
@@ -222,9 +222,7 @@ def _train_arguments(p: argparse.ArgumentParser) -> None:
     """The options of ``adapark train`` (see :class:`adapark.train.TrainConfig`)."""
     p.add_argument("--config", help="JSON or TOML file of TrainConfig fields (training/*.json)")
     p.add_argument("--name", help="run name (model file stem)")
-    p.add_argument(
-        "--kind", choices=("eta", "delta_k", "steer", "initial_k"), help="what the agent controls"
-    )
+    p.add_argument("--kind", choices=tuple(policy.KINDS), help="what the agent controls")
     p.add_argument("--algo", choices=("ppo", "sac"))
     p.add_argument("--timesteps", type=int, help="environment steps")
     p.add_argument("--num-envs", type=int, dest="num_envs", help="training lanes in all")

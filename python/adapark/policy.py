@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from adapark._adapark import InvalidConfigError
+from adapark._adapark import ACTION_MODES, InvalidConfigError
 from adapark._rescale import from_unit
 from adapark.baselines import observation_batch
 
@@ -37,12 +37,12 @@ SHIPPED_MODELS: dict[str, str] = {
     "learned-initial-k": "learned_initial_k",
 }
 
-#: What a model's ``kind`` (from its JSON) means: env id and action mode.
+#: What a model's ``kind`` (from its JSON) means: env id and action mode. The kinds are the
+#: agents' action modes of the core (``ACTION_MODES``); ``initial_k`` is ``InitialK-v0``'s.
 KINDS: dict[str, tuple[str, str]] = {
-    "eta": ("adapark/Parking-v0", "eta"),
-    "delta_k": ("adapark/Parking-v0", "delta_k"),
-    "steer": ("adapark/Parking-v0", "steer"),
-    "initial_k": ("adapark/InitialK-v0", "initial_k"),
+    name: ("adapark/InitialK-v0" if name == "initial_k" else "adapark/Parking-v0", name)
+    for name, mode in ACTION_MODES.items()
+    if mode["agent"]
 }
 
 
@@ -179,14 +179,15 @@ def load_policy(path: str | Path, device: str = "cpu") -> LearnedPolicy:
 
 
 def _kind_from_space(space: Any) -> str:
-    """The kind of a model without a JSON, from its action space."""
+    """The kind of a model without a JSON, from its action space: the kind of that dimension
+    (of those with one, the one whose bounds' sign matches: ``delta_k``'s go below 0)."""
     shape = tuple(space.shape)
-    if shape == (6,):
-        return "initial_k"
-    if shape == (2,):
-        return "steer"
-    if shape == (3,):
-        return "delta_k" if float(np.min(space.low)) < 0.0 else "eta"
+    fits = [k for k in KINDS if (ACTION_MODES[k]["dim"],) == shape]
+    if len(fits) > 1:
+        negative = float(np.min(space.low)) < 0.0
+        fits = [k for k in fits if (min(ACTION_MODES[k]["low"]) < 0.0) == negative]
+    if len(fits) == 1:
+        return fits[0]
     raise InvalidConfigError(f"cannot tell what a model with action shape {shape} controls")
 
 

@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from adapark.bench.episodes import METRIC_FIELDS
+from adapark.bench.statistics import OUTCOMES
 from adapark.bench.suites import SIZE_CLASSES, SUITES
 
 TABLE_COLUMNS = (
@@ -89,7 +90,7 @@ def write_outputs(out: Path, report: dict[str, Any]) -> None:
     (out / "bench.json").write_text(json.dumps(report, indent=1) + "\n")
     rows = report["rows"]
     fields = ["suite", "planner", "vehicle", "n"]
-    for o in ("parked", "collision", "timeout"):
+    for o in OUTCOMES:
         fields += [o, f"{o}_ci95_lo", f"{o}_ci95_hi"]
     fields += ["time_to_park_s", *METRIC_FIELDS]
     with (out / "bench.csv").open("w", newline="") as f:
@@ -97,7 +98,7 @@ def write_outputs(out: Path, report: dict[str, Any]) -> None:
         w.writeheader()
         for r in rows:
             flat = {k: r.get(k) for k in fields if k in r}
-            for o in ("parked", "collision", "timeout"):
+            for o in OUTCOMES:
                 flat[f"{o}_ci95_lo"], flat[f"{o}_ci95_hi"] = r[f"{o}_ci95"]
             w.writerow(flat)
     (out / "bench.md").write_text(markdown_report(report))

@@ -8,7 +8,11 @@ from typing import Any
 
 import numpy as np
 
+from adapark._adapark import OUTCOME_NAMES
 from adapark.bench.episodes import METRIC_FIELDS
+
+#: The outcomes of ended episodes, in the core's order (parked, collision, timeout).
+OUTCOMES: tuple[str, ...] = tuple(name for name in OUTCOME_NAMES if name != "running")
 
 
 def wilson(k: int, n: int, z: float = 1.959964) -> tuple[float, float]:
@@ -32,7 +36,7 @@ def aggregate(episodes: Iterable[dict[str, Any]], dt_s: float) -> list[dict[str,
     for (suite, planner, vehicle), eps in buckets.items():
         n = len(eps)
         row: dict[str, Any] = {"suite": suite, "planner": planner, "vehicle": vehicle, "n": n}
-        for outcome in ("parked", "collision", "timeout"):
+        for outcome in OUTCOMES:
             k = sum(e["outcome"] == outcome for e in eps)
             lo, hi = wilson(k, n)
             row[outcome] = k / n

@@ -18,7 +18,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from adapark import _config
-from adapark._adapark import CallOrderError, InvalidConfigError
+from adapark._adapark import MAX_LANES, CallOrderError, InvalidConfigError
 from adapark._guard import ExclusiveGuard
 from adapark.envs import initial_k, parking
 from adapark.envs._base import (
@@ -121,8 +121,10 @@ class NativeVectorEnv(VectorEnv):
         render_mode: str | None = None,
         frame_size: tuple[int, int] = (600, 600),
     ) -> None:
-        if not isinstance(num_envs, int | np.integer) or not 1 <= num_envs <= 1_000_000:
-            raise InvalidConfigError(f"num_envs must be an int in [1, 1000000], got {num_envs!r}")
+        if not isinstance(num_envs, int | np.integer) or not 1 <= num_envs <= MAX_LANES:
+            raise InvalidConfigError(
+                f"num_envs must be an int in [1, {MAX_LANES}], got {num_envs!r}"
+            )
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise InvalidConfigError(
                 f"render_mode must be None or one of {self.metadata['render_modes']} for a "
