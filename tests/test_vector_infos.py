@@ -3,7 +3,7 @@ what Gymnasium's ``VectorEnv._add_info`` builds lane by lane."""
 
 import gymnasium as gym
 import numpy as np
-from adapark.envs.vector import _grouped_info
+from adapark.envs._infos import grouped_info
 
 
 def lane_by_lane(env, values, lanes):
@@ -31,7 +31,7 @@ def assert_same(a, b):
 def grouped(env, values, lanes):
     mask = np.zeros(env.num_envs, dtype=np.bool_)
     mask[lanes] = True
-    return {"metrics": _grouped_info(values, lanes, env.num_envs), "_metrics": mask}
+    return {"metrics": grouped_info(values, lanes, env.num_envs), "_metrics": mask}
 
 
 def test_grouped_metrics_are_gymnasiums_lane_by_lane_infos():

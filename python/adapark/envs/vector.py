@@ -29,6 +29,7 @@ from adapark.envs._base import (
     draw_episode,
     native_spec,
 )
+from adapark.envs._infos import grouped_info, lane_mask
 
 _TIMEOUT = OUTCOME_NAMES.index("timeout")
 
@@ -41,41 +42,6 @@ def _autoreset_mode(mode: Any) -> AutoresetMode:
             f"autoreset_mode must be one of {[m.value for m in AutoresetMode]} "
             f"(or gymnasium.vector.AutoresetMode), got {mode!r}"
         ) from None
-
-
-def _lane_mask(lanes: list[int], n: int) -> np.ndarray:
-    mask = np.zeros(n, dtype=np.bool_)
-    mask[lanes] = True
-    return mask
-
-
-def _grouped_info(values: list[dict[str, Any]], lanes: list[int], n: int) -> dict[str, Any]:
-    """The info dicts ``values[k]`` of lanes ``lanes[k]`` (increasing), all with the same keys,
-    batched as Gymnasium's ``VectorEnv._add_info`` batches them lane by lane: per key an array
-    of ``n`` entries typed after the first lane's value (an object array for other values,
-    nested dicts batched alike) and its ``_key`` mask. One pass per key instead of one per lane
-    and key, which costs about 0.1 s when a thousand lanes end at once.
-    """
-    out: dict[str, Any] = {}
-    for key in values[0]:
-        column = [v[key] for v in values]
-        first = column[0]
-        array: Any
-        if isinstance(first, dict):
-            array = _grouped_info(column, lanes, n)
-        elif type(first) in (int, float, bool) or issubclass(type(first), np.number):
-            array = np.zeros(n, dtype=type(first))
-            array[lanes] = column
-        elif isinstance(first, np.ndarray):
-            array = np.zeros((n, *first.shape), dtype=first.dtype)
-            array[lanes] = column
-        else:
-            array = np.full(n, None, dtype=object)
-            for lane, value in zip(lanes, column, strict=True):
-                array[lane] = value
-        out[key] = array
-        out[f"_{key}"] = _lane_mask(lanes, n)
-    return out
 
 
 class NativeVectorEnv(VectorEnv):
@@ -299,10 +265,10 @@ class NativeVectorEnv(VectorEnv):
         lane_list = lanes.tolist()
         self._ended_metrics = {i: self._native.metrics(i) for i in lane_list}
         if lane_list:
-            infos["metrics"] = _grouped_info(
+            infos["metrics"] = grouped_info(
                 [self._ended_metrics[i] for i in lane_list], lane_list, self.num_envs
             )
-            infos["_metrics"] = _lane_mask(lane_list, self.num_envs)
+            infos["_metrics"] = lane_mask(lane_list, self.num_envs)
         return infos
 
     # -- Gymnasium API -----------------------------------------------------------------------
