@@ -6,7 +6,7 @@
 use std::sync::Arc;
 
 use adapark_core::control::{PlannerConfig, PlannerVariant};
-use adapark_core::sim::{Control, Episode, EpisodeConfig, Outcome};
+use adapark_core::sim::{Episode, EpisodeConfig, Outcome};
 use adapark_core::vehicle::all_presets;
 use adapark_core::world::{embedded, embedded_names};
 
@@ -34,9 +34,7 @@ fn main() {
                     };
                     let mut ep =
                         Episode::new(Arc::clone(&scenario), v.clone(), config, 0).expect("episode");
-                    while ep.outcome == Outcome::Running {
-                        ep.tick(Control::Planner(Default::default())).expect("tick");
-                    }
+                    ep.run_to_end().expect("tick");
                     let m = &ep.metrics;
                     if brief {
                         line += match (ep.outcome, m.stalled) {

@@ -6,7 +6,7 @@
 use std::sync::Arc;
 
 use adapark_core::control::{PlannerConfig, PlannerVariant};
-use adapark_core::sim::{Control, Episode, EpisodeConfig, Outcome};
+use adapark_core::sim::{Episode, EpisodeConfig};
 use adapark_core::vehicle::preset;
 use adapark_core::world::{load, GeneratorConfig};
 
@@ -40,9 +40,7 @@ fn main() {
         ..Default::default()
     };
     let mut ep = Episode::new(scenario, vehicle, config, 0).expect("episode");
-    while ep.outcome == Outcome::Running {
-        ep.tick(Control::Planner(Default::default())).expect("tick");
-    }
+    ep.run_to_end().expect("tick");
     for (i, r) in ep.trace.iter().enumerate() {
         if i % 5 == 0 || i + 1 == ep.trace.len() {
             println!(

@@ -6,12 +6,13 @@
 //! [`world`] (scenarios, obstacles, generator), [`sensors`] (12 ultrasonic
 //! sensors, eq. 1), [`fuzzy`] (Mamdani engine), [`control`] (parking
 //! controller, adaptive motion planner, decision module, eqs. 2-12), [`sim`]
-//! (one episode) and [`batch`] (many episodes). Units are SI throughout.
+//! (one episode), [`batch`] (many episodes) and [`render`] (frames). Units are SI throughout.
 #![warn(missing_docs)]
 
 pub mod batch;
 pub mod control;
 pub mod fuzzy;
+pub mod render;
 pub mod sensors;
 pub mod sim;
 pub mod vehicle;

@@ -4,7 +4,7 @@
 use std::sync::Arc;
 
 use adapark_core::control::{PlannerConfig, PlannerVariant};
-use adapark_core::sim::{Control, Episode, EpisodeConfig, Outcome};
+use adapark_core::sim::{Episode, EpisodeConfig};
 use adapark_core::vehicle::preset;
 use adapark_core::world::embedded;
 
@@ -24,8 +24,6 @@ pub fn run_with(scenario: &str, vehicle: &str, config: EpisodeConfig, seed: u64)
     let sc = Arc::new(embedded(scenario).expect("embedded scenario"));
     let v = preset(vehicle).expect("preset");
     let mut ep = Episode::new(sc, v, config, seed).expect("episode");
-    while ep.outcome == Outcome::Running {
-        ep.tick(Control::Planner(Default::default())).expect("tick");
-    }
+    ep.run_to_end().expect("tick");
     ep
 }

@@ -4,7 +4,7 @@
 use std::sync::Arc;
 
 use adapark_core::batch::Batch;
-use adapark_core::sim::{Control, Episode, EpisodeConfig, Outcome};
+use adapark_core::sim::{Episode, EpisodeConfig};
 use adapark_core::vehicle::preset;
 use adapark_core::world::GeneratorConfig;
 
@@ -22,9 +22,7 @@ fn episode(seed: u64) -> Episode {
 }
 
 fn finish(mut ep: Episode) -> Episode {
-    while ep.outcome == Outcome::Running {
-        ep.tick(Control::Planner(Default::default())).unwrap();
-    }
+    ep.run_to_end().unwrap();
     ep
 }
 

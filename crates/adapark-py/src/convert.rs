@@ -1,42 +1,15 @@
 //! Conversions between Python arguments and core types.
 
-use adapark_core::batch::{ScenarioSource, MAX_LANES, MAX_TICKS_PER_STEP};
-use adapark_core::sim::{Episode, EpisodeConfig};
-use adapark_core::vehicle::{preset, preset_names, VehicleSpec};
+use adapark_core::batch::{VehicleChoice, MAX_LANES, MAX_TICKS_PER_STEP};
+use adapark_core::render::episode_frame;
+use adapark_core::sim::{Episode, EpisodeConfig, TraceColumns};
+use adapark_core::vehicle::VehicleSpec;
+use numpy::prelude::*;
+use numpy::{PyArray1, PyArray3};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyBytes, PyDict, PyList, PyString};
 
 use crate::errors::{Error, ErrorKind, Result};
-
-/// Fails unless an episode of `vehicle` can start in `source` (the episode
-/// seeded 0; generated scenarios are drawn again as at any reset), with an
-/// error naming the vehicle and the scenario.
-pub fn check_fits(
-    source: &ScenarioSource,
-    vehicle: &VehicleArg,
-    config: &EpisodeConfig,
-) -> Result<Episode> {
-    vehicle
-        .spec()
-        .and_then(|spec| Ok(source.episode(0, spec, config.clone())?))
-        .map_err(|e| match e {
-            Error::Adapark {
-                kind: ErrorKind::Scenario,
-                message,
-            } => Error::new(
-                ErrorKind::Scenario,
-                format!(
-                    "vehicle {} does not fit {}: {message}",
-                    vehicle.describe(),
-                    source.label()
-                ),
-            ),
-            Error::Adapark { kind, message } => {
-                Error::new(kind, format!("vehicle {}: {message}", vehicle.describe()))
-            }
-            other => other,
-        })
-}
 
 /// A vehicle as Python gives it: a preset name, `(L, W)` in metres, or a
 /// full specification as JSON text.
@@ -48,47 +21,64 @@ pub enum VehicleArg {
     Dimensions(f64, f64),
 }
 
-impl VehicleArg {
-    /// The vehicle as an error message names it: the preset, `(L, W)` or
-    /// the name in a JSON specification.
-    pub fn describe(&self) -> String {
-        match self {
-            VehicleArg::Name(text) if text.trim_start().starts_with('{') => {
-                match serde_json::from_str::<serde_json::Value>(text)
-                    .ok()
-                    .and_then(|v| v.get("name").and_then(|n| n.as_str().map(str::to_string)))
-                {
-                    Some(name) => format!("{name:?} (a JSON specification)"),
-                    None => "given as a JSON specification".to_string(),
-                }
-            }
-            VehicleArg::Name(name) => format!("{name:?}"),
-            VehicleArg::Dimensions(l, w) => format!("({l:?}, {w:?})"),
+impl From<VehicleArg> for VehicleChoice {
+    fn from(v: VehicleArg) -> Self {
+        match v {
+            VehicleArg::Name(name) => VehicleChoice::Name(name),
+            VehicleArg::Dimensions(l, w) => VehicleChoice::Dimensions(l, w),
         }
     }
+}
 
-    /// The specification.
-    pub fn spec(&self) -> Result<VehicleSpec> {
-        match self {
-            VehicleArg::Name(text) if text.trim_start().starts_with('{') => {
-                let spec: VehicleSpec = serde_json::from_str(text).map_err(|e| {
-                    Error::new(ErrorKind::Vehicle, format!("vehicle JSON: {e}"))
-                })?;
-                spec.validate()?;
-                Ok(spec)
-            }
-            VehicleArg::Name(name) => preset(name).ok_or_else(|| {
-                Error::new(
-                    ErrorKind::Vehicle,
-                    format!(
-                        "unknown vehicle preset {name:?}; presets are: {} (or give (length_m, width_m))",
-                        preset_names().join(", ")
-                    ),
-                )
-            }),
-            VehicleArg::Dimensions(l, w) => Ok(VehicleSpec::from_length_width(*l, *w)?),
+impl From<&VehicleChoice> for VehicleArg {
+    fn from(v: &VehicleChoice) -> Self {
+        match v {
+            VehicleChoice::Name(name) => VehicleArg::Name(name.clone()),
+            VehicleChoice::Dimensions(l, w) => VehicleArg::Dimensions(*l, *w),
         }
     }
+}
+
+impl VehicleArg {
+    /// The specification (`VehicleChoice::spec`).
+    pub fn spec(&self) -> Result<VehicleSpec> {
+        Ok(VehicleChoice::from(self.clone()).spec()?)
+    }
+}
+
+/// The per-tick trace as columns of numpy arrays (`k` and `groups_m`
+/// ticks × 3).
+pub fn trace_dict(py: Python<'_>, t: TraceColumns) -> PyResult<Bound<'_, PyDict>> {
+    let d = PyDict::new(py);
+    let n = t.k.len();
+    let three = |rows: Vec<[f64; 3]>| {
+        let flat: Vec<f64> = rows.into_iter().flatten().collect();
+        PyArray1::from_vec(py, flat).reshape([n, 3])
+    };
+    d.set_item("time_s", PyArray1::from_vec(py, t.time_s))?;
+    d.set_item("x_m", PyArray1::from_vec(py, t.x_m))?;
+    d.set_item("y_m", PyArray1::from_vec(py, t.y_m))?;
+    d.set_item("heading_rad", PyArray1::from_vec(py, t.heading_rad))?;
+    d.set_item("steer_rad", PyArray1::from_vec(py, t.steer_rad))?;
+    d.set_item("speed_m_s", PyArray1::from_vec(py, t.speed_m_s))?;
+    d.set_item("k", three(t.k)?)?;
+    d.set_item("groups_m", three(t.groups_m)?)?;
+    d.set_item("avoiding", PyArray1::from_vec(py, t.avoiding))?;
+    Ok(d)
+}
+
+/// A frame of `ep` (`adapark_core::render`) as a `height × width × 3`
+/// uint8 array, drawn with the GIL released.
+pub fn frame_array<'py>(
+    py: Python<'py>,
+    ep: &Episode,
+    width: usize,
+    height: usize,
+) -> Result<Bound<'py, PyArray3<u8>>> {
+    let canvas = py
+        .detach(|| episode_frame(ep, width, height))
+        .map_err(|e| Error::new(ErrorKind::Config, e.to_string()))?;
+    Ok(PyArray1::from_vec(py, canvas.pixels).reshape([height, width, 3])?)
 }
 
 /// Parses an episode configuration from JSON text (missing fields take

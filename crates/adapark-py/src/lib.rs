@@ -1,6 +1,6 @@
 //! Python bindings of `adapark-core`, built by maturin as the private module
 //! `adapark._adapark`: conversions, the exception tree, GIL release and
-//! drawing. No simulation logic lives here; the public API and its user
+//! numpy buffers. No simulation logic lives here; the public API and its user
 //! documentation are the Python package `adapark`.
 #![warn(missing_docs)]
 
@@ -8,7 +8,6 @@ pub mod batch;
 pub mod convert;
 pub mod errors;
 pub mod fuzzy;
-pub mod render;
 pub mod simulate;
 
 use adapark_core::batch::{

@@ -1,47 +1,15 @@
 //! Whole episodes in one call, and the catalogue of presets and scenarios.
 
-use adapark_core::control::k_bounds;
-use adapark_core::sim::{Control, Episode, Outcome};
+use adapark_core::sim::Episode;
 use adapark_core::vehicle::{all_presets, preset_source};
 use adapark_core::world::{embedded_names, load, ConvexShape, GeneratorConfig, Scenario};
-use numpy::prelude::*;
-use numpy::{PyArray1, PyArray2, PyArray3};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use adapark_core::batch::ScenarioSource;
 
-use crate::convert::{episode_config, to_py, VehicleArg};
+use crate::convert::{episode_config, frame_array, to_py, trace_dict, VehicleArg};
 use crate::errors::{Error, ErrorKind, Result};
-
-/// The per-tick trace of `ep` as columns of numpy arrays.
-pub fn trace_dict<'py>(py: Python<'py>, ep: &Episode) -> PyResult<Bound<'py, PyDict>> {
-    let t = &ep.trace;
-    let d = PyDict::new(py);
-    let col = |f: &dyn Fn(&adapark_core::sim::TraceRow) -> f64| -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_vec(py, t.iter().map(f).collect())
-    };
-    d.set_item("time_s", col(&|r| r.time_s))?;
-    d.set_item("x_m", col(&|r| r.x_m))?;
-    d.set_item("y_m", col(&|r| r.y_m))?;
-    d.set_item("heading_rad", col(&|r| r.heading_rad))?;
-    d.set_item("steer_rad", col(&|r| r.steer_rad))?;
-    d.set_item("speed_m_s", col(&|r| r.speed_m_s))?;
-    let n = t.len();
-    let three = |f: &dyn Fn(&adapark_core::sim::TraceRow) -> [f64; 3]| {
-        let flat: Vec<f64> = t.iter().flat_map(f).collect();
-        PyArray1::from_vec(py, flat).reshape([n, 3])
-    };
-    let k: Bound<'py, PyArray2<f64>> = three(&|r| r.k)?;
-    d.set_item("k", k)?;
-    d.set_item("groups_m", three(&|r| r.groups_m)?)?;
-    let avoiding: Vec<bool> = t
-        .iter()
-        .map(|r| r.mode == adapark_core::control::Mode::Avoiding)
-        .collect();
-    d.set_item("avoiding", PyArray1::from_vec(py, avoiding))?;
-    Ok(d)
-}
 
 /// The bodies of the episode's world now, for plotting.
 fn bodies<'py>(py: Python<'py>, ep: &Episode) -> PyResult<Bound<'py, PyList>> {
@@ -98,32 +66,22 @@ pub fn simulate<'py>(
     let mut config = episode_config(&config_json)?;
     config.record_trace = true;
     let mut ep = source.episode(seed, vehicle.spec()?, config)?;
-    py.detach(|| -> Result<()> {
-        while ep.outcome == Outcome::Running {
-            ep.tick(Control::Planner(Default::default()))?;
-        }
-        Ok(())
-    })?;
+    py.detach(|| ep.run_to_end())?;
+    let summary = ep.summary();
     let d = PyDict::new(py);
-    let s = &ep.world.scenario;
-    d.set_item("outcome", ep.outcome.as_str())?;
+    d.set_item("outcome", summary.outcome.as_str())?;
     d.set_item("metrics", to_py(py, &ep.metrics)?)?;
-    d.set_item("trace", trace_dict(py, &ep)?)?;
-    d.set_item("vehicle", to_py(py, &ep.vehicle)?)?;
+    d.set_item("trace", trace_dict(py, ep.trace_columns())?)?;
+    d.set_item("vehicle", to_py(py, &summary.vehicle)?)?;
     d.set_item("config", to_py(py, &ep.config)?)?;
-    d.set_item("scenario", to_py(py, s.as_ref())?)?;
+    d.set_item("scenario", to_py(py, ep.world.scenario.as_ref())?)?;
     d.set_item("bodies", bodies(py, &ep)?)?;
-    let g = &ep.planner.parking.goal;
-    d.set_item("goal", (g.center_x, g.center_y, g.heading))?;
-    d.set_item("corners", ep.corners().map(|c| c.to_vec()).to_vec())?;
-    d.set_item(
-        "k_bounds",
-        k_bounds(ep.vehicle.length_m, ep.vehicle.width_m),
-    )?;
+    d.set_item("goal", summary.goal)?;
+    d.set_item("corners", summary.corners.map(|c| c.to_vec()).to_vec())?;
+    d.set_item("k_bounds", summary.k_bounds)?;
     d.set_item("seed", seed)?;
     if let Some((w, h)) = frame_size {
-        let frame: Bound<'py, PyArray3<u8>> = crate::batch::render_episode(py, &ep, w, h)?;
-        d.set_item("frame", frame)?;
+        d.set_item("frame", frame_array(py, &ep, w, h)?)?;
     }
     Ok(d)
 }

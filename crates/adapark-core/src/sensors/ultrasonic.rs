@@ -289,6 +289,18 @@ impl UltrasonicArray {
         }
     }
 
+    /// Where each sensor sits in the world (metres) for a body centred at
+    /// `center` (metres) whose heading has sine and cosine `sin_cos`.
+    pub fn mount_origins(&self, center: [f64; 2], sin_cos: (f64, f64)) -> [[f64; 2]; SENSOR_COUNT] {
+        let (s, c) = sin_cos;
+        self.offsets.map(|off| {
+            [
+                center[0] + c * off[0] - s * off[1],
+                center[1] + s * off[0] + c * off[1],
+            ]
+        })
+    }
+
     /// Reads all sensors for a body centred at `center` (metres) with
     /// `heading` (radians), writing metres into `out`.
     pub fn read<R: Rng>(

@@ -259,6 +259,11 @@ impl Episode {
         [self.pose.x + off * c, self.pose.y + off * s]
     }
 
+    /// The car's ultrasonic sensor array (its mounts and model).
+    pub fn sensors(&self) -> &UltrasonicArray {
+        &self.sensors
+    }
+
     /// Body-centre position, metres.
     #[inline]
     pub fn center(&self) -> [f64; 2] {

@@ -7,6 +7,7 @@ mod error;
 mod metrics;
 mod observation;
 mod reward;
+mod summary;
 
 pub use config::EpisodeConfig;
 pub use episode::{Control, Episode, Outcome, MAX_SUBSTEP_M};
@@ -14,3 +15,4 @@ pub use error::SimError;
 pub use metrics::{Metrics, TraceRow};
 pub use observation::{observation_bounds, K_OBS_MAX, OBS_NAMES, OBS_SIZE, SPEED_OBS_MAX};
 pub use reward::{RewardConfig, RewardTerms};
+pub use summary::{EpisodeSummary, TraceColumns};

@@ -2,8 +2,35 @@
 //! geometry (walls, obstacles, slot, path, sensor beams, footprint) into an
 //! RGB buffer. Presentation only: every position comes from the episode.
 
-use adapark_core::sim::Episode;
-use adapark_core::world::ConvexShape;
+use crate::sim::Episode;
+use crate::world::ConvexShape;
+
+/// Smallest frame side, pixels.
+pub const MIN_FRAME_PX: usize = 16;
+
+/// Largest frame side, pixels.
+pub const MAX_FRAME_PX: usize = 4096;
+
+/// A frame size outside [`MIN_FRAME_PX`]`..=`[`MAX_FRAME_PX`].
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("frame size must be within {MIN_FRAME_PX}..={MAX_FRAME_PX} pixels, got {width} × {height}")]
+pub struct FrameSizeError {
+    /// Width asked for, pixels.
+    pub width: usize,
+    /// Height asked for, pixels.
+    pub height: usize,
+}
+
+/// A frame of `ep` with its recorded path, `width × height` pixels; fails
+/// on a size outside [`MIN_FRAME_PX`]`..=`[`MAX_FRAME_PX`].
+pub fn episode_frame(ep: &Episode, width: usize, height: usize) -> Result<Canvas, FrameSizeError> {
+    let sizes = MIN_FRAME_PX..=MAX_FRAME_PX;
+    if !sizes.contains(&width) || !sizes.contains(&height) {
+        return Err(FrameSizeError { width, height });
+    }
+    let path: Vec<[f64; 2]> = ep.trace.iter().map(|r| [r.x_m, r.y_m]).collect();
+    Ok(frame(ep, &path, width, height))
+}
 
 /// An RGB colour.
 pub type Rgb = [u8; 3];
@@ -240,11 +267,11 @@ pub fn frame(ep: &Episode, path: &[[f64; 2]], width: usize, height: usize) -> Ca
     // reading; near readings redder.
     let c = ep.center();
     let (s, co) = ep.pose.heading.sin_cos();
-    let (hl, hw) = (0.5 * ep.vehicle.length_m, 0.5 * ep.vehicle.width_m);
-    let max_range = ep.config.sensors.max_range_m;
-    for (mount, reading) in ep.config.sensors.layout.iter().zip(ep.readings) {
-        let (ox, oy) = (mount.x_frac * hl, mount.y_frac * hw);
-        let origin = [c[0] + co * ox - s * oy, c[1] + s * ox + co * oy];
+    let hl = 0.5 * ep.vehicle.length_m;
+    let sensors = ep.sensors();
+    let max_range = sensors.config.max_range_m;
+    let origins = sensors.mount_origins(c, (s, co));
+    for ((mount, origin), reading) in sensors.config.layout.iter().zip(origins).zip(ep.readings) {
         let dir = ep.pose.heading + mount.angle_rad;
         let tip = [
             origin[0] + reading * dir.cos(),
@@ -260,7 +287,7 @@ pub fn frame(ep: &Episode, path: &[[f64; 2]], width: usize, height: usize) -> Ca
     }
 
     let corners = ep.corners();
-    let body_colour = if ep.mode == adapark_core::control::Mode::Avoiding {
+    let body_colour = if ep.mode == crate::control::Mode::Avoiding {
         CAR_AVOIDING
     } else {
         CAR
@@ -297,5 +324,20 @@ mod tests {
         d.fill_polygon(&[[-50.0, -50.0], [-40.0, -50.0], [-40.0, -40.0]], [9, 9, 9]);
         d.line([f64::NAN, 0.0], [1.0, 1.0], 2.0, [9, 9, 9]);
         assert!(!d.pixels.chunks(3).any(|p| p[0] == 9));
+    }
+
+    #[test]
+    fn frames_of_a_bad_size_are_refused() {
+        let ep = crate::sim::Episode::new(
+            std::sync::Arc::new(crate::world::load("paper-static").unwrap()),
+            crate::vehicle::preset("i20").unwrap(),
+            Default::default(),
+            0,
+        )
+        .unwrap();
+        let frame = episode_frame(&ep, 64, 48).unwrap();
+        assert_eq!(frame.pixels.len(), 64 * 48 * 3);
+        assert!(episode_frame(&ep, 8, 48).is_err());
+        assert!(episode_frame(&ep, 64, MAX_FRAME_PX + 1).is_err());
     }
 }
