@@ -56,8 +56,9 @@ pub fn scenario_json(data: &[u8]) {
 /// actions of any value (NaN, infinities, huge numbers included) and mode.
 #[allow(dead_code)]
 pub fn step_actions(data: &[u8]) {
-    use adapark_core::control::{k_bounds, Adaptation};
-    use adapark_core::sim::{Control, Episode, EpisodeConfig, Outcome, SimError, OBS_SIZE};
+    use adapark_core::batch::{ActionBounds, ActionMode, BatchError, DEFAULT_ETA_MAX};
+    use adapark_core::control::k_bounds;
+    use adapark_core::sim::{Episode, EpisodeConfig, Outcome, SimError, OBS_SIZE};
     use adapark_core::vehicle::VehicleSpec;
     use adapark_core::world::{embedded, embedded_names, GeneratorConfig};
 
@@ -121,15 +122,34 @@ pub fn step_actions(data: &[u8]) {
     let (lo, hi) = k_bounds(ep.vehicle.length_m, ep.vehicle.width_m);
     let mut obs = [0f32; OBS_SIZE];
     while !b.0.is_empty() {
-        let control = match b.byte() % 4 {
-            0 => Control::Planner(Adaptation::Configured),
-            1 => Control::Planner(Adaptation::Eta([b.action(), b.action(), b.action()])),
-            2 => Control::Planner(Adaptation::DeltaK([b.action(), b.action(), b.action()])),
-            _ => Control::Direct {
-                steer: b.action(),
-                speed: b.action(),
-            },
+        // The batch's own action path: a mode, a row of its dimension,
+        // clipped into the mode's default bounds or left unbounded (as a
+        // batch built without bounds), then the mode's control.
+        let modes = [
+            ActionMode::Planner,
+            ActionMode::Eta,
+            ActionMode::DeltaK,
+            ActionMode::Steer,
+        ];
+        let mode = modes[b.byte() as usize % modes.len()];
+        let row: Vec<f32> = (0..mode.dim()).map(|_| b.action() as f32).collect();
+        let bounds = if b.byte() % 2 == 0 {
+            let (lo, hi) = mode.default_bounds(DEFAULT_ETA_MAX);
+            let f = |v: Vec<f64>| v.into_iter().map(|x| x as f32).collect::<Vec<f32>>();
+            ActionBounds::new(mode, &f(lo), &f(hi))
+        } else {
+            ActionBounds::new(mode, &[], &[])
+        }
+        .expect("the default bounds and no bounds are valid");
+        let clipped = match bounds.clip(1, Some((&[1, mode.dim()], &row))) {
+            Ok(r) => r,
+            Err(BatchError::Action(_)) => {
+                assert!(row.iter().any(|v| !v.is_finite()), "a finite row {row:?} refused");
+                continue;
+            }
+            Err(e) => panic!("clip failed: {e}"),
         };
+        let control = mode.control(&clipped);
         let running = ep.outcome == Outcome::Running;
         match ep.tick(control) {
             Ok(terms) => {

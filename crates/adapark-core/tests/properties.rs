@@ -1,7 +1,10 @@
 //! Property tests of the core (proptest): for any valid generated scenario,
 //! vehicle, configuration and action sequence,
+//! - actions go through the batch's own path (`ActionBounds::clip`, then
+//!   `ActionMode::control`);
 //! - every observation is finite and within the bounds the environments
-//!   declare (`python/adapark/_config.py::observation_bounds`);
+//!   declare (`sim::observation_bounds`, which Python's
+//!   `_config.py::observation_bounds` calls);
 //! - K1..K3 stay within eq. (8), W/(2L) ≤ Ki ≤ L/W;
 //! - a tick that leaves the footprint touching a body ends the episode as a
 //!   collision, and an ended episode refuses further ticks;
@@ -14,7 +17,8 @@
 
 use std::sync::Arc;
 
-use adapark_core::control::{k_bounds, Adaptation};
+use adapark_core::batch::{ActionBounds, ActionMode, DEFAULT_ETA_MAX};
+use adapark_core::control::k_bounds;
 use adapark_core::sim::{
     Control, Episode, EpisodeConfig, Outcome, SimError, MAX_SUBSTEP_M, OBS_SIZE,
 };
@@ -24,19 +28,6 @@ use parry2d_f64::math::{Pose as PPose, Vector};
 use parry2d_f64::query;
 use parry2d_f64::shape::Cuboid;
 use proptest::prelude::*;
-
-/// Which kind of action drives the episode.
-#[derive(Debug, Clone, Copy)]
-enum Mode {
-    /// The planner with its configured η.
-    Planner,
-    /// η per group each tick.
-    Eta,
-    /// ΔK per group each tick.
-    DeltaK,
-    /// Steering and speed fractions.
-    Steer,
-}
 
 /// One generated case.
 #[derive(Debug, Clone)]
@@ -50,7 +41,10 @@ struct Case {
     noise_std_m: f64,
     dropout: f64,
     dt_s: f64,
-    mode: Mode,
+    mode: ActionMode,
+    /// Clip into the mode's default bounds (else unbounded, as a batch
+    /// built without bounds).
+    bounded: bool,
     /// Raw action values, three per tick (the steer mode uses two).
     actions: Vec<[f64; 3]>,
 }
@@ -87,12 +81,12 @@ fn generator() -> impl Strategy<Value = GeneratorConfig> {
         )
 }
 
-fn mode() -> impl Strategy<Value = Mode> {
+fn mode() -> impl Strategy<Value = ActionMode> {
     prop_oneof![
-        Just(Mode::Planner),
-        Just(Mode::Eta),
-        Just(Mode::DeltaK),
-        Just(Mode::Steer),
+        Just(ActionMode::Planner),
+        Just(ActionMode::Eta),
+        Just(ActionMode::DeltaK),
+        Just(ActionMode::Steer),
     ]
 }
 
@@ -115,7 +109,7 @@ fn case() -> impl Strategy<Value = Case> {
         (1.0f64..=7.0, 0.6f64..=2.6),
         (any::<bool>(), 0.0f64..=0.2, 0.0f64..=0.2),
         prop_oneof![3 => Just(0.05f64), 1 => 0.01f64..=0.5],
-        mode(),
+        (mode(), any::<bool>()),
         prop::collection::vec([value(), value(), value()], 1..400),
     )
         .prop_map(
@@ -126,7 +120,7 @@ fn case() -> impl Strategy<Value = Case> {
                 (length_m, width_m),
                 (reverse, noise_std_m, dropout),
                 dt_s,
-                mode,
+                (mode, bounded),
                 actions,
             )| Case {
                 generator,
@@ -139,23 +133,33 @@ fn case() -> impl Strategy<Value = Case> {
                 noise_std_m,
                 dropout,
                 dt_s,
+                // η of eq. (12) is a non-negative learning rate (m²): always
+                // within its bounds.
+                bounded: bounded || mode == ActionMode::Eta,
                 mode,
                 actions,
             },
         )
 }
 
-fn control(mode: Mode, a: [f64; 3]) -> Control {
-    match mode {
-        Mode::Planner => Control::Planner(Adaptation::Configured),
-        // η of eq. (12) is a non-negative learning rate (m²).
-        Mode::Eta => Control::Planner(Adaptation::Eta(a.map(|v| v.abs() * 0.01))),
-        Mode::DeltaK => Control::Planner(Adaptation::DeltaK(a)),
-        Mode::Steer => Control::Direct {
-            steer: a[0],
-            speed: a[1],
-        },
-    }
+/// The control of one action row through the batch's own path: clipped by
+/// `ActionBounds`, then `ActionMode::control`.
+fn control(c: &Case, a: [f64; 3]) -> Result<Control, TestCaseError> {
+    let dim = c.mode.dim();
+    let (low, high) = if c.bounded {
+        let (lo, hi) = c.mode.default_bounds(DEFAULT_ETA_MAX);
+        let f = |v: Vec<f64>| v.into_iter().map(|x| x as f32).collect::<Vec<f32>>();
+        (f(lo), f(hi))
+    } else {
+        (Vec::new(), Vec::new())
+    };
+    let bounds = ActionBounds::new(c.mode, &low, &high)
+        .map_err(|e| TestCaseError::fail(format!("bounds: {e}")))?;
+    let row: Vec<f32> = a[..dim].iter().map(|&v| v as f32).collect();
+    let clipped = bounds
+        .clip(1, Some((&[1, dim], &row)))
+        .map_err(|e| TestCaseError::fail(format!("clip: {e}")))?;
+    Ok(c.mode.control(&clipped))
 }
 
 /// The episode of a case, or `None` when its start overlaps an obstacle
@@ -185,28 +189,17 @@ fn episode(c: &Case) -> Result<Option<Episode>, TestCaseError> {
     }
 }
 
-/// Bounds of the observation as the environments declare them, in the
-/// float32 the observation is written in.
+/// Bounds of the observation as the environments declare them
+/// (`sim::observation_bounds`, the definition Python uses), in the float32
+/// the observation is written in.
 fn observation_bounds(ep: &Episode) -> ([f32; OBS_SIZE], [f32; OBS_SIZE]) {
-    let range = ep.config.sensors.max_range_m as f32;
-    let (l, w) = (ep.vehicle.length_m, ep.vehicle.width_m);
-    let k_max = 20f64.max(l / w) as f32;
     let world = &ep.world.scenario.world;
-    let diag = world.width_m.hypot(world.height_m) as f32;
-    let pi = std::f64::consts::PI as f32;
-    let mut low = [0f32; OBS_SIZE];
-    let mut high = [0f32; OBS_SIZE];
-    high[..15].fill(range);
-    high[15..18].fill(k_max);
-    high[18] = diag;
-    (low[19], high[19]) = (-pi, pi);
-    (low[20], high[20]) = (-pi, pi);
-    (low[21], high[21]) = (-10.0, 10.0);
-    (low[22], high[22]) = (-1.0, 1.0);
-    (low[23], high[23]) = (0.3, 20.0);
-    (low[24], high[24]) = (0.3, 4.0);
-    high[25] = 1.0;
-    (low, high)
+    let (low, high) = adapark_core::sim::observation_bounds(
+        ep.config.sensors.max_range_m,
+        [world.width_m, world.height_m],
+        ep.vehicle.length_m / ep.vehicle.width_m,
+    );
+    (low.map(|v| v as f32), high.map(|v| v as f32))
 }
 
 fn check_observation(ep: &Episode) -> Result<(), TestCaseError> {
@@ -331,7 +324,7 @@ fn run(c: &Case) -> Result<(), TestCaseError> {
     for a in &c.actions {
         let before = ep.clone();
         let terms = ep
-            .tick(control(c.mode, *a))
+            .tick(control(c, *a)?)
             .map_err(|e| TestCaseError::fail(format!("tick {}: {e}", before.ticks)))?;
         prop_assert!(
             [
@@ -355,7 +348,7 @@ fn run(c: &Case) -> Result<(), TestCaseError> {
             prop_assert!(terms.collision < 0.0 || ep.config.reward.collision == 0.0);
         }
         if ep.outcome != Outcome::Running {
-            let again = ep.tick(control(c.mode, *a));
+            let again = ep.tick(control(c, *a)?);
             prop_assert!(
                 matches!(again, Err(SimError::Finished { .. })),
                 "an ended episode ticked again: {again:?}"
@@ -405,7 +398,8 @@ fn full_speed_with_long_ticks_never_tunnels() {
                 noise_std_m: 0.0,
                 dropout: 0.0,
                 dt_s,
-                mode: Mode::Steer,
+                mode: ActionMode::Steer,
+                bounded: true,
                 actions: vec![[steer, if reverse { -1.0 } else { 1.0 }, 0.0]; 200],
             };
             run(&c)

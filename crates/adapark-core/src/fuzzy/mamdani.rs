@@ -431,8 +431,10 @@ mod tests {
         assert!(e.fired && (e.output - 0.5).abs() < 1e-12);
     }
 
+    /// The check is compiled into debug builds and into these unit tests
+    /// (`cfg(test)`), so it runs under `cargo test --release` too; a release
+    /// library (benches, examples, the wheel) does not carry it.
     #[test]
-    #[cfg(debug_assertions)]
     #[should_panic(expected = "rules changed after the EvalScratch was built")]
     fn stale_scratch_is_caught_in_debug_builds() {
         let mut sys = identity_system(Defuzzifier::CentroidExact);

@@ -130,7 +130,10 @@ struct RuleTables {
     leaves: Vec<(usize, usize)>,
     leaf_rules: Vec<(usize, f64)>,
     /// The rules indexed, to catch edits after indexing in debug builds.
-    #[cfg(debug_assertions)]
+    /// The rules as built, for the check of [`fits`](Self::fits): kept in
+    /// debug builds and in the unit tests (also in release, so the check
+    /// is tested there), not in a release library.
+    #[cfg(any(debug_assertions, test))]
     rules: Vec<Rule>,
 }
 
@@ -200,7 +203,7 @@ impl RuleIndex {
                 tables,
                 leaves,
                 leaf_rules,
-                #[cfg(debug_assertions)]
+                #[cfg(any(debug_assertions, test))]
                 rules: rules.to_vec(),
             }),
             frontier: vec![(0, 0.0); widest],
@@ -209,7 +212,8 @@ impl RuleIndex {
     }
 
     /// Whether the index was built for variables and rules of this shape (term counts, number of
-    /// output terms and of rules). Debug builds also check that the rules are the same.
+    /// output terms and of rules). Debug builds (and the unit tests, release included) also check
+    /// that the rules are the same.
     pub(crate) fn fits(
         &self,
         inputs: &[LinguisticVariable],
@@ -224,8 +228,8 @@ impl RuleIndex {
                 .iter()
                 .zip(&t.term_counts)
                 .all(|(v, &n)| v.terms.len() == n);
-        #[cfg(debug_assertions)]
-        debug_assert!(
+        #[cfg(any(debug_assertions, test))]
+        assert!(
             !fits || t.rules == rules,
             "the rules changed after the EvalScratch was built; rebuild it with EvalScratch::new"
         );
