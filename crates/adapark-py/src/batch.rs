@@ -53,20 +53,6 @@ impl From<&LaneRecord> for LaneState {
     }
 }
 
-/// The constructor arguments, kept for pickling.
-#[derive(Debug, Clone, IntoPyObject)]
-struct Args {
-    num_lanes: usize,
-    scenario: String,
-    vehicle: VehicleArg,
-    config_json: String,
-    action_mode: String,
-    action_low: Vec<f32>,
-    action_high: Vec<f32>,
-    ticks_per_step: u32,
-    generator: Option<String>,
-}
-
 /// A batch of parking episodes stepped together in Rust.
 ///
 /// Observations, rewards, termination flags and reward terms are written
@@ -74,7 +60,8 @@ struct Args {
 /// overwritten by the next call, so copy what you keep.
 #[pyclass(module = "adapark._adapark")]
 pub struct NativeBatch {
-    args: Args,
+    /// The constructor's arguments, for pickling.
+    args: Py<PyTuple>,
     engine: BatchEngine,
     obs: Py<PyArray2<f32>>,
     rewards: Py<PyArray1<f32>>,
@@ -108,20 +95,45 @@ impl Borrowed<'_> {
 }
 
 impl NativeBatch {
-    fn build(py: Python<'_>, args: Args) -> Result<Self> {
-        let mode = ActionMode::parse(&args.action_mode)?;
-        let bounds = ActionBounds::new(mode, &args.action_low, &args.action_high)?;
-        let source = ScenarioSource::parse(&args.scenario, args.generator.as_deref())?;
-        let config = episode_config(&args.config_json)?;
+    #[allow(clippy::too_many_arguments)]
+    fn build(
+        py: Python<'_>,
+        num_lanes: usize,
+        scenario: String,
+        vehicle: VehicleArg,
+        config_json: String,
+        action_mode: String,
+        action_low: Vec<f32>,
+        action_high: Vec<f32>,
+        ticks_per_step: u32,
+        generator: Option<String>,
+    ) -> Result<Self> {
+        let mode = ActionMode::parse(&action_mode)?;
+        let bounds = ActionBounds::new(mode, &action_low, &action_high)?;
+        let source = ScenarioSource::parse(&scenario, generator.as_deref())?;
+        let config = episode_config(&config_json)?;
         let engine = BatchEngine::new(BatchSettings {
-            num_lanes: args.num_lanes,
+            num_lanes,
             source,
             config,
             bounds,
-            ticks_per_step: args.ticks_per_step,
-            vehicle: args.vehicle.clone().into(),
+            ticks_per_step,
+            vehicle: vehicle.clone().into(),
         })?;
-        let n = args.num_lanes;
+        let args = (
+            num_lanes,
+            scenario,
+            vehicle,
+            config_json,
+            action_mode,
+            action_low,
+            action_high,
+            ticks_per_step,
+            generator,
+        )
+            .into_pyobject(py)?
+            .unbind();
+        let n = num_lanes;
         Ok(NativeBatch {
             engine,
             obs: PyArray2::zeros(py, [n, OBS_SIZE], false).unbind(),
@@ -190,7 +202,7 @@ impl NativeBatch {
     /// An independent copy: same episodes, new output arrays.
     fn duplicate(&self, py: Python<'_>) -> PyResult<Self> {
         Ok(NativeBatch {
-            args: self.args.clone(),
+            args: self.args.clone_ref(py),
             engine: self.engine.clone(),
             obs: copy_array(py, &self.obs)?,
             rewards: copy_array(py, &self.rewards)?,
@@ -266,46 +278,40 @@ impl NativeBatch {
     ) -> Result<Self> {
         Self::build(
             py,
-            Args {
-                num_lanes,
-                scenario,
-                vehicle,
-                config_json,
-                action_mode,
-                action_low,
-                action_high,
-                ticks_per_step,
-                generator,
-            },
+            num_lanes,
+            scenario,
+            vehicle,
+            config_json,
+            action_mode,
+            action_low,
+            action_high,
+            ticks_per_step,
+            generator,
         )
     }
 
     /// Number of lanes.
     #[getter]
     fn num_lanes(slf: &Bound<'_, Self>) -> Result<usize> {
-        let this = shared(slf)?;
-        Ok(this.args.num_lanes)
+        Ok(shared(slf)?.engine.settings().num_lanes)
     }
 
     /// The action mode's name.
     #[getter]
     fn action_mode(slf: &Bound<'_, Self>) -> Result<String> {
-        let this = shared(slf)?;
-        Ok(this.args.action_mode.clone())
+        Ok(shared(slf)?.engine.mode().name().to_string())
     }
 
     /// Values per action row.
     #[getter]
     fn action_dim(slf: &Bound<'_, Self>) -> Result<usize> {
-        let this = shared(slf)?;
-        Ok(this.engine.mode().dim())
+        Ok(shared(slf)?.engine.mode().dim())
     }
 
     /// Control ticks per step.
     #[getter]
     fn ticks_per_step(slf: &Bound<'_, Self>) -> Result<u32> {
-        let this = shared(slf)?;
-        Ok(this.args.ticks_per_step)
+        Ok(shared(slf)?.engine.settings().ticks_per_step)
     }
 
     /// The episode configuration in force, as JSON.
@@ -318,43 +324,37 @@ impl NativeBatch {
     /// Observations, lanes × 26 float32 (see `OBS_NAMES`).
     #[getter]
     fn observations<'py>(slf: &Bound<'py, Self>) -> Result<Bound<'py, PyArray2<f32>>> {
-        let this = shared(slf)?;
-        Ok(this.obs.bind(slf.py()).clone())
+        Ok(shared(slf)?.obs.bind(slf.py()).clone())
     }
 
     /// Rewards of the last step, float32 per lane.
     #[getter]
     fn rewards<'py>(slf: &Bound<'py, Self>) -> Result<Bound<'py, PyArray1<f32>>> {
-        let this = shared(slf)?;
-        Ok(this.rewards.bind(slf.py()).clone())
+        Ok(shared(slf)?.rewards.bind(slf.py()).clone())
     }
 
     /// Lanes that ended by parking or collision at the last step.
     #[getter]
     fn terminated<'py>(slf: &Bound<'py, Self>) -> Result<Bound<'py, PyArray1<bool>>> {
-        let this = shared(slf)?;
-        Ok(this.terminated.bind(slf.py()).clone())
+        Ok(shared(slf)?.terminated.bind(slf.py()).clone())
     }
 
     /// Lanes that ended by timeout at the last step.
     #[getter]
     fn truncated<'py>(slf: &Bound<'py, Self>) -> Result<Bound<'py, PyArray1<bool>>> {
-        let this = shared(slf)?;
-        Ok(this.truncated.bind(slf.py()).clone())
+        Ok(shared(slf)?.truncated.bind(slf.py()).clone())
     }
 
     /// Reward terms of the last step, lanes × 5 float64 (`REWARD_TERM_NAMES`).
     #[getter]
     fn reward_terms<'py>(slf: &Bound<'py, Self>) -> Result<Bound<'py, PyArray2<f64>>> {
-        let this = shared(slf)?;
-        Ok(this.terms.bind(slf.py()).clone())
+        Ok(shared(slf)?.terms.bind(slf.py()).clone())
     }
 
     /// Outcome of each lane after the last call, a code of `OUTCOME_NAMES`.
     #[getter]
     fn outcome_codes<'py>(slf: &Bound<'py, Self>) -> Result<Bound<'py, PyArray1<u8>>> {
-        let this = shared(slf)?;
-        Ok(this.codes.bind(slf.py()).clone())
+        Ok(shared(slf)?.codes.bind(slf.py()).clone())
     }
 
     #[pyo3(signature = (seeds, lanes = None, vehicles = None))]
@@ -513,19 +513,7 @@ impl NativeBatch {
         let py = slf.py();
         let this = shared(slf)?;
         let cls: Bound<'py, PyType> = py.get_type::<NativeBatch>();
-        let a = this.args.clone();
-        let args = (
-            a.num_lanes,
-            a.scenario,
-            a.vehicle,
-            a.config_json,
-            a.action_mode,
-            a.action_low,
-            a.action_high,
-            a.ticks_per_step,
-            a.generator,
-        )
-            .into_pyobject(py)?;
+        let args = this.args.bind(py).clone();
         let state: Vec<LaneState> = this.engine.records().iter().map(Into::into).collect();
         let state = state.into_pyobject(py)?;
         PyTuple::new(py, [cls.into_any(), args.into_any(), state.into_any()])

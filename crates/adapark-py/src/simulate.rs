@@ -1,8 +1,7 @@
 //! Whole episodes in one call, and the catalogue of presets and scenarios.
 
-use adapark_core::sim::Episode;
 use adapark_core::vehicle::{all_presets, preset_source};
-use adapark_core::world::{embedded_names, load, ConvexShape, GeneratorConfig, Scenario};
+use adapark_core::world::{embedded_names, load, GeneratorConfig, Scenario};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -10,37 +9,6 @@ use adapark_core::batch::ScenarioSource;
 
 use crate::convert::{episode_config, frame_array, to_py, trace_dict, VehicleArg};
 use crate::errors::{Error, ErrorKind, Result};
-
-/// The bodies of the episode's world now, for plotting.
-fn bodies<'py>(py: Python<'py>, ep: &Episode) -> PyResult<Bound<'py, PyList>> {
-    let list = PyList::empty(py);
-    for body in &ep.world.bodies {
-        let d = PyDict::new(py);
-        match &body.shape {
-            ConvexShape::Polygon { vertices, .. } => {
-                d.set_item("kind", "polygon")?;
-                d.set_item(
-                    "points",
-                    vertices.iter().map(|v| v.to_vec()).collect::<Vec<_>>(),
-                )?;
-            }
-            ConvexShape::Circle { center, radius } => {
-                d.set_item("kind", "circle")?;
-                d.set_item("center", center.to_vec())?;
-                d.set_item("radius", *radius)?;
-            }
-        }
-        let name = body
-            .obstacle
-            .map(|i| ep.world.scenario.obstacles[i].name.clone());
-        d.set_item("obstacle", body.obstacle.is_some())?;
-        d.set_item("name", name.unwrap_or_else(|| "wall".into()))?;
-        d.set_item("active", body.active)?;
-        d.set_item("moving", body.moving)?;
-        list.append(d)?;
-    }
-    Ok(list)
-}
 
 /// Runs one episode to its end under the planner and returns everything
 /// about it; see the stub file for the keys.
@@ -75,7 +43,7 @@ pub fn simulate<'py>(
     d.set_item("vehicle", to_py(py, &summary.vehicle)?)?;
     d.set_item("config", to_py(py, &ep.config)?)?;
     d.set_item("scenario", to_py(py, ep.world.scenario.as_ref())?)?;
-    d.set_item("bodies", bodies(py, &ep)?)?;
+    d.set_item("bodies", to_py(py, &ep.body_summaries())?)?;
     d.set_item("goal", summary.goal)?;
     d.set_item("corners", summary.corners.map(|c| c.to_vec()).to_vec())?;
     d.set_item("k_bounds", summary.k_bounds)?;

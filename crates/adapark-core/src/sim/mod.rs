@@ -15,4 +15,4 @@ pub use error::SimError;
 pub use metrics::{Metrics, TraceRow};
 pub use observation::{observation_bounds, K_OBS_MAX, OBS_NAMES, OBS_SIZE, SPEED_OBS_MAX};
 pub use reward::{RewardConfig, RewardTerms};
-pub use summary::{EpisodeSummary, TraceColumns};
+pub use summary::{BodyOutline, BodySummary, EpisodeSummary, TraceColumns};

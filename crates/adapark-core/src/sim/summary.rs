@@ -6,6 +6,7 @@ use serde::Serialize;
 use super::{Episode, Outcome};
 use crate::control::{k_bounds, Mode};
 use crate::vehicle::VehicleSpec;
+use crate::world::ConvexShape;
 
 /// An episode's state now.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -59,7 +60,67 @@ pub struct TraceColumns {
     pub avoiding: Vec<bool>,
 }
 
+/// The outline of a body, for plotting.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum BodyOutline {
+    /// A convex polygon.
+    Polygon {
+        /// Vertices, counter-clockwise, metres.
+        points: Vec<[f64; 2]>,
+    },
+    /// A disc.
+    Circle {
+        /// Centre, metres.
+        center: [f64; 2],
+        /// Radius, metres.
+        radius: f64,
+    },
+}
+
+/// A body of the world now (wall or obstacle), for plotting.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BodySummary {
+    /// Its outline (`kind` and the fields of that kind).
+    #[serde(flatten)]
+    pub outline: BodyOutline,
+    /// An obstacle of the scenario (else a wall).
+    pub obstacle: bool,
+    /// The obstacle's name, or `"wall"`.
+    pub name: String,
+    /// Present now (an obstacle may appear later).
+    pub active: bool,
+    /// It moves.
+    pub moving: bool,
+}
+
 impl Episode {
+    /// The bodies of the world now, in the world's order.
+    pub fn body_summaries(&self) -> Vec<BodySummary> {
+        self.world
+            .bodies
+            .iter()
+            .map(|body| BodySummary {
+                outline: match &body.shape {
+                    ConvexShape::Polygon { vertices, .. } => BodyOutline::Polygon {
+                        points: vertices.clone(),
+                    },
+                    ConvexShape::Circle { center, radius } => BodyOutline::Circle {
+                        center: *center,
+                        radius: *radius,
+                    },
+                },
+                obstacle: body.obstacle.is_some(),
+                name: body
+                    .obstacle
+                    .map(|i| self.world.scenario.obstacles[i].name.clone())
+                    .unwrap_or_else(|| "wall".into()),
+                active: body.active,
+                moving: body.moving,
+            })
+            .collect()
+    }
+
     /// The episode's state now.
     pub fn summary(&self) -> EpisodeSummary {
         let goal = &self.planner.parking.goal;
@@ -132,5 +193,12 @@ mod tests {
         assert_eq!(t.x_m.len(), ep.trace.len());
         assert_eq!(t.k.len(), t.avoiding.len());
         assert!(ep.run_to_end().is_ok());
+        let bodies = ep.body_summaries();
+        assert_eq!(bodies.len(), ep.world.bodies.len());
+        let json = serde_json::to_value(&bodies[0]).unwrap();
+        assert!(
+            json.get("kind").is_some() && json.get("name").is_some(),
+            "{json}"
+        );
     }
 }
