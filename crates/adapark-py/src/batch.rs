@@ -95,57 +95,6 @@ impl Borrowed<'_> {
 }
 
 impl NativeBatch {
-    #[allow(clippy::too_many_arguments)]
-    fn build(
-        py: Python<'_>,
-        num_lanes: usize,
-        scenario: String,
-        vehicle: VehicleArg,
-        config_json: String,
-        action_mode: String,
-        action_low: Vec<f32>,
-        action_high: Vec<f32>,
-        ticks_per_step: u32,
-        generator: Option<String>,
-    ) -> Result<Self> {
-        let mode = ActionMode::parse(&action_mode)?;
-        let bounds = ActionBounds::new(mode, &action_low, &action_high)?;
-        let source = ScenarioSource::parse(&scenario, generator.as_deref())?;
-        let config = episode_config(&config_json)?;
-        let engine = BatchEngine::new(BatchSettings {
-            num_lanes,
-            source,
-            config,
-            bounds,
-            ticks_per_step,
-            vehicle: vehicle.clone().into(),
-        })?;
-        let args = (
-            num_lanes,
-            scenario,
-            vehicle,
-            config_json,
-            action_mode,
-            action_low,
-            action_high,
-            ticks_per_step,
-            generator,
-        )
-            .into_pyobject(py)?
-            .unbind();
-        let n = num_lanes;
-        Ok(NativeBatch {
-            engine,
-            obs: PyArray2::zeros(py, [n, OBS_SIZE], false).unbind(),
-            rewards: PyArray1::zeros(py, n, false).unbind(),
-            terminated: PyArray1::zeros(py, n, false).unbind(),
-            truncated: PyArray1::zeros(py, n, false).unbind(),
-            terms: PyArray2::zeros(py, [n, REWARD_TERM_NAMES.len()], false).unbind(),
-            codes: PyArray1::zeros(py, n, false).unbind(),
-            args,
-        })
-    }
-
     /// The output arrays, borrowed writeable.
     fn borrow<'py>(&self, py: Python<'py>) -> Result<Borrowed<'py>> {
         Ok(Borrowed {
@@ -276,8 +225,19 @@ impl NativeBatch {
         #[pyo3(from_py_with = convert::ticks_per_step_arg)] ticks_per_step: u32,
         generator: Option<String>,
     ) -> Result<Self> {
-        Self::build(
-            py,
+        let mode = ActionMode::parse(&action_mode)?;
+        let bounds = ActionBounds::new(mode, &action_low, &action_high)?;
+        let source = ScenarioSource::parse(&scenario, generator.as_deref())?;
+        let config = episode_config(&config_json)?;
+        let engine = BatchEngine::new(BatchSettings {
+            num_lanes,
+            source,
+            config,
+            bounds,
+            ticks_per_step,
+            vehicle: vehicle.clone().into(),
+        })?;
+        let args = (
             num_lanes,
             scenario,
             vehicle,
@@ -288,6 +248,19 @@ impl NativeBatch {
             ticks_per_step,
             generator,
         )
+            .into_pyobject(py)?
+            .unbind();
+        let n = num_lanes;
+        Ok(NativeBatch {
+            engine,
+            obs: PyArray2::zeros(py, [n, OBS_SIZE], false).unbind(),
+            rewards: PyArray1::zeros(py, n, false).unbind(),
+            terminated: PyArray1::zeros(py, n, false).unbind(),
+            truncated: PyArray1::zeros(py, n, false).unbind(),
+            terms: PyArray2::zeros(py, [n, REWARD_TERM_NAMES.len()], false).unbind(),
+            codes: PyArray1::zeros(py, n, false).unbind(),
+            args,
+        })
     }
 
     /// Number of lanes.
