@@ -38,6 +38,22 @@ def add_arguments(p: Any) -> None:
     p.add_argument("--no-plots", action="store_true")
     p.add_argument("--no-progress", action="store_true")
     p.add_argument("--json", action="store_true", help="print the report as JSON")
+    p.add_argument(
+        "--ray",
+        nargs="?",
+        const="local",
+        default=None,
+        metavar="ADDRESS",
+        help="run the episodes as Ray tasks: alone, on a local Ray instance; 'auto' or "
+        "HOST:PORT joins a running cluster (needs the ray extra)",
+    )
+    p.add_argument(
+        "--ray-cpus",
+        type=int,
+        default=None,
+        dest="ray_cpus",
+        help="CPUs of the local Ray instance that --ray alone starts (default: all)",
+    )
 
 
 def config_from_args(args: Any) -> BenchConfig:
@@ -80,7 +96,16 @@ def run_cli(args: Any) -> int:
     def log(msg: str) -> None:
         print(msg, file=sys.stderr)
 
-    report = run(config, log)
+    executor = None
+    if args.ray is not None:
+        from adapark.distributed import RayExecutor
+
+        if args.ray_cpus is not None and args.ray_cpus < 1:
+            raise InvalidConfigError(f"--ray-cpus must be >= 1, got {args.ray_cpus}")
+        address = None if args.ray == "local" else args.ray
+        executor = RayExecutor(address, num_cpus=args.ray_cpus)
+        log(f"ray: {executor.cluster_cpus} CPUs ({args.ray if address else 'local instance'})")
+    report = run(config, log, executor)
     if args.json:
         print(json.dumps(report))
     else:

@@ -6,24 +6,36 @@ from __future__ import annotations
 import json
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
 from adapark import _adapark
 from adapark.bench.config import BenchConfig
-from adapark.bench.episodes import episode_rows, run_group
-from adapark.bench.planners import resolve_planners
+from adapark.bench.episodes import episode_rows
+from adapark.bench.jobs import Job, PortablePlanner, make_jobs, run_job
+from adapark.bench.planners import Planner, resolve_planners
 from adapark.bench.plots import write_plots
 from adapark.bench.report import write_episodes_csv, write_outputs
 from adapark.bench.statistics import aggregate
-from adapark.bench.suites import SUITES, build_suites, vehicle_order
-from adapark.bench.tuning import ETA_SWEEP, tune_eta
+from adapark.bench.suites import SUITES, Group, build_suites, vehicle_order
+from adapark.bench.tuning import tune_eta, tuning_jobs
+from adapark.distributed.executor import Executor, LocalExecutor
 
 
-def run(config: BenchConfig, log: Callable[[str], None] | None = None) -> dict[str, Any]:
-    """Runs the benchmark; returns the report (also written to ``config.out_dir``)."""
+def run(
+    config: BenchConfig,
+    log: Callable[[str], None] | None = None,
+    executor: Executor | None = None,
+) -> dict[str, Any]:
+    """Runs the benchmark; returns the report (also written to ``config.out_dir``).
+
+    The episodes run as :mod:`adapark.bench.jobs` on ``executor``: this process by default, or
+    a :class:`adapark.distributed.RayExecutor`; the report is the same either way.
+    """
     started = time.perf_counter()
+    if executor is None:
+        executor = LocalExecutor()
     try:
         import torch
 
@@ -35,20 +47,18 @@ def run(config: BenchConfig, log: Callable[[str], None] | None = None) -> dict[s
     bar = _progress(config.progress)
     tuning = None
     if need_tuning:
-        bar.reset(total=len(ETA_SWEEP), desc="η sweep")
-        tuning = tune_eta(config, bar.tick)
+        bar.reset(total=len(tuning_jobs(config)[0]), desc="η sweep")
+        tuning = tune_eta(config, bar.tick, executor=executor)
     planners, notes = resolve_planners(config, tuning)
     for note in notes:
         if log:
             log(note)
-    episodes: list[dict[str, Any]] = []
-    bar.reset(total=len(groups) * len(planners), desc="episodes")
-    for planner in planners:
-        for g in groups:
-            outcomes, metrics, _ = run_group(g, planner, config.sensor_noise)
-            episodes.extend(episode_rows(g, planner, outcomes, metrics))
-            bar.tick()
+    jobs = make_jobs(groups, len(planners), config.sensor_noise)
+    portable = [PortablePlanner.of(p) for p in planners]
+    bar.reset(total=len(jobs), desc="episodes")
+    results = executor.map(run_job, jobs, portable, bar.tick)
     bar.close()
+    episodes = _gather(jobs, results, planners)
     dt_s = float(json.loads(_adapark.default_config_json())["dt_s"])
     rows = aggregate(episodes, dt_s)
     order = {p.name: i for i, p in enumerate(planners)}
@@ -74,6 +84,26 @@ def run(config: BenchConfig, log: Callable[[str], None] | None = None) -> dict[s
     report["wall_time_s"] = round(time.perf_counter() - started, 1)
     write_outputs(out, report)
     return report
+
+
+def _gather(
+    jobs: Sequence[Job],
+    results: Sequence[tuple[list[str], list[dict[str, Any]]]],
+    planners: Sequence[Planner],
+) -> list[dict[str, Any]]:
+    """Episode rows of every (planner, group), lanes in order, from the jobs' results."""
+    by_key: dict[tuple[int, int], tuple[list[str], list[dict[str, Any]]]] = {}
+    groups: dict[int, Group] = {}
+    for job, (outcomes, metrics) in zip(jobs, results, strict=True):
+        key = (job.planner, id(job.group))
+        groups[id(job.group)] = job.group
+        o, m = by_key.setdefault(key, ([], []))
+        o.extend(outcomes)
+        m.extend(metrics)
+    rows: list[dict[str, Any]] = []
+    for (p, gid), (outcomes, metrics) in by_key.items():
+        rows.extend(episode_rows(groups[gid], planners[p], outcomes, metrics))
+    return rows
 
 
 class _Bar:

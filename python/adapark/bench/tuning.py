@@ -7,24 +7,26 @@ so that the heuristic gets its best chance.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from adapark._adapark import DEFAULT_ETA
 from adapark.bench.config import BenchConfig
-from adapark.bench.episodes import run_group
-from adapark.bench.planners import Planner
+from adapark.bench.jobs import Job, PortablePlanner, make_jobs, run_job
 from adapark.bench.suites import TUNING_SEED0, Group, presets
+
+if TYPE_CHECKING:
+    from adapark.distributed import Executor
 
 #: η of the sweep behind ``tuned-adaptive``, m² (multiples of DEFAULT_ETA, and 0).
 ETA_SWEEP = tuple(round(f * DEFAULT_ETA, 6) for f in (0.0, 0.25, 0.5, 1.0, 2.0, 3.0, 5.0))
 
 
-def tune_eta(config: BenchConfig, tick: Callable[[], None] | None = None) -> dict[str, Any]:
-    """Success rate of each η of :data:`ETA_SWEEP` on tuning seeds; the best η."""
+def tuning_groups(config: BenchConfig) -> list[Group]:
+    """The sweep's episodes: ``tuning_episodes`` tuning seeds per preset and direction."""
     from adapark.train import TRAIN_GENERATOR
 
     names = presets()
-    groups = [
+    return [
         Group(
             "tuning",
             dict(TRAIN_GENERATOR),
@@ -36,17 +38,38 @@ def tune_eta(config: BenchConfig, tick: Callable[[], None] | None = None) -> dic
         )
         for rev in (False, True)
     ]
-    per_eta: dict[float, dict[str, list[int]]] = {}
-    for eta in ETA_SWEEP:
-        counts = {v: [0, 0] for v in names}
-        for g in groups:
-            outcomes, _, _ = run_group(g, Planner("sweep", "adaptive", eta), config.sensor_noise)
-            for v, o in zip(g.vehicles, outcomes, strict=True):
-                counts[v][0] += o == "parked"
-                counts[v][1] += 1
-        per_eta[eta] = counts
-        if tick:
-            tick()
+
+
+def tuning_jobs(config: BenchConfig) -> tuple[list[Job], list[PortablePlanner]]:
+    """The sweep's jobs, and its planners (the adaptive planner with each η of the sweep)."""
+    planners = [PortablePlanner("sweep", "adaptive", eta) for eta in ETA_SWEEP]
+    return make_jobs(tuning_groups(config), len(planners), config.sensor_noise), planners
+
+
+def tune_eta(
+    config: BenchConfig,
+    tick: Callable[[], None] | None = None,
+    *,
+    executor: Executor | None = None,
+) -> dict[str, Any]:
+    """Success rate of each η of :data:`ETA_SWEEP` on tuning seeds; the best η. The jobs of
+    :func:`tuning_jobs` run on ``executor`` (default: this process); ``tick`` is called once
+    per finished job."""
+    if executor is None:
+        from adapark.distributed.executor import LocalExecutor
+
+        executor = LocalExecutor()
+    names = presets()
+    jobs, planners = tuning_jobs(config)
+    groups = tuning_groups(config)
+    results = executor.map(run_job, jobs, planners, tick)
+    per_eta: dict[float, dict[str, list[int]]] = {e: {v: [0, 0] for v in names} for e in ETA_SWEEP}
+    for job, (outcomes, _) in zip(jobs, results, strict=True):
+        counts = per_eta[ETA_SWEEP[job.planner]]
+        for lane, o in zip(job.lanes, outcomes, strict=True):
+            v = job.group.vehicles[lane]
+            counts[v][0] += o == "parked"
+            counts[v][1] += 1
 
     def best(rate: Callable[[float], float]) -> float:
         # Ties go to the η nearest the paper's.
