@@ -234,6 +234,24 @@ def _train_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--checkpoint-freq", type=int, dest="checkpoint_freq")
     p.add_argument("--out", dest="out_dir", help="directory of the run's files")
     p.add_argument("--no-progress", dest="progress_bar", action="store_const", const=False)
+    p.add_argument(
+        "--backend",
+        choices=("sb3", "rllib"),
+        default="sb3",
+        help="sb3 (default) or rllib: RLlib's PPO on the native vector env (needs the ray extra)",
+    )
+    p.add_argument(
+        "--sweep",
+        metavar="FILE",
+        help="a Ray Tune sweep of the sb3 trainer over the grid of FILE (JSON/TOML; see "
+        "adapark.distributed.sweep); writes a table of the trials' evaluation success",
+    )
+    p.add_argument(
+        "--ray",
+        metavar="ADDRESS",
+        help="Ray cluster of --backend rllib and --sweep: 'auto' or HOST:PORT "
+        "(default: a local instance)",
+    )
 
 
 def main(argv: Sequence[str] | None = None) -> int:
