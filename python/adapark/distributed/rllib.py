@@ -80,7 +80,6 @@ def ppo_config(config: Any) -> Any:
     from ray.tune.registry import register_env
 
     from adapark.distributed._rllib_runner import GroupEnvRunner
-
     from adapark.train.config import (
         DEFAULT_HYPERPARAMS,
         env_id,
