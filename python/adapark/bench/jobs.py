@@ -1,16 +1,18 @@
-"""The bench's unit of work: a chunk of one group's lanes under one planner.
+"""The bench's unit of work: some lanes of one group under one planner.
 
-Both the local run and ``adapark bench --ray`` split the groups into the same chunks and run
-:func:`run_job` on each, so the episodes, and the report gathered from them, are the same
-whichever executor ran them. A planner travels with its job as a :class:`PortablePlanner`: a
-heuristic as its fields, a learned policy as the bytes of its files (``NAME.zip``,
-``NAME.json``, ``NAME.vecnormalize.pkl``), so workers need no shared file system.
+Both the local run and ``adapark bench --ray`` split the groups into the same jobs
+(:func:`make_jobs`) and run :func:`run_job` on each, so the episodes, and the report gathered
+from them, are the same whichever executor ran them. A planner travels with its job as a
+:class:`PortablePlanner`: a heuristic as its fields, a learned policy as the bytes of its files
+(``NAME.zip``, ``NAME.json``, ``NAME.vecnormalize.pkl``), so workers need no shared file
+system.
 """
 
 from __future__ import annotations
 
 import hashlib
 import tempfile
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -126,17 +128,28 @@ def chunks(n: int, size: int) -> list[tuple[int, ...]]:
 
 
 def make_jobs(
-    groups: list[Group], planners: int, sensor_noise: float, size: int | None = None
+    groups: list[Group],
+    splittable: Sequence[bool],
+    sensor_noise: float,
+    size: int | None = None,
 ) -> list[Job]:
-    """Every planner (by index) on every chunk of every group (chunks of at most ``size``
-    lanes, default :data:`LANES_PER_JOB`), planner-major."""
+    """Every planner (by index into ``splittable``) on every group, planner-major.
+
+    A heuristic planner's group splits into chunks of at most ``size`` lanes (default
+    :data:`LANES_PER_JOB`): its lanes run in Rust, each on its own generator, so a lane's
+    episode does not depend on its batch. A learned planner's group stays one job: the
+    policy's forward pass over a batch is not, in floating point, the same for every batch
+    size (torch picks its kernels by the batch's shape), so a chunked batch could act
+    differently in the last bits.
+    """
     size = LANES_PER_JOB if size is None else size
-    return [
-        Job(g, lanes, p, sensor_noise)
-        for p in range(planners)
-        for g in groups
-        for lanes in chunks(len(g.seeds), size)
-    ]
+    out = []
+    for p, split in enumerate(splittable):
+        for g in groups:
+            n = len(g.seeds)
+            for lanes in chunks(n, size) if split else [tuple(range(n))]:
+                out.append(Job(g, lanes, p, sensor_noise))
+    return out
 
 
 def run_job(job: Job, planners: list[PortablePlanner]) -> tuple[list[str], list[dict[str, Any]]]:
