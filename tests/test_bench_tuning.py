@@ -9,7 +9,7 @@ def test_sweep_picks_the_best_eta_per_preset_from_the_sweep():
     ticks = []
     config = BenchConfig(tuning_episodes=1, progress=False)
     result = tuning.tune_eta(config, lambda: ticks.append(1))
-    assert len(ticks) == len(tuning.ETA_SWEEP)
+    assert len(ticks) == len(tuning.tuning_jobs(config)[0])
     names = presets()
     assert result["episodes"] == 2 * len(names)
     assert set(result["eta_by_vehicle"]) == set(names)
