@@ -17,6 +17,12 @@ from adapark._adapark import InvalidConfigError, InvalidScenarioError, InvalidVe
 #: Planner variants of the paper's experiments, as the ``planner`` keyword spells them.
 PLANNER_VARIANTS = ("adaptive", "dimension-aware", "static")
 
+#: Scenario generator of the training suite (and of ``adapark bench``'s "random" suite):
+#: the core's GeneratorConfig defaults (solvable by construction: a 3 m corridor past every
+#: obstacle, the start and the slot's approach clear). Here, not in ``adapark.train``, so that
+#: the bench reads it without importing stable-baselines3 and torch.
+TRAIN_GENERATOR: dict[str, Any] = {}
+
 #: Shared with the native module (one definition, in the Rust core): the largest η of the
 #: ``"eta"`` action space by default, the bound of each ΔKi of ``"delta_k"``, the range of the
 #: initial Ki of ``InitialK-v0``, the K and speed observation bounds.

@@ -1,7 +1,7 @@
 """The suites of ``adapark bench``: which episodes (scenario, direction, vehicle, seed) run.
 
 ``paper``: the embedded scenarios, forward and reverse, every preset; ``random``: generated
-scenarios from :data:`adapark.train.TRAIN_GENERATOR`, fixed seeds, every preset plus random
+scenarios from the training generator (`adapark._config.TRAIN_GENERATOR`), fixed seeds, every preset plus random
 sizes from the training range; ``held-out``: a generator and vehicle sizes not used in
 training (:data:`HELD_OUT_GENERATOR`, :data:`HELD_OUT_SIZES`).
 """
@@ -101,7 +101,7 @@ def size_class(length_m: float) -> str:
 
 def build_suites(config: BenchConfig) -> list[Group]:
     """The groups of episodes of ``config.suites``."""
-    from adapark.train import TRAIN_GENERATOR
+    from adapark._config import TRAIN_GENERATOR
 
     names = presets()
     groups: list[Group] = []

@@ -23,7 +23,7 @@ ETA_SWEEP = tuple(round(f * DEFAULT_ETA, 6) for f in (0.0, 0.25, 0.5, 1.0, 2.0, 
 
 def tuning_groups(config: BenchConfig) -> list[Group]:
     """The sweep's episodes: ``tuning_episodes`` tuning seeds per preset and direction."""
-    from adapark.train import TRAIN_GENERATOR
+    from adapark._config import TRAIN_GENERATOR
 
     names = presets()
     return [

@@ -10,12 +10,8 @@ from typing import Any
 
 from adapark import policy
 from adapark._adapark import InvalidConfigError
+from adapark._config import TRAIN_GENERATOR
 from adapark._sizes import random_sizes
-
-#: Scenario generator of the training suite (and of ``adapark bench``'s "random" suite):
-#: the core's GeneratorConfig defaults (solvable by construction: a 3 m corridor past every
-#: obstacle, the start and the slot's approach clear).
-TRAIN_GENERATOR: dict[str, Any] = {}
 
 #: Hyperparameters per algorithm unless the config says otherwise.
 DEFAULT_HYPERPARAMS: dict[str, dict[str, Any]] = {
