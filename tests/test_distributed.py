@@ -22,23 +22,26 @@ from adapark.distributed import LocalExecutor
 # -- without Ray ---------------------------------------------------------------------------
 
 
-def test_heuristic_groups_split_and_learned_ones_stay_whole() -> None:
+def test_heuristic_groups_split_and_learned_ones_in_whole_blocks() -> None:
     config = bench.BenchConfig(suites=("held-out",), random_vehicles=10)
     groups = bench.build_suites(config)
-    made = jobs.make_jobs(groups, [True, False], 0.0, size=4)
+    made = jobs.make_jobs(groups, [False, True], 0.0, size=4)
     heuristic = [j for j in made if j.planner == 0]
     learned = [j for j in made if j.planner == 1]
-    assert [len(j.lanes) for j in heuristic] == [3, 3, 4] * len(groups)
+    assert [len(j.lanes) for j in heuristic] == [4, 4, 2] * len(groups)
+    # A learned planner's chunks are whole prediction blocks (128 lanes): 10 lanes stay one job.
     assert [len(j.lanes) for j in learned] == [10] * len(groups)
     assert made == heuristic + learned
+    blocks = jobs.make_jobs(groups, [True], 0.0, size=300)
+    assert [len(j.lanes) for j in blocks] == [10] * len(groups)
 
 
-def test_chunks_cover_the_lanes_in_order_with_near_equal_sizes() -> None:
+def test_chunks_cover_the_lanes_in_order() -> None:
     assert jobs.chunks(0, 4) == []
     assert jobs.chunks(3, 4) == [(0, 1, 2)]
     parts = jobs.chunks(450, 128)
     assert [i for c in parts for i in c] == list(range(450))
-    assert sorted(len(c) for c in parts) == [112, 112, 113, 113]
+    assert [len(c) for c in parts] == [128, 128, 128, 66]
     with pytest.raises(ValueError, match="chunk size"):
         jobs.chunks(5, 0)
 
@@ -75,8 +78,13 @@ def _comparable(report: dict[str, Any]) -> str:
 def test_chunked_jobs_give_the_report_of_whole_groups(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
+    from adapark.bench import episodes
+
+    # Blocks of 4 rows: the 10-lane groups of the learned planner split into 4 + 4 + 2.
+    monkeypatch.setattr(episodes, "PREDICT_BLOCK", 4)
+    monkeypatch.setattr(jobs, "LANES_PER_JOB", 10**6)
     whole = bench.run(_small_config(tmp_path / "whole"))
-    monkeypatch.setattr(jobs, "LANES_PER_JOB", 3)
+    monkeypatch.setattr(jobs, "LANES_PER_JOB", 4)
     chunked = bench.run(_small_config(tmp_path / "chunked"), executor=LocalExecutor())
     assert _comparable(whole) == _comparable(chunked)
     assert whole["episodes"] == 3 * 2 * 10
@@ -167,7 +175,7 @@ def test_bench_on_a_local_ray_instance_equals_the_local_run(
     remote = bench.run(config, executor=executor)
     assert _comparable(local) == _comparable(remote)
     # The progress bar counts finished tasks: one tick per job, results in the jobs' order.
-    some = jobs.make_jobs(bench.build_suites(config), [True], 0.0)[:3]
+    some = jobs.make_jobs(bench.build_suites(config), [False], 0.0)[:3]
     static = [jobs.PortablePlanner("static", "static")]
     results = executor.map(jobs.run_job, some, static, lambda: ticks.append(1))
     assert len(ticks) == 3
@@ -191,10 +199,12 @@ def _ray_task_pids() -> list[int]:
 def test_bench_on_a_two_node_cluster_with_a_worker_killed(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, no_ray_running: None
 ) -> None:
+    from adapark.bench import episodes
     from adapark.distributed import RayExecutor
     from ray.cluster_utils import Cluster
 
     monkeypatch.setattr(jobs, "LANES_PER_JOB", 2)
+    monkeypatch.setattr(episodes, "PREDICT_BLOCK", 2)
     local = bench.run(_small_config(tmp_path / "local"))
     cluster = Cluster(initialize_head=True, head_node_args={"num_cpus": 1})
     try:

@@ -13,7 +13,7 @@ Planners (any can also be a path to an SB3 zip saved by ``adapark train``):
 - ``rl-steer`` and others: a model given as ``NAME=PATH.zip``.
 
 Suites: ``paper`` (the embedded scenarios, forward and reverse, every preset), ``random``
-(generated scenarios from the training generator (`adapark._config.TRAIN_GENERATOR`), fixed seeds, every preset
+(generated scenarios from ``adapark._config.TRAIN_GENERATOR``, fixed seeds, every preset
 plus random sizes from the training range) and ``held-out`` (a generator and vehicle sizes not
 used in training: :data:`HELD_OUT_GENERATOR`, :data:`HELD_OUT_SIZES`).
 

@@ -57,6 +57,24 @@ def _batch(
     )
 
 
+#: Rows of one forward pass of a learned policy. A batched forward pass is not, in floating
+#: point, the same for every batch size (torch picks its kernels by the batch's shape), so a
+#: learned planner's batch is always predicted in blocks of this many rows from its first lane:
+#: a lane's actions then depend only on its block, and a group split into jobs at multiples of
+#: this size (``adapark.bench.jobs``) acts exactly as the whole group.
+PREDICT_BLOCK = 128
+
+
+def predict_blocks(policy: Any, obs: np.ndarray) -> np.ndarray:
+    """``policy.predict(obs)``'s actions, computed in blocks of :data:`PREDICT_BLOCK` rows."""
+    b = PREDICT_BLOCK
+    if len(obs) <= b:
+        return np.asarray(policy.predict(obs)[0])
+    return np.concatenate(
+        [np.asarray(policy.predict(obs[i : i + b])[0]) for i in range(0, len(obs), b)]
+    )
+
+
 def run_group(
     group: Group, planner: Planner, sensor_noise: float = 0.0, trace: bool = False
 ) -> tuple[list[str], list[dict[str, Any]], Any]:
@@ -82,14 +100,14 @@ def run_group(
     obs = batch.reset(seeds, vehicles=vehicles)
     policy = planner.policy
     if policy.action_mode == "initial_k":
-        actions, _ = policy.predict(obs)
+        actions = predict_blocks(policy, obs)
         batch.step(np.ascontiguousarray(actions, dtype=np.float32))
         return batch.outcomes(), [batch.metrics(i) for i in range(n)], batch
     outcomes = [None] * n
     metrics = [None] * n
     restart = np.zeros(n, dtype=bool)
     while any(o is None for o in outcomes):
-        actions, _ = policy.predict(obs)
+        actions = predict_blocks(policy, obs)
         lanes = np.flatnonzero(restart)
         obs, _, terminated, truncated = batch.step(
             np.ascontiguousarray(actions, dtype=np.float32),

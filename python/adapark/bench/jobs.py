@@ -17,6 +17,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+from adapark.bench import episodes
 from adapark.bench.episodes import _subgroup, run_group
 from adapark.bench.planners import Planner
 from adapark.bench.suites import Group
@@ -117,37 +118,34 @@ def _load_cached(digest: str, files: dict[str, bytes]) -> Any:
 
 
 def chunks(n: int, size: int) -> list[tuple[int, ...]]:
-    """``range(n)`` in ceil(n / size) consecutive chunks of near-equal length."""
+    """``range(n)`` in consecutive chunks of ``size`` lanes (the last may be shorter)."""
     if size < 1:
         raise ValueError(f"chunk size must be >= 1, got {size}")
-    if n <= 0:
-        return []
-    k = -(-n // size)
-    bounds = [n * i // k for i in range(k + 1)]
-    return [tuple(range(bounds[i], bounds[i + 1])) for i in range(k)]
+    return [tuple(range(i, min(i + size, n))) for i in range(0, n, size)]
 
 
 def make_jobs(
     groups: list[Group],
-    splittable: Sequence[bool],
+    learned: Sequence[bool],
     sensor_noise: float,
     size: int | None = None,
 ) -> list[Job]:
-    """Every planner (by index into ``splittable``) on every group, planner-major.
+    """Every planner (by index into ``learned``) on every group, planner-major, each group in
+    chunks of at most ``size`` lanes (default :data:`LANES_PER_JOB`).
 
-    A heuristic planner's group splits into chunks of at most ``size`` lanes (default
-    :data:`LANES_PER_JOB`): its lanes run in Rust, each on its own generator, so a lane's
-    episode does not depend on its batch. A learned planner's group stays one job: the
-    policy's forward pass over a batch is not, in floating point, the same for every batch
-    size (torch picks its kernels by the batch's shape), so a chunked batch could act
-    differently in the last bits.
+    A heuristic planner's lanes run in Rust, each on its own generator, so a lane's episode
+    does not depend on its batch. A learned planner's chunks are whole blocks of
+    :data:`adapark.bench.episodes.PREDICT_BLOCK` lanes (``size`` rounded down to a multiple,
+    at least one block), so that every lane is predicted in the same block as in the whole
+    group.
     """
     size = LANES_PER_JOB if size is None else size
+    block = episodes.PREDICT_BLOCK
     out = []
-    for p, split in enumerate(splittable):
+    for p, is_learned in enumerate(learned):
+        step = max(1, size // block) * block if is_learned else size
         for g in groups:
-            n = len(g.seeds)
-            for lanes in chunks(n, size) if split else [tuple(range(n))]:
+            for lanes in chunks(len(g.seeds), step):
                 out.append(Job(g, lanes, p, sensor_noise))
     return out
 

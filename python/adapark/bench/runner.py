@@ -53,7 +53,7 @@ def run(
     for note in notes:
         if log:
             log(note)
-    jobs = make_jobs(groups, [not p.learned for p in planners], config.sensor_noise)
+    jobs = make_jobs(groups, [p.learned for p in planners], config.sensor_noise)
     portable = [PortablePlanner.of(p) for p in planners]
     bar.reset(total=len(jobs), desc="episodes")
     results = executor.map(run_job, jobs, portable, bar.tick)

@@ -1,7 +1,7 @@
 """The suites of ``adapark bench``: which episodes (scenario, direction, vehicle, seed) run.
 
 ``paper``: the embedded scenarios, forward and reverse, every preset; ``random``: generated
-scenarios from the training generator (`adapark._config.TRAIN_GENERATOR`), fixed seeds, every preset plus random
+scenarios from ``adapark._config.TRAIN_GENERATOR``, fixed seeds, every preset plus random
 sizes from the training range; ``held-out``: a generator and vehicle sizes not used in
 training (:data:`HELD_OUT_GENERATOR`, :data:`HELD_OUT_SIZES`).
 """

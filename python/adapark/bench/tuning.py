@@ -43,7 +43,7 @@ def tuning_groups(config: BenchConfig) -> list[Group]:
 def tuning_jobs(config: BenchConfig) -> tuple[list[Job], list[PortablePlanner]]:
     """The sweep's jobs, and its planners (the adaptive planner with each η of the sweep)."""
     planners = [PortablePlanner("sweep", "adaptive", eta) for eta in ETA_SWEEP]
-    return make_jobs(tuning_groups(config), [True] * len(planners), config.sensor_noise), planners
+    return make_jobs(tuning_groups(config), [False] * len(planners), config.sensor_noise), planners
 
 
 def tune_eta(
