@@ -344,3 +344,12 @@ def test_sweep_file_errors_name_the_field(tmp_path: Path) -> None:
         load_sweep(write({"grid": {"num_envs": [0]}}))
     sweep = load_sweep(write({"grid": {"hyperparams.learning_rate": [1e-4, 3e-4]}}))
     assert [c.hyperparams["learning_rate"] for _, c in sweep.trials] == [1e-4, 3e-4]
+
+
+def test_the_shipped_sweep_file_loads() -> None:
+    from adapark.distributed.sweep import load_sweep
+
+    sweep = load_sweep(Path(__file__).parent.parent / "training" / "sweep_seeds.json")
+    assert [params["seed"] for params, _ in sweep.trials] == [0, 1, 2, 3]
+    assert {c.timesteps for _, c in sweep.trials} == {200_000}
+    assert {c.name for _, c in sweep.trials} == {"learned_eta"}
