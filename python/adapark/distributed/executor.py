@@ -9,39 +9,25 @@ object store and hands it to each task, instead of pickling it into every task.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import Any, Protocol, TypeVar
+from typing import Any
 
 from adapark.distributed.cluster import connect
 
-J = TypeVar("J")
-R = TypeVar("R")
+#: A job's function: ``fn(job, context)`` -> the job's result.
+JobFn = Callable[[Any, Any], Any]
+
+#: Called once per finished job (a progress bar's update).
+Tick = Callable[[], None] | None
 
 #: Times Ray runs a task again when the worker running it dies (Ray's task retries).
 MAX_RETRIES = 3
 
 
-class Executor(Protocol):
-    """Runs ``fn(job, context)`` for every job; results in the order of ``jobs``."""
+class Executor:
+    """Runs ``fn(job, context)`` for every job, one after another in this process; results in
+    the order of ``jobs``. :class:`RayExecutor` runs them as Ray tasks instead."""
 
-    def map(
-        self,
-        fn: Callable[[J, Any], R],
-        jobs: Sequence[J],
-        context: Any = None,
-        tick: Callable[[], None] | None = None,
-    ) -> list[R]: ...
-
-
-class LocalExecutor:
-    """One job after another in this process."""
-
-    def map(
-        self,
-        fn: Callable[[J, Any], R],
-        jobs: Sequence[J],
-        context: Any = None,
-        tick: Callable[[], None] | None = None,
-    ) -> list[R]:
+    def map(self, fn: JobFn, jobs: Sequence[Any], context: Any = None, tick: Tick = None) -> list:
         out = []
         for job in jobs:
             out.append(fn(job, context))
@@ -50,11 +36,15 @@ class LocalExecutor:
         return out
 
 
-def _call(fn: Callable[[Any, Any], Any], job: Any, context: Any) -> Any:
+#: The in-process executor (the default of ``adapark.bench.run``).
+LocalExecutor = Executor
+
+
+def _call(fn: JobFn, job: Any, context: Any) -> Any:
     return fn(job, context)
 
 
-class RayExecutor:
+class RayExecutor(Executor):
     """Each job a Ray task (one CPU each), retried when its worker dies.
 
     ``address``: None starts a local Ray instance, ``"auto"`` or ``HOST:PORT`` joins a cluster
@@ -65,13 +55,7 @@ class RayExecutor:
         self._ray = connect(address, num_cpus)
         self._task = self._ray.remote(num_cpus=1, max_retries=MAX_RETRIES)(_call)
 
-    def map(
-        self,
-        fn: Callable[[J, Any], R],
-        jobs: Sequence[J],
-        context: Any = None,
-        tick: Callable[[], None] | None = None,
-    ) -> list[R]:
+    def map(self, fn: JobFn, jobs: Sequence[Any], context: Any = None, tick: Tick = None) -> list:
         ray = self._ray
         shared = ray.put(context)
         refs = [self._task.remote(fn, job, shared) for job in jobs]

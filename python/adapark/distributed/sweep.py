@@ -29,6 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from adapark._adapark import InvalidConfigError
+from adapark._files import read_table
 from adapark.distributed.cluster import connect
 
 #: Fields of a sweep file.
@@ -55,25 +56,6 @@ class Sweep:
     out_dir: Path
 
 
-def _read(path: Path) -> dict[str, Any]:
-    try:
-        text = path.read_text()
-    except OSError as e:
-        raise InvalidConfigError(f"sweep file {str(path)!r}: {e.strerror}") from None
-    try:
-        if path.suffix == ".toml":
-            import tomllib
-
-            data = tomllib.loads(text)
-        else:
-            data = json.loads(text)
-    except ValueError as e:
-        raise InvalidConfigError(f"sweep file {str(path)!r}: {e}") from None
-    if not isinstance(data, dict):
-        raise InvalidConfigError(f"sweep file {str(path)!r}: must be a table/object")
-    return data
-
-
 def _apply(config: Any, name: str, value: Any, where: str) -> Any:
     field, _, key = name.partition(".")
     known = {f.name for f in dataclasses.fields(config)}
@@ -92,7 +74,7 @@ def load_sweep(path: str | Path) -> Sweep:
     from adapark.train.config import load_config
 
     p = Path(path)
-    data = _read(p)
+    data = read_table(p, "sweep file")
     where = f"sweep file {str(p)!r}"
     unknown = sorted(set(data) - set(FIELDS))
     if unknown:

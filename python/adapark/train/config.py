@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import json
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -11,6 +10,7 @@ from typing import Any
 from adapark import policy
 from adapark._adapark import InvalidConfigError
 from adapark._config import TRAIN_GENERATOR
+from adapark._files import read_table
 from adapark._sizes import random_sizes
 
 #: Hyperparameters per algorithm unless the config says otherwise.
@@ -145,22 +145,7 @@ class TrainConfig:
 
 def load_config(path: str | Path | None, overrides: dict[str, Any] | None = None) -> TrainConfig:
     """A :class:`TrainConfig` from a JSON or TOML file (fields default), then ``overrides``."""
-    data: dict[str, Any] = {}
-    if path is not None:
-        p = Path(path)
-        try:
-            text = p.read_text()
-        except OSError as e:
-            raise InvalidConfigError(f"train config {str(p)!r}: {e.strerror}") from None
-        try:
-            if p.suffix == ".toml":
-                data = _toml_loads(text)
-            else:
-                data = json.loads(text)
-        except ValueError as e:
-            raise InvalidConfigError(f"train config {str(p)!r}: {e}") from None
-        if not isinstance(data, dict):
-            raise InvalidConfigError(f"train config {str(p)!r}: must be a table/object")
+    data: dict[str, Any] = read_table(path, "train config") if path is not None else {}
     data.update({k: v for k, v in (overrides or {}).items() if v is not None})
     known = {f.name for f in dataclasses.fields(TrainConfig)}
     unknown = sorted(set(data) - known)
@@ -171,17 +156,6 @@ def load_config(path: str | Path | None, overrides: dict[str, Any] | None = None
         config.out_dir = str(Path("runs") / config.name)
     config.validate()
     return config
-
-
-def _toml_loads(text: str) -> dict[str, Any]:
-    try:
-        import tomllib
-    except ModuleNotFoundError:  # Python 3.10
-        try:
-            import tomli as tomllib  # type: ignore[no-redef]
-        except ModuleNotFoundError as e:
-            raise InvalidConfigError("TOML configs need Python >= 3.11 or tomli") from e
-    return tomllib.loads(text)
 
 
 def vehicle_choices(spec: Any, seed: int) -> Any:
