@@ -4,8 +4,8 @@
 //!
 //! Pure Rust, no Python: [`vehicle`] (dimensions, presets, bicycle model),
 //! [`world`] (scenarios, obstacles, generator), [`sensors`] (12 ultrasonic
-//! sensors, eq. 1), [`fuzzy`] (Mamdani engine), [`control`] (parking
-//! controller, adaptive motion planner, decision module, eqs. 2-12), [`sim`]
+//! sensors, eq. (1)), [`fuzzy`] (Mamdani engine), [`control`] (parking
+//! controller, adaptive motion planner, decision module, eqs. (2)-(12)), [`sim`]
 //! (one episode), [`batch`] (many episodes) and [`render`] (frames). Units are SI throughout.
 #![warn(missing_docs)]
 

@@ -1,6 +1,6 @@
 //! The paper's qualitative outcomes on `paper-static` (Figs. 5-7) and
 //! `paper-narrow` (Fig. 9), as far as this build reproduces them (see the
-//! README's results for the rest).
+//! docs/paper.md and docs/results.md for the rest).
 
 mod common;
 

@@ -51,7 +51,7 @@ class ParkingEnv(NativeEnv):
     | action_mode | shape | bounds | meaning |
     |-------------|-------|--------|---------|
     | ``"eta"`` (default) | (3,) | [0, ``eta_max``] m² | η1..η3 of eq. (12) for this step; 0 means no adaptation |
-    | ``"delta_k"`` | (3,) | [-0.05, 0.05] | ΔK1..ΔK3 added this step (eq. 12 bypassed; Ki stays within eq. 8) |
+    | ``"delta_k"`` | (3,) | [-0.05, 0.05] | ΔK1..ΔK3 added this step (eq. (12) bypassed; Ki stays within eq. (8)) |
     | ``"steer"`` | (2,) | [-1, 1] | steering as a fraction of full lock (positive left), speed as a fraction of the cruise speed (negative reverses) |
 
     ``eta_max`` defaults to five times ``adapark.DEFAULT_ETA`` (the η of the paper's planner as
@@ -67,9 +67,9 @@ class ParkingEnv(NativeEnv):
 
     | index | name | unit | bounds |
     |-------|------|------|--------|
-    | 0-2 | d1, d2, d3: left, front, right group distances (eq. 1), frame of travel | m | [0, sensor range = 5] |
+    | 0-2 | d1, d2, d3: left, front, right group distances (eq. (1)), frame of travel | m | [0, sensor range = 5] |
     | 3-14 | S1..S12 raw readings | m | [0, sensor range = 5] |
-    | 15-17 | K1, K2, K3 | 1 | [0, 20] (eq. 8 keeps them within [W/2L, L/W]) |
+    | 15-17 | K1, K2, K3 | 1 | [0, 20] (eq. (8) keeps them within [W/2L, L/W]) |
     | 18 | distance from the body centre to the goal | m | [0, world diagonal] |
     | 19 | bearing of the goal in the frame of travel | rad | [-π, π] |
     | 20 | heading error to the goal heading | rad | [-π, π] |
