@@ -23,7 +23,20 @@ def add_arguments(p: Any) -> None:
         help="comma-separated planners: names, paths to SB3 zips, NAME=PATH.zip "
         f"(default {','.join(DEFAULT_PLANNERS)})",
     )
-    p.add_argument("--suites", default=",".join(SUITES), help=f"comma-separated of {SUITES}")
+    p.add_argument(
+        "--suites",
+        default=",".join(SUITES),
+        help=f"comma-separated of {SUITES}, or 'none' (only the --suite-file suites)",
+    )
+    p.add_argument(
+        "--suite-file",
+        action="append",
+        default=[],
+        dest="suite_files",
+        metavar="FILE",
+        help="a suite of your own (JSON or TOML: generator, seeds, vehicles, directions; see "
+        "adapark.bench.suite_file); repeatable",
+    )
     p.add_argument("--episodes", type=int, help="seeds per preset and direction (default 50)")
     p.add_argument(
         "--random-vehicles",
@@ -71,7 +84,10 @@ def config_from_args(args: Any) -> BenchConfig:
         raise InvalidConfigError("--planners names no planner")
     kw: dict[str, Any] = {
         "planners": tuple(planners),
-        "suites": tuple(s.strip() for s in args.suites.split(",") if s.strip()),
+        "suites": ()
+        if args.suites.strip() == "none"
+        else tuple(s.strip() for s in args.suites.split(",") if s.strip()),
+        "suite_files": tuple(args.suite_files),
         "seed": args.seed,
         "sensor_noise": args.sensor_noise,
         "out_dir": args.out,

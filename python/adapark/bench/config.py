@@ -15,12 +15,14 @@ class BenchConfig:
 
     planners: tuple[str, ...] = DEFAULT_PLANNERS
     suites: tuple[str, ...] = SUITES
+    #: Suite files (:mod:`adapark.bench.suite_file`), run after ``suites``.
+    suite_files: tuple[str, ...] = ()
     #: Seeds per preset vehicle and direction in the ``random`` suite.
     episodes: int = 50
     #: Random vehicle sizes per direction in the randomised suites (one seed each).
     random_vehicles: int = 100
-    #: Tuning seeds per preset and direction of the η sweep.
-    tuning_episodes: int = 20
+    #: Tuning seeds per preset and direction of the tuned heuristics.
+    tuning_episodes: int = 40
     #: Seed of the random vehicle sizes.
     seed: int = 0
     sensor_noise: float = 0.0

@@ -26,7 +26,11 @@ METRIC_FIELDS = (
 
 
 def _batch(
-    group: Group, planner: Planner, sensor_noise: float, trace: bool = False, eta: float = 0.0
+    group: Group,
+    planner: Planner,
+    sensor_noise: float,
+    trace: bool = False,
+    setting: tuple[float, ...] = (1.0, 1.0, 1.0, 0.0, 0.0, 0.0),
 ) -> Any:
     scen = _config.resolve_scenario(group.scenario)
     cfg = _config.episode_config(
@@ -37,7 +41,9 @@ def _batch(
         config=None,
     )
     if not planner.learned:
-        cfg["planner"]["eta"] = [eta] * 3
+        # A heuristic's initial K and η go in the episode config, so it runs to its end in Rust.
+        cfg["planner"]["initial_k"] = list(setting[:3])
+        cfg["planner"]["eta"] = list(setting[3:])
         mode, low, high, ticks = "planner", [], [], 1
     else:
         pol = planner.policy
@@ -82,13 +88,13 @@ def run_group(
     seeds, vehicles = list(group.seeds), list(group.vehicles)
     n = len(seeds)
     if not planner.learned:
-        etas = [planner.eta_for(v) for v in vehicles]
+        settings = [planner.setting_for(v) for v in vehicles]
         outcomes: list[str | None] = [None] * n
         metrics: list[dict[str, Any] | None] = [None] * n
         batch = None
-        for eta in sorted(set(etas)):
-            lanes = [i for i in range(n) if etas[i] == eta]
-            batch = _batch(_subgroup(group, lanes), planner, sensor_noise, trace, eta)
+        for setting in sorted(set(settings)):
+            lanes = [i for i in range(n) if settings[i] == setting]
+            batch = _batch(_subgroup(group, lanes), planner, sensor_noise, trace, setting)
             batch.reset([seeds[i] for i in lanes], vehicles=[vehicles[i] for i in lanes])
             batch.run_to_end()
             names = batch.outcomes()

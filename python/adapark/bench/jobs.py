@@ -48,6 +48,8 @@ class PortablePlanner:
     variant: str = "adaptive"
     eta: float = 0.0
     eta_by_vehicle: dict[str, float] | None = None
+    initial_k: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    setting_by_vehicle: dict[str, list[float]] | None = None
     model_path: str | None = None
     #: The learned model's files by suffix (:data:`MODEL_SUFFIXES`); None for a heuristic.
     model_files: dict[str, bytes] | None = None
@@ -73,6 +75,8 @@ class PortablePlanner:
             planner.variant,
             planner.eta,
             planner.eta_by_vehicle,
+            planner.initial_k,
+            planner.setting_by_vehicle,
             planner.model_path,
             files,
             digest,
@@ -86,6 +90,8 @@ class PortablePlanner:
             self.eta,
             model_path=self.model_path,
             eta_by_vehicle=self.eta_by_vehicle,
+            initial_k=self.initial_k,
+            setting_by_vehicle=self.setting_by_vehicle,
         )
         if self.model_files is None:
             return base

@@ -21,10 +21,17 @@ DEFAULT_PLANNERS = (
     "static",
     "dimension-aware",
     "paper-adaptive",
+    "tuned-eta",
     "tuned-adaptive",
     "learned-eta",
     "learned-initial-k",
+    "oracle",
 )
+#: Heuristics tuned on tuning seeds before the run (:mod:`adapark.bench.tuning`).
+TUNED = ("tuned-eta", "tuned-adaptive")
+#: The row that picks the best of a set of settings per episode in hindsight
+#: (:mod:`adapark.bench.oracle`): an upper bound, not a planner.
+ORACLE = "oracle"
 HEURISTICS: dict[str, tuple[str, float]] = {
     "static": ("static", 0.0),
     "dimension-aware": ("dimension-aware", 0.0),
@@ -44,6 +51,11 @@ class Planner:
     #: η per preset (m²), overriding ``eta``; other sizes take the η of the preset nearest in
     #: length.
     eta_by_vehicle: dict[str, float] | None = None
+    #: Initial K1..K3 of the adaptive planner (the other variants fix Ki = 1).
+    initial_k: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    #: ``[K1, K2, K3, η1, η2, η3]`` per preset, overriding ``initial_k``, ``eta`` and
+    #: ``eta_by_vehicle``; other sizes take the setting of the preset nearest in length.
+    setting_by_vehicle: dict[str, list[float]] | None = None
 
     @property
     def learned(self) -> bool:
@@ -52,16 +64,14 @@ class Planner:
     def eta_for(self, vehicle: Any) -> float:
         """The η this heuristic uses for ``vehicle`` (a preset name or (L, W))."""
         table = self.eta_by_vehicle
-        if not table:
-            return self.eta
-        if isinstance(vehicle, str) and vehicle in table:
-            return table[vehicle]
-        length = (
-            vehicle[0] if isinstance(vehicle, tuple) else _adapark.vehicle_spec(vehicle)["length_m"]
-        )
-        lengths = {n: x for n, x in preset_lengths().items() if n in table}
-        nearest = min(lengths, key=lambda n: abs(lengths[n] - length))
-        return table[nearest]
+        return _nearest(table, vehicle) if table else self.eta
+
+    def setting_for(self, vehicle: Any) -> tuple[float, ...]:
+        """``(K1, K2, K3, η1, η2, η3)`` of this heuristic for ``vehicle``."""
+        if self.setting_by_vehicle:
+            return tuple(float(x) for x in _nearest(self.setting_by_vehicle, vehicle))
+        eta = self.eta_for(vehicle)
+        return (*self.initial_k, eta, eta, eta)
 
     def describe(self) -> dict[str, Any]:
         if self.learned:
@@ -75,9 +85,33 @@ class Planner:
                     for k in ("command", "seed", "commit", "timesteps", "wall_time_s")
                 },
             }
-        if self.eta_by_vehicle:
-            return {"name": self.name, "variant": self.variant, "eta_m2": self.eta_by_vehicle}
-        return {"name": self.name, "variant": self.variant, "eta_m2": self.eta}
+        if self.setting_by_vehicle:
+            return {
+                "name": self.name,
+                "variant": self.variant,
+                "initial_k_and_eta_m2": self.setting_by_vehicle,
+            }
+        out: dict[str, Any] = {
+            "name": self.name,
+            "variant": self.variant,
+            "eta_m2": self.eta_by_vehicle or self.eta,
+        }
+        if self.initial_k != (1.0, 1.0, 1.0):
+            out["initial_k"] = list(self.initial_k)
+        return out
+
+
+def _nearest(table: dict[str, Any], vehicle: Any) -> Any:
+    """``table``'s entry for ``vehicle``: its own if a preset in it, else the entry of the preset
+    nearest in body length."""
+    if isinstance(vehicle, str) and vehicle in table:
+        return table[vehicle]
+    length = (
+        vehicle[0] if isinstance(vehicle, tuple) else _adapark.vehicle_spec(vehicle)["length_m"]
+    )
+    lengths = {n: x for n, x in preset_lengths().items() if n in table}
+    nearest = min(lengths, key=lambda n: abs(lengths[n] - length))
+    return table[nearest]
 
 
 def resolve_planners(
@@ -94,12 +128,20 @@ def resolve_planners(
         if path is None and name in HEURISTICS:
             variant, eta = HEURISTICS[name]
             planners.append(Planner(name, variant, eta))
-        elif path is None and name == "tuned-adaptive":
-            if tuning is None:
-                raise InvalidConfigError("tuned-adaptive needs the η sweep")
+        elif path is None and name == "tuned-eta":
+            t = (tuning or {}).get(name)
+            if t is None:
+                raise InvalidConfigError("tuned-eta needs the η sweep")
             planners.append(
-                Planner(name, "adaptive", tuning["eta_m2"], eta_by_vehicle=tuning["eta_by_vehicle"])
+                Planner(name, "adaptive", t["eta_m2"], eta_by_vehicle=t["eta_by_vehicle"])
             )
+        elif path is None and name == "tuned-adaptive":
+            t = (tuning or {}).get(name)
+            if t is None:
+                raise InvalidConfigError("tuned-adaptive needs the K and η tuning")
+            planners.append(Planner(name, "adaptive", setting_by_vehicle=t["setting_by_vehicle"]))
+        elif path is None and name == ORACLE:
+            raise InvalidConfigError("the oracle is not a planner: the bench's runner builds it")
         else:
             if path is None:
                 if name not in policy_mod.SHIPPED_MODELS:

@@ -28,6 +28,7 @@ __all__ = [
     "SIZE_CLASSES",
     "SUITES",
     "TUNING_SEED0",
+    "TUNING_SEED_SPAN",
     "Group",
     "build_suites",
     "preset_lengths",
@@ -63,10 +64,13 @@ SIZE_CLASSES = (
     (5.4, 99.0, "L >= 5.4 m"),
 )
 
-#: Seed offsets of the suites and of the η sweep's tuning episodes (disjoint ranges).
+#: Seed offsets of the suites and of the tuned heuristics' tuning episodes (disjoint ranges;
+#: suite files may not use the tuning range).
 RANDOM_SEED0 = 0
 HELD_OUT_SEED0 = 2_000_000
 TUNING_SEED0 = 5_000_000
+#: Seeds from TUNING_SEED0 on, this many, are reserved for tuning.
+TUNING_SEED_SPAN = 1_000_000
 
 
 @dataclass(frozen=True)
@@ -100,8 +104,9 @@ def size_class(length_m: float) -> str:
 
 
 def build_suites(config: BenchConfig) -> list[Group]:
-    """The groups of episodes of ``config.suites``."""
+    """The groups of episodes of ``config.suites``, then of ``config.suite_files``."""
     from adapark._config import TRAIN_GENERATOR
+    from adapark.bench.suite_file import read_suite_file
 
     names = presets()
     groups: list[Group] = []
@@ -152,6 +157,15 @@ def build_suites(config: BenchConfig) -> list[Group]:
                     tuple(seeds),
                 )
             )
+    names_seen = set(config.suites)
+    for path in config.suite_files:
+        suite = read_suite_file(path)
+        if suite.name in names_seen:
+            raise InvalidConfigError(
+                f"suite file {path!r}: field `name`: {suite.name!r} names another suite too"
+            )
+        names_seen.add(suite.name)
+        groups.extend(suite.groups)
     return groups
 
 

@@ -1,30 +1,61 @@
-"""The η sweep behind ``tuned-adaptive``: the best η per preset on tuning seeds.
+"""The tuned heuristics: ``tuned-eta`` (an η sweep) and ``tuned-adaptive`` (initial K and η
+together), each per preset, on tuning seeds of the randomised suite.
 
-Chosen by success rate on tuning seeds of the randomised suite (never the evaluation seeds),
-so that the heuristic gets its best chance.
+Both choose by success rate on tuning seeds (:data:`~adapark.bench.suites.TUNING_SEED0` on, a
+range no evaluation suite may use), so that the heuristic gets its best chance without seeing
+an evaluation episode. Sizes between presets take the setting of the preset nearest in length.
+
+``tuned-adaptive``'s optimiser is a grid and then a coordinate search, not CMA-ES or CEM: the
+objective is a count of parked episodes on 2 × ``tuning_episodes`` episodes per preset (80 by
+default, a resolution of 1.25 points), flat in most directions and noisy, over a bounded box of
+four dimensions (K1, K2, K3 and a shared η). A grid of the 18 settings of :data:`GRID` (a
+shared K × η, the range where the issue measured the leverage) finds the basin with no
+randomness; :data:`REFINE_STEPS` rounds of single-coordinate moves from there (each Ki up or
+down by a factor, η up or down by a step) then let the three groups differ. Budget:
+``len(GRID) + len(REFINE_STEPS) * 8`` = 50 settings per preset, all presets evaluated together,
+so 50 × 14 × ``tuning_episodes`` episodes (28,000 by default, about 30 s on two cores). A
+population method would need several times that budget before its step size adapts, and its
+samples would need a seeded generator where the grid needs none; the grid's table is also the
+report's answer to "how much does each setting matter".
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any
 
-from adapark._adapark import DEFAULT_ETA
+from adapark._adapark import DEFAULT_ETA, DEFAULT_ETA_MAX, INITIAL_K_RANGE, InvalidConfigError
 from adapark.bench.config import BenchConfig
 from adapark.bench.jobs import Job, PortablePlanner, make_jobs, run_job
-from adapark.bench.suites import TUNING_SEED0, Group, presets
+from adapark.bench.suites import TUNING_SEED0, TUNING_SEED_SPAN, Group, presets
 
 if TYPE_CHECKING:
     from adapark.distributed import Executor
 
-#: η of the sweep behind ``tuned-adaptive``, m² (multiples of DEFAULT_ETA, and 0).
+#: η of the sweep behind ``tuned-eta``, m² (multiples of DEFAULT_ETA, and 0).
 ETA_SWEEP = tuple(round(f * DEFAULT_ETA, 6) for f in (0.0, 0.25, 0.5, 1.0, 2.0, 3.0, 5.0))
+
+#: The shared initial K and the η of :data:`GRID`: 6 × 3 = 18 settings, K = 1 with η = 0
+#: (dimension-aware) and η = DEFAULT_ETA (paper-adaptive) among them.
+K_GRID = (0.35, 0.5, 0.7, 0.85, 1.0, 1.25)
+ETA_GRID = (0.0, DEFAULT_ETA, DEFAULT_ETA_MAX)
+#: ``(K1, K2, K3, η1, η2, η3)`` of the grid: the first stage of ``tuned-adaptive`` and the
+#: settings the oracle chooses from.
+GRID: tuple[tuple[float, ...], ...] = tuple((k, k, k, e, e, e) for k in K_GRID for e in ETA_GRID)
+#: Rounds of the coordinate search after the grid: (relative step of a Ki, step of η in m²).
+REFINE_STEPS = ((0.2, 0.002), (0.2, 0.002), (0.1, 0.001), (0.1, 0.001))
+#: Moves per round: each Ki up and down, η up and down.
+MOVES_PER_ROUND = 8
 
 
 def tuning_groups(config: BenchConfig) -> list[Group]:
-    """The sweep's episodes: ``tuning_episodes`` tuning seeds per preset and direction."""
+    """The tuning episodes: ``tuning_episodes`` tuning seeds per preset and direction."""
     from adapark._config import TRAIN_GENERATOR
 
+    if not 1 <= config.tuning_episodes <= TUNING_SEED_SPAN:
+        raise InvalidConfigError(
+            f"tuning_episodes must be in [1, {TUNING_SEED_SPAN}], got {config.tuning_episodes}"
+        )
     names = presets()
     return [
         Group(
@@ -41,9 +72,43 @@ def tuning_groups(config: BenchConfig) -> list[Group]:
 
 
 def tuning_jobs(config: BenchConfig) -> tuple[list[Job], list[PortablePlanner]]:
-    """The sweep's jobs, and its planners (the adaptive planner with each η of the sweep)."""
+    """The η sweep's jobs, and its planners (the adaptive planner with each η of the sweep)."""
     planners = [PortablePlanner("sweep", "adaptive", eta) for eta in ETA_SWEEP]
     return make_jobs(tuning_groups(config), [False] * len(planners), config.sensor_noise), planners
+
+
+def tuning_job_count(config: BenchConfig, planners: Sequence[str]) -> int:
+    """Jobs of the tuning that ``planners`` need (for a progress bar)."""
+    per_setting = len(make_jobs(tuning_groups(config), [False], config.sensor_noise))
+    settings = len(ETA_SWEEP) if "tuned-eta" in planners else 0
+    if "tuned-adaptive" in planners:
+        settings += len(GRID) + len(REFINE_STEPS) * MOVES_PER_ROUND
+    return settings * per_setting
+
+
+def _scores(
+    config: BenchConfig,
+    planners: list[PortablePlanner],
+    executor: Executor | None,
+    tick: Callable[[], None] | None,
+) -> list[dict[str, list[int]]]:
+    """``[parked, episodes, steps of the parked]`` per preset, for each of ``planners``, on the
+    tuning episodes."""
+    if executor is None:
+        from adapark.distributed.executor import LocalExecutor
+
+        executor = LocalExecutor()
+    jobs = make_jobs(tuning_groups(config), [False] * len(planners), config.sensor_noise)
+    results = executor.map(run_job, jobs, planners, tick)
+    out: list[dict[str, list[int]]] = [{v: [0, 0, 0] for v in presets()} for _ in planners]
+    for job, (outcomes, metrics) in zip(jobs, results, strict=True):
+        counts = out[job.planner]
+        for lane, o, m in zip(job.lanes, outcomes, metrics, strict=True):
+            c = counts[job.group.vehicles[lane]]
+            c[0] += o == "parked"
+            c[1] += 1
+            c[2] += int(m["steps"]) if o == "parked" else 0
+    return out
 
 
 def tune_eta(
@@ -55,21 +120,10 @@ def tune_eta(
     """Success rate of each η of :data:`ETA_SWEEP` on tuning seeds; the best η. The jobs of
     :func:`tuning_jobs` run on ``executor`` (default: this process); ``tick`` is called once
     per finished job."""
-    if executor is None:
-        from adapark.distributed.executor import LocalExecutor
-
-        executor = LocalExecutor()
     names = presets()
-    jobs, planners = tuning_jobs(config)
+    _, planners = tuning_jobs(config)
     groups = tuning_groups(config)
-    results = executor.map(run_job, jobs, planners, tick)
-    per_eta: dict[float, dict[str, list[int]]] = {e: {v: [0, 0] for v in names} for e in ETA_SWEEP}
-    for job, (outcomes, _) in zip(jobs, results, strict=True):
-        counts = per_eta[ETA_SWEEP[job.planner]]
-        for lane, o in zip(job.lanes, outcomes, strict=True):
-            v = job.group.vehicles[lane]
-            counts[v][0] += o == "parked"
-            counts[v][1] += 1
+    per_eta = dict(zip(ETA_SWEEP, _scores(config, planners, executor, tick), strict=True))
 
     def best(rate: Callable[[float], float]) -> float:
         # Ties go to the η nearest the paper's.
@@ -89,3 +143,86 @@ def tune_eta(
         },
         "episodes": sum(len(g.seeds) for g in groups),
     }
+
+
+def _score(c: Sequence[int]) -> tuple[int, float]:
+    """Parked first, then the shorter mean time to park."""
+    return (c[0], -c[2] / c[0] if c[0] else 0.0)
+
+
+def _moves(s: tuple[float, ...], dk: float, de: float) -> list[tuple[float, ...]]:
+    """The :data:`MOVES_PER_ROUND` neighbours of ``s``: each Ki × (1 ± dk), then η ± de (shared
+    by the groups), clipped to the action bounds."""
+    lo, hi = INITIAL_K_RANGE
+    out = []
+    for i in range(3):
+        for sign in (1, -1):
+            k = list(s[:3])
+            k[i] = round(min(hi, max(lo, k[i] * (1 + sign * dk))), 4)
+            out.append((*k, *s[3:]))
+    for sign in (1, -1):
+        e = round(min(DEFAULT_ETA_MAX, max(0.0, s[3] + sign * de)), 6)
+        out.append((*s[:3], e, e, e))
+    return out
+
+
+def _table_planner(table: dict[str, tuple[float, ...]]) -> PortablePlanner:
+    return PortablePlanner(
+        "tuning", "adaptive", setting_by_vehicle={v: list(x) for v, x in table.items()}
+    )
+
+
+def tune_initial_k(
+    config: BenchConfig,
+    tick: Callable[[], None] | None = None,
+    *,
+    executor: Executor | None = None,
+) -> dict[str, Any]:
+    """``tuned-adaptive``: initial K1..K3 and η per preset, by the grid :data:`GRID` and the
+    coordinate search :data:`REFINE_STEPS` on the tuning episodes (see the module's docstring
+    for the budget). A move replaces the current setting only if it parks more tuning episodes
+    (or as many, sooner); ties keep the earlier setting, so the result is deterministic."""
+    names = presets()
+    grid = _scores(config, [_table_planner(dict.fromkeys(names, g)) for g in GRID], executor, tick)
+    current: dict[str, tuple[float, ...]] = {}
+    best: dict[str, list[int]] = {}
+    for v in names:
+        i = max(range(len(GRID)), key=lambda i: (_score(grid[i][v]), -i))
+        current[v], best[v] = GRID[i], grid[i][v]
+    rounds = []
+    for dk, de in REFINE_STEPS:
+        moves = {v: _moves(current[v], dk, de) for v in names}
+        scores = _scores(
+            config,
+            [_table_planner({v: moves[v][m] for v in names}) for m in range(MOVES_PER_ROUND)],
+            executor,
+            tick,
+        )
+        moved = []
+        for v in names:
+            m = max(range(MOVES_PER_ROUND), key=lambda m: (_score(scores[m][v]), -m))
+            if _score(scores[m][v]) > _score(best[v]):
+                current[v], best[v] = moves[v][m], scores[m][v]
+                moved.append(v)
+        rounds.append({"k_step": dk, "eta_step_m2": de, "moved": moved})
+    episodes = sum(len(g.seeds) for g in tuning_groups(config))
+    return {
+        "optimiser": "grid of 18 (shared K × η), then coordinate search",
+        "budget_settings_per_preset": len(GRID) + len(REFINE_STEPS) * MOVES_PER_ROUND,
+        "episodes_per_setting": episodes,
+        "setting_by_vehicle": {v: list(current[v]) for v in names},
+        "tuning_success_by_vehicle": {v: best[v][0] / best[v][1] for v in names},
+        "grid_success": {
+            _label(g): sum(grid[i][v][0] for v in names) / sum(grid[i][v][1] for v in names)
+            for i, g in enumerate(GRID)
+        },
+        "rounds": rounds,
+        "episodes": episodes * (len(GRID) + len(REFINE_STEPS) * MOVES_PER_ROUND),
+    }
+
+
+def _label(s: Sequence[float]) -> str:
+    """``K=0.85 η=0.002`` for a shared setting, all six values otherwise."""
+    if len(set(s[:3])) == 1 and len(set(s[3:])) == 1:
+        return f"K={s[0]:g} η={s[3]:g}"
+    return "K=" + ",".join(f"{k:g}" for k in s[:3]) + " η=" + ",".join(f"{e:g}" for e in s[3:])
