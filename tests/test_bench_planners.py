@@ -20,16 +20,33 @@ def test_heuristics_resolve_in_the_order_given():
     }
 
 
-def test_tuned_adaptive_takes_the_eta_of_the_nearest_preset():
-    tuning = {"eta_m2": 0.002, "eta_by_vehicle": {"city": 0.004, "van": 0.001}}
-    config = BenchConfig(planners=("tuned-adaptive",), progress=False)
+def test_tuned_eta_takes_the_eta_of_the_nearest_preset():
+    tuning = {"tuned-eta": {"eta_m2": 0.002, "eta_by_vehicle": {"city": 0.004, "van": 0.001}}}
+    config = BenchConfig(planners=("tuned-eta",), progress=False)
     (tuned,), _ = planners.resolve_planners(config, tuning)
     assert tuned.eta_for("city") == 0.004 and tuned.eta_for("van") == 0.001
     lengths = preset_lengths()
     assert tuned.eta_for((lengths["city"] + 0.05, 1.7)) == 0.004
     assert tuned.eta_for((lengths["van"] + 1.0, 2.0)) == 0.001
+    assert tuned.setting_for("van") == (1.0, 1.0, 1.0, 0.001, 0.001, 0.001)
     with pytest.raises(InvalidConfigError, match="needs the η sweep"):
         planners.resolve_planners(config, None)
+
+
+def test_tuned_adaptive_takes_the_setting_of_the_nearest_preset():
+    city, van = [0.5, 0.6, 0.7, 0.0, 0.0, 0.0], [1.2, 1.0, 0.8, 0.004, 0.004, 0.004]
+    tuning = {"tuned-adaptive": {"setting_by_vehicle": {"city": city, "van": van}}}
+    config = BenchConfig(planners=("tuned-adaptive",), progress=False)
+    (tuned,), _ = planners.resolve_planners(config, tuning)
+    lengths = preset_lengths()
+    assert tuned.setting_for("city") == tuple(city)
+    assert tuned.setting_for((lengths["city"] + 0.05, 1.7)) == tuple(city)
+    assert tuned.setting_for((lengths["van"] + 1.0, 2.0)) == tuple(van)
+    assert tuned.describe()["initial_k_and_eta_m2"] == {"city": city, "van": van}
+    with pytest.raises(InvalidConfigError, match="needs the K and η tuning"):
+        planners.resolve_planners(config, {})
+    with pytest.raises(InvalidConfigError, match="oracle is not a planner"):
+        planners.resolve_planners(BenchConfig(planners=("oracle",)), None)
 
 
 def test_unknown_planner_and_missing_model_are_errors():

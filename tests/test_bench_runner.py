@@ -48,7 +48,8 @@ def test_bench_writes_tables_and_plots_and_is_deterministic(tmp_path):
     for r in saved["rows"]:
         assert r["parked"] + r["collision"] + r["timeout"] == pytest.approx(1.0)
         assert r["parked_ci95"][0] <= r["parked"] <= r["parked_ci95"][1]
-    assert saved["tuning"]["eta_m2"] in bench.ETA_SWEEP
+    assert set(saved["tuning"]) == {"tuned-adaptive"}
+    assert set(saved["tuning"]["tuned-adaptive"]["setting_by_vehicle"]) == set(bench.presets())
     again = bench.run(
         small(
             planners=planners,

@@ -1,8 +1,12 @@
-"""``adapark.bench.tuning``: the η sweep behind ``tuned-adaptive``."""
+"""``adapark.bench.tuning``: ``tuned-eta``'s η sweep and ``tuned-adaptive``'s K and η search."""
+
+import json
 
 import pytest
-from adapark import DEFAULT_ETA
+from adapark import DEFAULT_ETA, bench
+from adapark._adapark import DEFAULT_ETA_MAX, INITIAL_K_RANGE
 from adapark.bench import BenchConfig, presets, tuning
+from adapark.distributed import LocalExecutor
 
 
 def test_sweep_picks_the_best_eta_per_preset_from_the_sweep():
@@ -23,3 +27,60 @@ def test_sweep_picks_the_best_eta_per_preset_from_the_sweep():
     best = result["success_by_eta"][str(result["eta_m2"])]
     assert best == pytest.approx(max(result["success_by_eta"].values()))
     assert tuning.tune_eta(config) == result
+
+
+def test_tuned_adaptive_is_deterministic_in_bounds_and_within_its_budget():
+    ticks = []
+    config = BenchConfig(tuning_episodes=1, progress=False)
+    result = tuning.tune_initial_k(config, lambda: ticks.append(1))
+    assert len(ticks) == tuning.tuning_job_count(config, ("tuned-adaptive",))
+    budget = len(tuning.GRID) + len(tuning.REFINE_STEPS) * tuning.MOVES_PER_ROUND
+    assert result["budget_settings_per_preset"] == budget == 50
+    assert result["episodes"] == budget * 2 * len(presets())
+    lo, hi = INITIAL_K_RANGE
+    for vehicle, setting in result["setting_by_vehicle"].items():
+        assert len(setting) == 6 and all(lo <= k <= hi for k in setting[:3])
+        assert all(0.0 <= e <= DEFAULT_ETA_MAX for e in setting[3:])
+        # The search keeps a setting at least as good as the grid's best on the tuning seeds.
+        grid = result["grid_success_by_vehicle"][vehicle]
+        assert len(grid) == 18
+        assert result["tuning_success_by_vehicle"][vehicle] >= max(grid.values())
+    assert tuning.tune_initial_k(config) == result
+
+
+class RecordingExecutor(LocalExecutor):
+    def __init__(self):
+        self.jobs = []
+
+    def map(self, fn, jobs, context, tick=None):
+        self.jobs.extend(jobs)
+        return super().map(fn, jobs, context, tick)
+
+
+def test_tuned_baselines_never_see_an_evaluation_seed(tmp_path):
+    suite = tmp_path / "mine.json"
+    suite.write_text(json.dumps({"seeds": [1, 2, bench.TUNING_SEED0 - 1], "vehicles": ["van"]}))
+    config = BenchConfig(
+        planners=("tuned-eta", "tuned-adaptive", "oracle"),
+        suite_files=(str(suite),),
+        episodes=2,
+        random_vehicles=3,
+        tuning_episodes=2,
+        out_dir=str(tmp_path / "out"),
+        plots=False,
+        progress=False,
+    )
+    executor = RecordingExecutor()
+    bench.run(config, executor=executor)
+    tuned = [j for j in executor.jobs if j.group.suite == "tuning"]
+    evaluated = [j for j in executor.jobs if j.group.suite != "tuning"]
+    assert tuned and evaluated
+    # Every tuning job ran before the first evaluation job.
+    assert executor.jobs[: len(tuned)] == tuned
+    tuning_seeds = {j.group.seeds[i] for j in tuned for i in j.lanes}
+    evaluation_seeds = {j.group.seeds[i] for j in evaluated for i in j.lanes}
+    assert {j.group.suite for j in evaluated} == {*bench.SUITES, "mine"}
+    assert not tuning_seeds & evaluation_seeds
+    assert all(
+        bench.TUNING_SEED0 <= s < bench.TUNING_SEED0 + bench.TUNING_SEED_SPAN for s in tuning_seeds
+    )

@@ -5,17 +5,23 @@ Planners (any can also be a path to an SB3 zip saved by ``adapark train``):
 - ``static``: memberships of the Hyundai i20, Ki = 1 (the paper's Fig. 5 baseline);
 - ``dimension-aware``: memberships from the car's L and W, Ki = 1;
 - ``paper-adaptive``: the paper's algorithm, eq. (12) with ``DEFAULT_ETA``;
-- ``tuned-adaptive``: the same with the best η of the sweep :data:`ETA_SWEEP` for each
-  preset, chosen by success rate on tuning seeds of the randomised suite (never the
-  evaluation seeds; sizes between presets take the η of the preset nearest in length), so
-  the heuristic gets its best chance;
+- ``tuned-eta``: the same with the best η of the sweep :data:`ETA_SWEEP` for each preset;
+- ``tuned-adaptive``: initial K1..K3 and η tuned together for each preset (a grid of 18
+  settings, :data:`GRID`, then a coordinate search; :mod:`~adapark.bench.tuning`);
+  both tuned heuristics choose by success rate on tuning seeds of the randomised suite (never
+  an evaluation seed; sizes between presets take the setting of the preset nearest in length),
+  so that the heuristic gets its best chance;
 - ``learned-eta``, ``learned-initial-k``: the models shipped in ``adapark/models`` (or given);
-- ``rl-steer`` and others: a model given as ``NAME=PATH.zip``.
+- ``rl-steer`` and others: a model given as ``NAME=PATH.zip``;
+- ``oracle``: not a planner but an upper bound: per episode, in hindsight, the best of the
+  :data:`GRID` settings and the heuristic rows (:mod:`~adapark.bench.oracle`); the report
+  gives its headroom over the best heuristic per suite and vehicle class.
 
 Suites: ``paper`` (the embedded scenarios, forward and reverse, every preset), ``random``
 (generated scenarios from ``adapark._config.TRAIN_GENERATOR``, fixed seeds, every preset
 plus random sizes from the training range) and ``held-out`` (a generator and vehicle sizes not
-used in training: :data:`HELD_OUT_GENERATOR`, :data:`HELD_OUT_SIZES`).
+used in training: :data:`HELD_OUT_GENERATOR`, :data:`HELD_OUT_SIZES`); and suites of one's own
+from files (``--suite-file``, :mod:`~adapark.bench.suite_file`).
 
 Heuristic planners run every episode to its end in Rust (``run_to_end``); learned ones step
 the native batch from Python with the policy's ``predict``. Every episode has a fixed seed:
@@ -24,7 +30,8 @@ the same command gives the same table, bit for bit.
 The package holds one concept per module: :mod:`~adapark.bench.suites` (which episodes),
 :mod:`~adapark.bench.planners` (the rows, resolved from names), :mod:`~adapark.bench.config`,
 :mod:`~adapark.bench.episodes` (running a group under a planner),
-:mod:`~adapark.bench.statistics`, :mod:`~adapark.bench.tuning` (the η sweep),
+:mod:`~adapark.bench.statistics`, :mod:`~adapark.bench.tuning` (the tuned heuristics),
+:mod:`~adapark.bench.oracle` (the oracle and the headroom), :mod:`~adapark.bench.suite_file`,
 :mod:`~adapark.bench.runner` (the job and its progress), :mod:`~adapark.bench.report`,
 :mod:`~adapark.bench.plots` and :mod:`~adapark.bench.cli`; their public names are re-exported
 here.
@@ -33,10 +40,12 @@ here.
 from adapark.bench.cli import add_arguments, config_from_args, run_cli
 from adapark.bench.config import BenchConfig
 from adapark.bench.episodes import METRIC_FIELDS, episode_rows, run_group
-from adapark.bench.planners import DEFAULT_PLANNERS, HEURISTICS, Planner, resolve_planners
+from adapark.bench.oracle import grid_planners, headroom
+from adapark.bench.planners import DEFAULT_PLANNERS, HEURISTICS, ORACLE, Planner, resolve_planners
 from adapark.bench.plots import TRAJECTORY_CASES, write_plots
 from adapark.bench.report import (
     TABLE_COLUMNS,
+    headroom_table,
     markdown_report,
     markdown_table,
     summary_table,
@@ -46,6 +55,7 @@ from adapark.bench.report import (
 )
 from adapark.bench.runner import run
 from adapark.bench.statistics import aggregate, wilson
+from adapark.bench.suite_file import SuiteFile, read_suite_file
 from adapark.bench.suites import (
     HELD_OUT_GENERATOR,
     HELD_OUT_SEED0,
@@ -55,6 +65,7 @@ from adapark.bench.suites import (
     SIZE_CLASSES,
     SUITES,
     TUNING_SEED0,
+    TUNING_SEED_SPAN,
     Group,
     build_suites,
     preset_lengths,
@@ -62,16 +73,18 @@ from adapark.bench.suites import (
     random_sizes,
     size_class,
 )
-from adapark.bench.tuning import ETA_SWEEP, tune_eta
+from adapark.bench.tuning import ETA_SWEEP, GRID, tune_eta, tune_initial_k
 
 __all__ = [
     "DEFAULT_PLANNERS",
     "ETA_SWEEP",
+    "GRID",
     "HELD_OUT_GENERATOR",
     "HELD_OUT_SEED0",
     "HELD_OUT_SIZES",
     "HEURISTICS",
     "METRIC_FIELDS",
+    "ORACLE",
     "RANDOM_SEED0",
     "RANDOM_SIZES",
     "SIZE_CLASSES",
@@ -79,19 +92,25 @@ __all__ = [
     "TABLE_COLUMNS",
     "TRAJECTORY_CASES",
     "TUNING_SEED0",
+    "TUNING_SEED_SPAN",
     "BenchConfig",
     "Group",
     "Planner",
+    "SuiteFile",
     "add_arguments",
     "aggregate",
     "build_suites",
     "config_from_args",
     "episode_rows",
+    "grid_planners",
+    "headroom",
+    "headroom_table",
     "markdown_report",
     "markdown_table",
     "preset_lengths",
     "presets",
     "random_sizes",
+    "read_suite_file",
     "resolve_planners",
     "run",
     "run_cli",
@@ -100,6 +119,7 @@ __all__ = [
     "summary_table",
     "terminal_table",
     "tune_eta",
+    "tune_initial_k",
     "wilson",
     "write_episodes_csv",
     "write_outputs",

@@ -216,6 +216,9 @@ def tune_initial_k(
             _label(g): sum(grid[i][v][0] for v in names) / sum(grid[i][v][1] for v in names)
             for i, g in enumerate(GRID)
         },
+        "grid_success_by_vehicle": {
+            v: {_label(g): grid[i][v][0] / grid[i][v][1] for i, g in enumerate(GRID)} for v in names
+        },
         "rounds": rounds,
         "episodes": episodes * (len(GRID) + len(REFINE_STEPS) * MOVES_PER_ROUND),
     }
