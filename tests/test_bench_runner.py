@@ -59,3 +59,29 @@ def test_bench_writes_tables_and_plots_and_is_deterministic(tmp_path):
         )
     )
     assert again["rows"] == report["rows"]
+
+
+def test_the_default_planners_give_the_same_report_bit_for_bit_on_a_rerun(tmp_path):
+    suite = tmp_path / "mine.json"
+    suite.write_text(json.dumps({"seeds": [3, 4], "vehicles": ["golf", [5.7, 2.1]]}))
+
+    def once(out):
+        cfg = small(
+            suites=("held-out",),
+            suite_files=(str(suite),),
+            plots=False,
+            out_dir=str(tmp_path / out),
+        )
+        assert cfg.planners == bench.DEFAULT_PLANNERS
+        report = bench.run(cfg)
+        report.pop("wall_time_s")
+        report["config"].pop("out_dir")
+        return json.dumps(report, sort_keys=True), (tmp_path / out / "episodes.csv").read_bytes()
+
+    first = once("a")
+    assert first == once("b")
+    report = json.loads(first[0])
+    names = {r["planner"] for r in report["rows"]}
+    assert {"tuned-eta", "tuned-adaptive", "oracle"} <= names
+    assert {r["suite"] for r in report["rows"]} == {"held-out", "mine"}
+    assert {h["suite"] for h in report["oracle"]["headroom"]} == {"held-out", "mine"}

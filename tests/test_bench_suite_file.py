@@ -78,6 +78,7 @@ def test_defaults_name_from_the_file_every_preset_both_directions(tmp_path):
         ({"obstacles": 3}, "`obstacles` is unknown"),
         ({"version": 2}, "`version`"),
         ({"name": "held-out"}, "`name`"),
+        ({"name": "../x"}, "`name`"),
         ({"generator": {"obstacle_cnt": [1, 2]}}, "obstacle_cnt"),
         ({"generator": {"obstacle_count": [3, 1]}}, "generator.obstacle_count"),
         ({"generator": {"corridor_width_m": "wide"}}, "`generator`"),

@@ -34,8 +34,10 @@ def write_plots(
         return []
     written = []
     rows = report["rows"]
-    for suite in ("random", "held-out"):
-        if any(r["suite"] == suite for r in rows):
+    # Every suite but the paper's (presets only, one seed each): the randomised ones and the
+    # suite files.
+    for suite in dict.fromkeys(r["suite"] for r in rows if r["suite"] != "paper"):
+        if any(r["suite"] == suite and r["vehicle"] in _lengths() for r in rows):
             name = f"success_by_size_{suite}.png"
             plot.plot_success_by_size(rows, suite, out / name, _lengths())
             written.append(name)

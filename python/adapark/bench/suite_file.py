@@ -5,7 +5,8 @@ planner of the bench then runs on it, and it appears in the report as a suite of
 like ``random`` and ``held-out``. Fields (all but ``seeds`` optional):
 
 - ``version``: 1.
-- ``name``: the suite's name in the report (default: the file's stem), not a built-in one.
+- ``name``: the suite's name in the report (default: the file's stem): letters, digits,
+  ``_.-``, not a built-in suite's.
 - ``description``: free text, copied into the report.
 - ``generator``: GeneratorConfig fields (``obstacle_count``, ``corridor_width_m``, ...; see
   the core's ``world::generator``), the others at their defaults; checked by the core.
@@ -27,6 +28,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -66,8 +68,9 @@ def read_suite_file(path: str | Path) -> SuiteFile:
     if data.get("version", 1) != 1:
         raise bad("version", f"must be 1, got {data['version']!r}")
     name = data.get("name", Path(path).stem)
-    if not isinstance(name, str) or not name.strip():
-        raise bad("name", f"must be a non-empty string, got {name!r}")
+    if not isinstance(name, str) or not re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9_.-]*", name):
+        # It names output files (the success-by-size figure).
+        raise bad("name", f"must be letters, digits, '_', '.' or '-', got {name!r}")
     if name in SUITES or name == "tuning":
         raise bad("name", f"{name!r} is a built-in suite's")
     description = data.get("description", "")
