@@ -35,17 +35,28 @@ def test_tuned_adaptive_is_deterministic_in_bounds_and_within_its_budget():
     result = tuning.tune_initial_k(config, lambda: ticks.append(1))
     assert len(ticks) == tuning.tuning_job_count(config, ("tuned-adaptive",))
     budget = len(tuning.GRID) + len(tuning.REFINE_STEPS) * tuning.MOVES_PER_ROUND
-    assert result["budget_settings_per_preset"] == budget == 50
+    assert result["budget_settings_per_preset"] == budget == 34
     assert result["episodes"] == budget * 2 * len(presets())
     lo, hi = INITIAL_K_RANGE
     for vehicle, setting in result["setting_by_vehicle"].items():
         assert len(setting) == 6 and all(lo <= k <= hi for k in setting[:3])
         assert all(0.0 <= e <= DEFAULT_ETA_MAX for e in setting[3:])
-        # The search keeps a setting at least as good as the grid's best on the tuning seeds.
+        # The search keeps a setting within one standard error of the grid's best (n = 2).
         grid = result["grid_success_by_vehicle"][vehicle]
         assert len(grid) == 18
-        assert result["tuning_success_by_vehicle"][vehicle] >= max(grid.values())
+        assert result["tuning_success_by_vehicle"][vehicle] >= max(grid.values()) - 0.5
     assert tuning.tune_initial_k(config) == result
+
+
+def test_the_one_standard_error_rule_prefers_the_paper_s_setting_within_noise():
+    far, paper = (
+        (0.35, 0.35, 0.35, 0.0, 0.0, 0.0),
+        (1.0, 1.0, 1.0, DEFAULT_ETA, DEFAULT_ETA, DEFAULT_ETA),
+    )
+    # 97 of 100 against 96 of 100: within one standard error (1.7 points), the paper's wins.
+    assert tuning._pick([far, paper], [[97, 100], [96, 100]]) == 1
+    # 99 against 90: well apart, the better one wins.
+    assert tuning._pick([far, paper], [[99, 100], [90, 100]]) == 0
 
 
 class RecordingExecutor(LocalExecutor):

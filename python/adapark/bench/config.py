@@ -22,7 +22,7 @@ class BenchConfig:
     #: Random vehicle sizes per direction in the randomised suites (one seed each).
     random_vehicles: int = 100
     #: Tuning seeds per preset and direction of the tuned heuristics.
-    tuning_episodes: int = 40
+    tuning_episodes: int = 100
     #: Seed of the random vehicle sizes.
     seed: int = 0
     sensor_noise: float = 0.0
@@ -33,6 +33,6 @@ class BenchConfig:
 
     @classmethod
     def quick(cls, **kw: Any) -> BenchConfig:
-        base = {"episodes": 6, "random_vehicles": 12, "tuning_episodes": 4}
+        base = {"episodes": 6, "random_vehicles": 12, "tuning_episodes": 10}
         base.update(kw)
         return cls(**base)

@@ -6,21 +6,25 @@ range no evaluation suite may use), so that the heuristic gets its best chance w
 an evaluation episode. Sizes between presets take the setting of the preset nearest in length.
 
 ``tuned-adaptive``'s optimiser is a grid and then a coordinate search, not CMA-ES or CEM: the
-objective is a count of parked episodes on 2 × ``tuning_episodes`` episodes per preset (80 by
-default, a resolution of 1.25 points), flat in most directions and noisy, over a bounded box of
+objective is a count of parked episodes on 2 × ``tuning_episodes`` episodes per preset (200 by
+default, a resolution of half a point), flat in most directions and noisy, over a bounded box of
 four dimensions (K1, K2, K3 and a shared η). A grid of the 18 settings of :data:`GRID` (a
 shared K × η, the range where the issue measured the leverage) finds the basin with no
 randomness; :data:`REFINE_STEPS` rounds of single-coordinate moves from there (each Ki up or
-down by a factor, η up or down by a step) then let the three groups differ. Budget:
-``len(GRID) + len(REFINE_STEPS) * 8`` = 50 settings per preset, all presets evaluated together,
-so 50 × 14 × ``tuning_episodes`` episodes (28,000 by default, about 30 s on two cores). A
-population method would need several times that budget before its step size adapts, and its
-samples would need a seeded generator where the grid needs none; the grid's table is also the
-report's answer to "how much does each setting matter".
+down by a factor, η up or down by a step) then let the three groups differ. Choices follow the
+one-standard-error rule (:func:`_pick`): with 50 settings ranked on 80 episodes per preset, the
+first version of this search took extreme settings on lucky draws (the i20 at K = 0.5 parked
+97 % of its tuning episodes and 85 % of the evaluation's, against 98 % at K = 1). Budget:
+``len(GRID) + len(REFINE_STEPS) * 8`` = 34 settings per preset, all presets evaluated together,
+so 34 × 14 × ``tuning_episodes`` episodes (47,600 by default, about a minute on two cores). A
+population method would need several times that budget before its step size adapts on a
+signal this flat, and its samples would need a seeded generator where the grid needs none; the
+grid's table is also the report's answer to "how much does each setting matter".
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any
 
@@ -43,7 +47,7 @@ ETA_GRID = (0.0, DEFAULT_ETA, DEFAULT_ETA_MAX)
 #: settings the oracle chooses from.
 GRID: tuple[tuple[float, ...], ...] = tuple((k, k, k, e, e, e) for k in K_GRID for e in ETA_GRID)
 #: Rounds of the coordinate search after the grid: (relative step of a Ki, step of η in m²).
-REFINE_STEPS = ((0.2, 0.002), (0.2, 0.002), (0.1, 0.001), (0.1, 0.001))
+REFINE_STEPS = ((0.2, 0.002), (0.1, 0.001))
 #: Moves per round: each Ki up and down, η up and down.
 MOVES_PER_ROUND = 8
 
@@ -145,11 +149,6 @@ def tune_eta(
     }
 
 
-def _score(c: Sequence[int]) -> tuple[int, float]:
-    """Parked first, then the shorter mean time to park."""
-    return (c[0], -c[2] / c[0] if c[0] else 0.0)
-
-
 def _moves(s: tuple[float, ...], dk: float, de: float) -> list[tuple[float, ...]]:
     """The :data:`MOVES_PER_ROUND` neighbours of ``s``: each Ki × (1 ± dk), then η ± de (shared
     by the groups), clipped to the action bounds."""
@@ -172,6 +171,31 @@ def _table_planner(table: dict[str, tuple[float, ...]]) -> PortablePlanner:
     )
 
 
+def _standard_error(c: Sequence[int]) -> float:
+    """Binomial standard error of the parked rate ``c[0] / c[1]`` (at least 1 / n)."""
+    p = c[0] / c[1]
+    return max(math.sqrt(p * (1 - p) / c[1]), 1 / c[1])
+
+
+def _distance_to_paper(s: Sequence[float]) -> float:
+    """How far a setting is from the paper's planner (K = 1, η = DEFAULT_ETA): mean |ln Ki| plus
+    |η − DEFAULT_ETA| in units of the η range."""
+    k = sum(abs(math.log(x)) for x in s[:3]) / 3
+    return k + sum(abs(e - DEFAULT_ETA) for e in s[3:]) / 3 / DEFAULT_ETA_MAX
+
+
+def _pick(candidates: Sequence[tuple[float, ...]], counts: Sequence[Sequence[int]]) -> int:
+    """The one-standard-error rule: of the candidates whose parked rate is within one standard
+    error of the best, the one nearest the paper's setting (then the higher rate, then the
+    first). A tuning set of a few dozen episodes per preset ranks many settings by noise; this
+    keeps the choice from drifting to an extreme setting on a lucky draw."""
+    rates = [c[0] / c[1] for c in counts]
+    top = max(range(len(rates)), key=lambda i: (rates[i], -i))
+    floor = rates[top] - _standard_error(counts[top])
+    eligible = [i for i in range(len(rates)) if rates[i] >= floor - 1e-12]
+    return min(eligible, key=lambda i: (_distance_to_paper(candidates[i]), -rates[i], i))
+
+
 def tune_initial_k(
     config: BenchConfig,
     tick: Callable[[], None] | None = None,
@@ -180,14 +204,15 @@ def tune_initial_k(
 ) -> dict[str, Any]:
     """``tuned-adaptive``: initial K1..K3 and η per preset, by the grid :data:`GRID` and the
     coordinate search :data:`REFINE_STEPS` on the tuning episodes (see the module's docstring
-    for the budget). A move replaces the current setting only if it parks more tuning episodes
-    (or as many, sooner); ties keep the earlier setting, so the result is deterministic."""
+    for the budget). Each preset takes the grid's setting by :func:`_pick` (the one-standard-
+    error rule); a move of the search then replaces it only if it parks more tuning episodes by
+    more than one standard error. Deterministic: no random draw, ties to the first."""
     names = presets()
     grid = _scores(config, [_table_planner(dict.fromkeys(names, g)) for g in GRID], executor, tick)
     current: dict[str, tuple[float, ...]] = {}
     best: dict[str, list[int]] = {}
     for v in names:
-        i = max(range(len(GRID)), key=lambda i: (_score(grid[i][v]), -i))
+        i = _pick(GRID, [grid[j][v] for j in range(len(GRID))])
         current[v], best[v] = GRID[i], grid[i][v]
     rounds = []
     for dk, de in REFINE_STEPS:
@@ -200,14 +225,16 @@ def tune_initial_k(
         )
         moved = []
         for v in names:
-            m = max(range(MOVES_PER_ROUND), key=lambda m: (_score(scores[m][v]), -m))
-            if _score(scores[m][v]) > _score(best[v]):
+            m = max(range(MOVES_PER_ROUND), key=lambda m: (scores[m][v][0], -m))
+            if scores[m][v][0] / scores[m][v][1] > best[v][0] / best[v][1] + _standard_error(
+                best[v]
+            ):
                 current[v], best[v] = moves[v][m], scores[m][v]
                 moved.append(v)
         rounds.append({"k_step": dk, "eta_step_m2": de, "moved": moved})
     episodes = sum(len(g.seeds) for g in tuning_groups(config))
     return {
-        "optimiser": "grid of 18 (shared K × η), then coordinate search",
+        "optimiser": "grid of 18 (shared K × η) and a coordinate search, one-standard-error rule",
         "budget_settings_per_preset": len(GRID) + len(REFINE_STEPS) * MOVES_PER_ROUND,
         "episodes_per_setting": episodes,
         "setting_by_vehicle": {v: list(current[v]) for v in names},
