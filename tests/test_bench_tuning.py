@@ -49,14 +49,17 @@ def test_tuned_adaptive_is_deterministic_in_bounds_and_within_its_budget():
 
 
 def test_the_one_standard_error_rule_prefers_the_paper_s_setting_within_noise():
-    far, paper = (
-        (0.35, 0.35, 0.35, 0.0, 0.0, 0.0),
-        (1.0, 1.0, 1.0, DEFAULT_ETA, DEFAULT_ETA, DEFAULT_ETA),
-    )
-    # 97 of 100 against 96 of 100: within one standard error (1.7 points), the paper's wins.
-    assert tuning._pick([far, paper], [[97, 100], [96, 100]]) == 1
-    # 99 against 90: well apart, the better one wins.
-    assert tuning._pick([far, paper], [[99, 100], [90, 100]]) == 0
+    far = (0.35, 0.35, 0.35, 0.0, 0.0, 0.0)
+    paper = (1.0, 1.0, 1.0, DEFAULT_ETA, DEFAULT_ETA, DEFAULT_ETA)
+    # Far parks 3 episodes that paper does not, paper 1 that far does not: 2 <= sqrt(4).
+    a = [True] * 94 + [True, True, True, False] + [False, False]
+    b = [True] * 94 + [False, False, False, True] + [False, False]
+    assert tuning._pick([far, paper], [a, b]) == 1
+    # Far parks 9 more, none fewer: 9 > sqrt(9), far wins.
+    a = [True] * 99 + [False]
+    b = [True] * 90 + [False] * 10
+    assert tuning._pick([far, paper], [a, b]) == 0
+    assert tuning._clearly_better(a, b) and not tuning._clearly_better(b, a)
 
 
 class RecordingExecutor(LocalExecutor):

@@ -89,7 +89,7 @@ def headroom(rows: Sequence[dict[str, Any]], heuristics: Sequence[str]) -> list[
             "oracle": oracle["parked"],
             "best_heuristic": best["planner"],
             "best_heuristic_parked": best["parked"],
-            "headroom": gap,
+            "headroom": round(gap, 6),
             "best_learned": None,
             "best_learned_parked": None,
             "captured": None,
@@ -98,6 +98,6 @@ def headroom(rows: Sequence[dict[str, Any]], heuristics: Sequence[str]) -> list[
             bl = max(learned, key=lambda r: r["parked"])
             entry["best_learned"] = bl["planner"]
             entry["best_learned_parked"] = bl["parked"]
-            entry["captured"] = (bl["parked"] - best["parked"]) / gap if gap > 0 else None
+            entry["captured"] = round((bl["parked"] - best["parked"]) / gap, 4) if gap > 0 else None
         out.append(entry)
     return out

@@ -12,9 +12,10 @@ four dimensions (K1, K2, K3 and a shared η). A grid of the 18 settings of :data
 shared K × η, the range where the issue measured the leverage) finds the basin with no
 randomness; :data:`REFINE_STEPS` rounds of single-coordinate moves from there (each Ki up or
 down by a factor, η up or down by a step) then let the three groups differ. Choices follow the
-one-standard-error rule (:func:`_pick`): with 50 settings ranked on 80 episodes per preset, the
-first version of this search took extreme settings on lucky draws (the i20 at K = 0.5 parked
-97 % of its tuning episodes and 85 % of the evaluation's, against 98 % at K = 1). Budget:
+one-standard-error rule on paired outcomes (:func:`_pick`, :func:`_clearly_better`): with 50
+settings ranked on 80 episodes per preset, the first version of this search took extreme
+settings on lucky draws (the i20 at K = 0.5 parked 97 % of its tuning episodes and 85 % of the
+evaluation's, against 98 % at K = 1). Budget:
 ``len(GRID) + len(REFINE_STEPS) * 8`` = 34 settings per preset, all presets evaluated together,
 so 34 × 14 × ``tuning_episodes`` episodes (47,600 by default, about a minute on two cores). A
 population method would need several times that budget before its step size adapts on a
@@ -90,29 +91,38 @@ def tuning_job_count(config: BenchConfig, planners: Sequence[str]) -> int:
     return settings * per_setting
 
 
-def _scores(
+def _parked(
     config: BenchConfig,
     planners: list[PortablePlanner],
     executor: Executor | None,
     tick: Callable[[], None] | None,
-) -> list[dict[str, list[int]]]:
-    """``[parked, episodes, steps of the parked]`` per preset, for each of ``planners``, on the
-    tuning episodes."""
+) -> list[dict[str, list[bool]]]:
+    """Whether each tuning episode parked, per preset (episodes in one fixed order), for each
+    of ``planners``."""
     if executor is None:
         from adapark.distributed.executor import LocalExecutor
 
         executor = LocalExecutor()
     jobs = make_jobs(tuning_groups(config), [False] * len(planners), config.sensor_noise)
     results = executor.map(run_job, jobs, planners, tick)
-    out: list[dict[str, list[int]]] = [{v: [0, 0, 0] for v in presets()} for _ in planners]
-    for job, (outcomes, metrics) in zip(jobs, results, strict=True):
-        counts = out[job.planner]
-        for lane, o, m in zip(job.lanes, outcomes, metrics, strict=True):
-            c = counts[job.group.vehicles[lane]]
-            c[0] += o == "parked"
-            c[1] += 1
-            c[2] += int(m["steps"]) if o == "parked" else 0
+    out: list[dict[str, list[bool]]] = [{v: [] for v in presets()} for _ in planners]
+    for job, (outcomes, _) in zip(jobs, results, strict=True):
+        for lane, o in zip(job.lanes, outcomes, strict=True):
+            out[job.planner][job.group.vehicles[lane]].append(o == "parked")
     return out
+
+
+def _scores(
+    config: BenchConfig,
+    planners: list[PortablePlanner],
+    executor: Executor | None,
+    tick: Callable[[], None] | None,
+) -> list[dict[str, list[int]]]:
+    """``[parked, episodes]`` per preset, for each of ``planners``, on the tuning episodes."""
+    return [
+        {v: [sum(x), len(x)] for v, x in per.items()}
+        for per in _parked(config, planners, executor, tick)
+    ]
 
 
 def tune_eta(
@@ -171,12 +181,6 @@ def _table_planner(table: dict[str, tuple[float, ...]]) -> PortablePlanner:
     )
 
 
-def _standard_error(c: Sequence[int]) -> float:
-    """Binomial standard error of the parked rate ``c[0] / c[1]`` (at least 1 / n)."""
-    p = c[0] / c[1]
-    return max(math.sqrt(p * (1 - p) / c[1]), 1 / c[1])
-
-
 def _distance_to_paper(s: Sequence[float]) -> float:
     """How far a setting is from the paper's planner (K = 1, η = DEFAULT_ETA): mean |ln Ki| plus
     |η − DEFAULT_ETA| in units of the η range."""
@@ -184,16 +188,25 @@ def _distance_to_paper(s: Sequence[float]) -> float:
     return k + sum(abs(e - DEFAULT_ETA) for e in s[3:]) / 3 / DEFAULT_ETA_MAX
 
 
-def _pick(candidates: Sequence[tuple[float, ...]], counts: Sequence[Sequence[int]]) -> int:
-    """The one-standard-error rule: of the candidates whose parked rate is within one standard
-    error of the best, the one nearest the paper's setting (then the higher rate, then the
-    first). A tuning set of a few dozen episodes per preset ranks many settings by noise; this
-    keeps the choice from drifting to an extreme setting on a lucky draw."""
-    rates = [c[0] / c[1] for c in counts]
-    top = max(range(len(rates)), key=lambda i: (rates[i], -i))
-    floor = rates[top] - _standard_error(counts[top])
-    eligible = [i for i in range(len(rates)) if rates[i] >= floor - 1e-12]
-    return min(eligible, key=lambda i: (_distance_to_paper(candidates[i]), -rates[i], i))
+def _clearly_better(a: Sequence[bool], b: Sequence[bool]) -> bool:
+    """Whether ``a`` parks more of the same episodes than ``b`` by more than one standard error
+    of the paired difference: of the episodes only one of them parks, ``a``'s exceed ``b``'s by
+    more than the square root of their number (a sign test at one sigma)."""
+    only_a = sum(x and not y for x, y in zip(a, b, strict=True))
+    only_b = sum(y and not x for x, y in zip(a, b, strict=True))
+    return only_a - only_b > math.sqrt(only_a + only_b)
+
+
+def _pick(candidates: Sequence[tuple[float, ...]], parked: Sequence[Sequence[bool]]) -> int:
+    """The one-standard-error rule: of the candidates that the best (most parked, then first)
+    is not :func:`_clearly_better` than, the one nearest the paper's setting (then the more
+    parked, then the first). A tuning set of some hundred episodes per preset ranks many
+    settings by noise; this keeps the choice from drifting to an extreme setting on a lucky
+    draw."""
+    counts = [sum(x) for x in parked]
+    top = max(range(len(counts)), key=lambda i: (counts[i], -i))
+    eligible = [i for i in range(len(counts)) if not _clearly_better(parked[top], parked[i])]
+    return min(eligible, key=lambda i: (_distance_to_paper(candidates[i]), -counts[i], i))
 
 
 def tune_initial_k(
@@ -205,19 +218,22 @@ def tune_initial_k(
     """``tuned-adaptive``: initial K1..K3 and η per preset, by the grid :data:`GRID` and the
     coordinate search :data:`REFINE_STEPS` on the tuning episodes (see the module's docstring
     for the budget). Each preset takes the grid's setting by :func:`_pick` (the one-standard-
-    error rule); a move of the search then replaces it only if it parks more tuning episodes by
-    more than one standard error. Deterministic: no random draw, ties to the first."""
+    error rule); a move of the search then replaces it only if :func:`_clearly_better` on the
+    same tuning episodes. Deterministic: no random draw, ties to the first."""
     names = presets()
-    grid = _scores(config, [_table_planner(dict.fromkeys(names, g)) for g in GRID], executor, tick)
+    parked = _parked(
+        config, [_table_planner(dict.fromkeys(names, g)) for g in GRID], executor, tick
+    )
+    grid = [{v: [sum(x), len(x)] for v, x in per.items()} for per in parked]
     current: dict[str, tuple[float, ...]] = {}
-    best: dict[str, list[int]] = {}
+    best: dict[str, list[bool]] = {}
     for v in names:
-        i = _pick(GRID, [grid[j][v] for j in range(len(GRID))])
-        current[v], best[v] = GRID[i], grid[i][v]
+        i = _pick(GRID, [parked[j][v] for j in range(len(GRID))])
+        current[v], best[v] = GRID[i], parked[i][v]
     rounds = []
     for dk, de in REFINE_STEPS:
         moves = {v: _moves(current[v], dk, de) for v in names}
-        scores = _scores(
+        tried = _parked(
             config,
             [_table_planner({v: moves[v][m] for v in names}) for m in range(MOVES_PER_ROUND)],
             executor,
@@ -225,11 +241,10 @@ def tune_initial_k(
         )
         moved = []
         for v in names:
-            m = max(range(MOVES_PER_ROUND), key=lambda m: (scores[m][v][0], -m))
-            if scores[m][v][0] / scores[m][v][1] > best[v][0] / best[v][1] + _standard_error(
-                best[v]
-            ):
-                current[v], best[v] = moves[v][m], scores[m][v]
+            better = [m for m in range(MOVES_PER_ROUND) if _clearly_better(tried[m][v], best[v])]
+            if better:
+                m = max(better, key=lambda m: (sum(tried[m][v]), -m))
+                current[v], best[v] = moves[v][m], tried[m][v]
                 moved.append(v)
         rounds.append({"k_step": dk, "eta_step_m2": de, "moved": moved})
     episodes = sum(len(g.seeds) for g in tuning_groups(config))
@@ -238,7 +253,7 @@ def tune_initial_k(
         "budget_settings_per_preset": len(GRID) + len(REFINE_STEPS) * MOVES_PER_ROUND,
         "episodes_per_setting": episodes,
         "setting_by_vehicle": {v: list(current[v]) for v in names},
-        "tuning_success_by_vehicle": {v: best[v][0] / best[v][1] for v in names},
+        "tuning_success_by_vehicle": {v: sum(best[v]) / len(best[v]) for v in names},
         "grid_success": {
             _label(g): sum(grid[i][v][0] for v in names) / sum(grid[i][v][1] for v in names)
             for i, g in enumerate(GRID)
