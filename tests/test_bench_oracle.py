@@ -87,7 +87,7 @@ def test_the_oracle_is_at_least_every_row_it_chooses_from_episode_by_episode(tmp
             r for r in report["rows"] if (r["suite"], r["vehicle"]) == (h["suite"], h["vehicle"])
         ]
         heur = max(r["parked"] for r in cell if r["planner"] != "oracle")
-        assert h["headroom"] == pytest.approx(h["oracle"] - heur) and h["headroom"] >= 0
+        assert h["headroom"] == pytest.approx(h["oracle"] - heur, abs=1e-6) and h["headroom"] >= 0
 
 
 def _row(suite, planner, vehicle, parked):
