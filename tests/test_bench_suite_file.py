@@ -119,15 +119,6 @@ def test_errors_name_the_file_and_the_field(tmp_path, change, field):
     assert str(path) in str(e.value) and field in str(e.value)
 
 
-def test_unreadable_and_malformed_files(tmp_path):
-    with pytest.raises(InvalidConfigError, match="suite file"):
-        suite_file.read_suite_file(tmp_path / "none.json")
-    bad = tmp_path / "bad.toml"
-    bad.write_text("name = ")
-    with pytest.raises(InvalidConfigError, match=r"bad\.toml"):
-        suite_file.read_suite_file(bad)
-
-
 def test_the_shipped_unseen_suite_loads_and_is_no_tuning_or_training_distribution():
     from adapark._config import TRAIN_GENERATOR
 

@@ -112,17 +112,9 @@ def _parked(
     return out
 
 
-def _scores(
-    config: BenchConfig,
-    planners: list[PortablePlanner],
-    executor: Executor | None,
-    tick: Callable[[], None] | None,
-) -> list[dict[str, list[int]]]:
-    """``[parked, episodes]`` per preset, for each of ``planners``, on the tuning episodes."""
-    return [
-        {v: [sum(x), len(x)] for v, x in per.items()}
-        for per in _parked(config, planners, executor, tick)
-    ]
+def _counts(parked: list[dict[str, list[bool]]]) -> list[dict[str, list[int]]]:
+    """``[parked, episodes]`` per preset, for each planner of :func:`_parked`'s answer."""
+    return [{v: [sum(x), len(x)] for v, x in per.items()} for per in parked]
 
 
 def tune_eta(
@@ -137,7 +129,7 @@ def tune_eta(
     names = presets()
     _, planners = tuning_jobs(config)
     groups = tuning_groups(config)
-    per_eta = dict(zip(ETA_SWEEP, _scores(config, planners, executor, tick), strict=True))
+    per_eta = dict(zip(ETA_SWEEP, _counts(_parked(config, planners, executor, tick)), strict=True))
 
     def best(rate: Callable[[float], float]) -> float:
         # Ties go to the η nearest the paper's.
@@ -224,7 +216,7 @@ def tune_initial_k(
     parked = _parked(
         config, [_table_planner(dict.fromkeys(names, g)) for g in GRID], executor, tick
     )
-    grid = [{v: [sum(x), len(x)] for v, x in per.items()} for per in parked]
+    grid = _counts(parked)
     current: dict[str, tuple[float, ...]] = {}
     best: dict[str, list[bool]] = {}
     for v in names:
