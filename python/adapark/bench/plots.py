@@ -11,7 +11,8 @@ from typing import Any
 from adapark import _adapark, _config
 from adapark.bench.config import BenchConfig
 from adapark.bench.episodes import run_group
-from adapark.bench.planners import Planner
+from adapark.bench.planners import ORACLE, Planner
+from adapark.bench.report import ORACLE_LABEL
 from adapark.bench.suites import SIZE_CLASSES, Group, preset_lengths
 
 #: Episodes drawn as trajectory figures: scenario, vehicle, reverse.
@@ -33,7 +34,8 @@ def write_plots(
             log("plots need matplotlib: pip install 'adapark[plot]'; skipped")
         return []
     written = []
-    rows = report["rows"]
+    # The oracle's line is labelled an upper bound in the figures too.
+    rows = [{**r, "planner": ORACLE_LABEL} if r["planner"] == ORACLE else r for r in report["rows"]]
     # Every suite but the paper's (presets only, one seed each): the randomised ones and the
     # suite files.
     for suite in dict.fromkeys(r["suite"] for r in rows if r["suite"] != "paper"):
