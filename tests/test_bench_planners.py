@@ -1,8 +1,11 @@
 """``adapark.bench.planners``: the rows of the table, resolved from names."""
 
+import pickle
+
 import pytest
 from adapark import DEFAULT_ETA, InvalidConfigError
 from adapark.bench import BenchConfig, planners, preset_lengths
+from adapark.bench.jobs import PortablePlanner
 
 
 def test_heuristics_resolve_in_the_order_given():
@@ -43,6 +46,9 @@ def test_tuned_adaptive_takes_the_setting_of_the_nearest_preset():
     assert tuned.setting_for((lengths["city"] + 0.05, 1.7)) == tuple(city)
     assert tuned.setting_for((lengths["van"] + 1.0, 2.0)) == tuple(van)
     assert tuned.describe()["initial_k_and_eta_m2"] == {"city": city, "van": van}
+    # A job carries the table to its worker.
+    portable = PortablePlanner.of(tuned)
+    assert pickle.loads(pickle.dumps(portable)).planner().setting_for("van") == tuple(van)
     with pytest.raises(InvalidConfigError, match="needs the K and η tuning"):
         planners.resolve_planners(config, {})
     with pytest.raises(InvalidConfigError, match="oracle is not a planner"):
