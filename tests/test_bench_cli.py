@@ -9,6 +9,8 @@ from adapark.cli import main
 def test_bad_counts_and_missing_models_are_errors(tmp_path, capsys):
     assert main(["bench", "--episodes", "0", "--out", str(tmp_path)]) == 2
     assert "--episodes must be >= 1" in capsys.readouterr().err
+    assert main(["bench", "--tuning-episodes", "0", "--out", str(tmp_path)]) == 2
+    assert "--tuning-episodes must be >= 1" in capsys.readouterr().err
     assert main(["bench", "--planners", "/no/such/model.zip", "--out", str(tmp_path)]) == 2
     assert "no such file" in capsys.readouterr().err
 

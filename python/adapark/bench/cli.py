@@ -44,6 +44,12 @@ def add_arguments(p: Any) -> None:
         dest="random_vehicles",
         help="random sizes per direction (default 100)",
     )
+    p.add_argument(
+        "--tuning-episodes",
+        type=int,
+        dest="tuning_episodes",
+        help="tuning seeds per preset and direction of tuned-eta and tuned-adaptive (default 100)",
+    )
     p.add_argument("--seed", type=int, default=0, help="seed of the random vehicle sizes")
     p.add_argument("--sensor-noise", type=float, default=0.0, dest="sensor_noise")
     p.add_argument("--quick", action="store_true", help="a small version (under a minute)")
@@ -95,7 +101,7 @@ def config_from_args(args: Any) -> BenchConfig:
         "progress": not args.no_progress,
         "extra": extra,
     }
-    for k in ("episodes", "random_vehicles"):
+    for k in ("episodes", "random_vehicles", "tuning_episodes"):
         v = getattr(args, k)
         if v is not None:
             if v < 1:
