@@ -53,6 +53,8 @@ def test_tuned_adaptive_takes_the_setting_of_the_nearest_preset():
         planners.resolve_planners(config, {})
     with pytest.raises(InvalidConfigError, match="oracle is not a planner"):
         planners.resolve_planners(BenchConfig(planners=("oracle",)), None)
+    with pytest.raises(InvalidConfigError, match="names the oracle's row"):
+        planners.resolve_planners(BenchConfig(planners=(), extra={"oracle": "m.zip"}), None)
 
 
 def test_unknown_planner_and_missing_model_are_errors():

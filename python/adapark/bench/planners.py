@@ -125,6 +125,10 @@ def resolve_planners(
     for name, path in entries:
         if path is None and (name.endswith(".zip") or "/" in name):
             name, path = Path(name).stem, name
+        if path is not None and name == ORACLE:
+            raise InvalidConfigError(
+                f"{ORACLE!r} names the oracle's row; give the model another name"
+            )
         if path is None and name in HEURISTICS:
             variant, eta = HEURISTICS[name]
             planners.append(Planner(name, variant, eta))
