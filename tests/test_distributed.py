@@ -51,6 +51,7 @@ def _small_config(out: Path, **kw: Any) -> bench.BenchConfig:
         "planners": ("static", "paper-adaptive"),
         "suites": ("held-out",),
         "random_vehicles": 10,
+        "tuning_episodes": 2,
         "out_dir": str(out),
         "plots": False,
         "progress": False,
