@@ -43,8 +43,13 @@ pub const RADIUS_FACTORS: [f64; 4] = [1.15, 1.0, 1.4, 1.8];
 /// Straight runs back tried when no entry is found from the current pose,
 /// metres.
 pub const BACKUP_M: [f64; 3] = [1.5, 3.0, 5.0];
-/// Straight run at the end of an entry, metres.
-pub const FINAL_STRAIGHT_M: f64 = 0.3;
+/// Straight run at the end of an entry, metres (the tracker settles on it).
+pub const FINAL_STRAIGHT_M: f64 = 0.6;
+/// Straight run at the end of an S with no station given, metres.
+pub const FINISH_STRAIGHT_M: f64 = 0.3;
+/// Shortest straight between the two arcs of an S, metres: the wheels turn
+/// from lock to lock on it.
+pub const MIDDLE_STRAIGHT_M: f64 = 0.5;
 /// Candidates checked for collision per radius.
 const CHECKS_PER_RADIUS: usize = 8;
 /// Steps of the middle heading of an S, radians (2°).
@@ -164,7 +169,9 @@ impl<'a> Clearance<'a> {
 pub struct SCurve {
     /// (curvature, length) pairs: straight, arc, straight, arc, straight.
     pub pieces: [(f64, f64); 5],
-    /// Length plus turning, for ranking, metres.
+    /// Length, plus the middle straight again and half the turning times
+    /// the radius, for ranking (a clean S just before the slot first),
+    /// metres.
     pub cost: f64,
 }
 
@@ -182,10 +189,11 @@ fn arc(r: f64, a: f64, b: f64) -> (f64, f64, f64, f64) {
 /// The S-curves, in the frame of travel (travel along +x, the target line
 /// `y = target_y`, the end heading 0), from `(x0, y0)` at travel heading
 /// `phi0` (radians, |φ0| < 1.2): a straight, an arc of radius `r` to a
-/// middle heading μ, a straight at μ, an arc back to heading 0 and a final
-/// straight. With `end_x` given the end lies there (the final straight is
-/// [`FINAL_STRAIGHT_M`] when the middle straight is not 0), else the S is
-/// as short as it can be (no first or final straight). Sorted by cost.
+/// middle heading μ, a straight at μ (at least [`MIDDLE_STRAIGHT_M`]), an
+/// arc back to heading 0 and a final straight. With `end_x` given the end
+/// lies there after a final straight of [`FINAL_STRAIGHT_M`]; else there is
+/// no first straight and the final one is [`FINISH_STRAIGHT_M`]. Sorted by
+/// cost.
 pub fn s_curves(x0: f64, y0: f64, phi0: f64, target_y: f64, end_x: Option<f64>, r: f64) -> Vec<SCurve> {
     let mut out = Vec::new();
     let phi0 = wrap_angle(phi0);
@@ -199,7 +207,7 @@ pub fn s_curves(x0: f64, y0: f64, phi0: f64, target_y: f64, end_x: Option<f64>, 
         let turn = (mu - phi0).abs() + mu.abs();
         out.push(SCurve {
             pieces: [(0.0, p), (c1, l1), (0.0, m), (c2, l2), (0.0, f)],
-            cost: p + l1 + m + l2 + f + 0.5 * r * turn,
+            cost: p + l1 + 2.0 * m + l2 + f + 0.5 * r * turn,
         });
     };
     if dy.abs() < 0.005 && phi0.abs() < 0.005 {
@@ -223,25 +231,30 @@ pub fn s_curves(x0: f64, y0: f64, phi0: f64, target_y: f64, end_x: Option<f64>, 
         (dx1 + dx2, dy1 + dy2)
     };
     let (s0, c0) = phi0.sin_cos();
-    // The y left over by an S with no middle straight whose first straight
-    // makes up the x (when the end is given).
+    let (m0, f0) = match end_x {
+        Some(_) => (MIDDLE_STRAIGHT_M, FINAL_STRAIGHT_M),
+        None => (MIDDLE_STRAIGHT_M, FINISH_STRAIGHT_M),
+    };
+    // The y left over by an S with the shortest middle straight whose first
+    // straight makes up the x (when the end is given).
     let residual = |mu: f64| {
         let (xa, ya) = offsets(mu);
+        let (sm, cm) = mu.sin_cos();
         match end_x {
             Some(xe) => {
-                let p = (xe - x0 - xa - FINAL_STRAIGHT_M) / c0;
-                p * s0 + ya - dy
+                let p = (xe - x0 - xa - m0 * cm - f0) / c0;
+                p * s0 + ya + m0 * sm - dy
             }
-            None => ya - dy,
+            None => ya + m0 * sm - dy,
         }
     };
-    // With a middle straight.
+    // With a longer middle straight.
     for &mu in &mus {
         let (xa, ya) = offsets(mu);
         let (sm, cm) = mu.sin_cos();
         match end_x {
             Some(xe) => {
-                let x = xe - x0 - xa - FINAL_STRAIGHT_M;
+                let x = xe - x0 - xa - f0;
                 let y = dy - ya;
                 let det = c0 * sm - cm * s0;
                 if det.abs() < 1e-6 {
@@ -249,8 +262,8 @@ pub fn s_curves(x0: f64, y0: f64, phi0: f64, target_y: f64, end_x: Option<f64>, 
                 }
                 let p = (x * sm - y * cm) / det;
                 let m = (c0 * y - s0 * x) / det;
-                if p >= 0.0 && m >= 0.0 {
-                    push(&mut out, p, mu, m, FINAL_STRAIGHT_M);
+                if p >= 0.0 && m > m0 {
+                    push(&mut out, p, mu, m, f0);
                 }
             }
             None => {
@@ -258,13 +271,14 @@ pub fn s_curves(x0: f64, y0: f64, phi0: f64, target_y: f64, end_x: Option<f64>, 
                     continue;
                 }
                 let m = (dy - ya) / sm;
-                if m >= 0.0 {
-                    push(&mut out, 0.0, mu, m, 0.0);
+                if m > m0 {
+                    push(&mut out, 0.0, mu, m, f0);
                 }
             }
         }
     }
-    // Without one: where the residual changes sign between grid headings.
+    // With the shortest: where the residual changes sign between grid
+    // headings.
     let mut prev: Option<(f64, f64)> = None;
     for &mu in &mus {
         let g = residual(mu);
@@ -285,12 +299,12 @@ pub fn s_curves(x0: f64, y0: f64, phi0: f64, target_y: f64, end_x: Option<f64>, 
                 let (xa, _) = offsets(mu);
                 match end_x {
                     Some(xe) => {
-                        let p = (xe - x0 - xa - FINAL_STRAIGHT_M) / c0;
+                        let p = (xe - x0 - xa - m0 * mu.cos() - f0) / c0;
                         if p >= 0.0 {
-                            push(&mut out, p, mu, 0.0, FINAL_STRAIGHT_M);
+                            push(&mut out, p, mu, m0, f0);
                         }
                     }
-                    None => push(&mut out, 0.0, mu, 0.0, 0.0),
+                    None => push(&mut out, 0.0, mu, m0, f0),
                 }
             }
         }
@@ -365,12 +379,18 @@ impl ManeuverPlanner {
             .collect()
     }
 
-    /// The line the entry lands on for arcs of radius `r`: the goal line, or
-    /// above it by what the leading end's dip takes beyond the kerb gap,
-    /// metres (y of the rear axle).
-    pub fn landing_y(&self, r: f64) -> f64 {
+    /// The line an entry from `from_y` lands on for arcs of radius `r`: the
+    /// goal line, or above it by what the leading end's dip takes beyond
+    /// the kerb gap, metres (y of the rear axle). The dip is that of the
+    /// last arc turning back from the S's middle heading, estimated from
+    /// the whole descent (an overestimate).
+    pub fn landing_y(&self, r: f64, from_y: f64) -> f64 {
         let up = (self.goal.center_y - self.slot.kerb_y_m).signum();
-        let dip = self.lead_m * self.lead_m / (2.0 * (r + self.half_width_m));
+        let reach = r + self.half_width_m;
+        let drop = (from_y - self.goal.center_y).abs();
+        let mu = (1.0 - (drop / (2.0 * r)).min(1.0)).acos();
+        let h = mu.min(self.lead_m / reach);
+        let dip = self.lead_m * h - 0.5 * reach * h * h;
         let room = (self.goal.center_y - self.slot.kerb_y_m).abs() - self.half_width_m - PLAN_MARGIN_M;
         self.goal.center_y + up * (dip - room).max(0.0)
     }
@@ -407,7 +427,7 @@ impl ManeuverPlanner {
         let phi0 = Self::travel(start.heading, g);
         for factor in RADIUS_FACTORS {
             let r = factor * self.r_min_m;
-            let line = self.landing_y(r);
+            let line = self.landing_y(r, start.y);
             let candidates = s_curves(start.x, start.y, phi0, line, Some(self.goal.axle_x), r);
             for s in candidates.iter().take(CHECKS_PER_RADIUS) {
                 let path = Path::from_segments(start, &Self::segments(s, g));
@@ -525,9 +545,12 @@ mod tests {
             let v = crate::vehicle::preset(name).unwrap();
             let fwd = ManeuverPlanner::new(ParkingGoal::new(&sc, &v, false), sc.slot, &v, false);
             let r = fwd.r_min_m;
-            assert!(fwd.landing_y(r) > fwd.goal.center_y + 0.3, "{name}");
+            let lane = sc.lane_y_m;
+            assert!(fwd.landing_y(r, lane) > fwd.goal.center_y + 0.3, "{name}");
+            let small = fwd.landing_y(r, fwd.goal.center_y + 0.05);
+            assert!(small - fwd.goal.center_y < 0.05, "{name}: {small}");
             let rev = ManeuverPlanner::new(ParkingGoal::new(&sc, &v, true), sc.slot, &v, true);
-            assert!(rev.landing_y(1.8 * r) - rev.goal.center_y < 1e-9, "{name}");
+            assert!(rev.landing_y(1.8 * r, lane) - rev.goal.center_y < 1e-9, "{name}");
         }
     }
 }

@@ -214,19 +214,19 @@ impl ParkingController {
             }
         }
         let v = &self.vehicle;
-        let (wb, max_steer, cruise) = (v.wheelbase_m, v.max_steer_rad, v.cruise_speed_m_s);
+        let cruise = v.cruise_speed_m_s;
         let Some(tracker) = self.tracker.as_mut() else {
             return self.hold(pose);
         };
         loop {
-            let Some(cmd) = tracker.command(pose, cruise, wb, max_steer, self.lookahead_m) else {
+            let Some(cmd) = tracker.command(pose, cruise, steer_rad, v, self.lookahead_m) else {
                 break;
             };
             if cmd.remaining_m <= STOP_DISTANCE_M {
                 tracker.next_move();
                 // Stop here; the next tick starts the next move.
                 let steer = tracker
-                    .command(pose, 0.0, wb, max_steer, self.lookahead_m)
+                    .command(pose, 0.0, steer_rad, v, self.lookahead_m)
                     .map_or(steer_rad, |c| c.steer_rad);
                 return ParkingCommand {
                     steer_rad: steer,
@@ -241,7 +241,9 @@ impl ParkingController {
             }
             let ready = (cmd.steer_rad - steer_rad).abs() <= STEER_READY_RAD;
             let speed = if ready || tracker.started() {
-                (STOP_GAIN * cmd.remaining_m).clamp(CREEP_SPEED_M_S, cruise)
+                (STOP_GAIN * cmd.remaining_m)
+                    .min(cmd.speed_limit_m_s)
+                    .clamp(CREEP_SPEED_M_S, cruise)
             } else {
                 0.0
             };

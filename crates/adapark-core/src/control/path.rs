@@ -8,7 +8,7 @@
 //! [`SAMPLE_STEP_M`] along it with the curvature driven there, so that the
 //! tracker and the collision check read the same poses.
 
-use crate::vehicle::{wrap_angle, Pose};
+use crate::vehicle::{wrap_angle, Pose, VehicleSpec};
 
 /// Spacing of the samples of a move along the rear axle's path, metres.
 pub const SAMPLE_STEP_M: f64 = 0.05;
@@ -166,12 +166,14 @@ impl Path {
 }
 
 /// Gain on the lateral error of the tracking law, 1/metres².
-pub const TRACK_LATERAL_GAIN: f64 = 0.6;
+pub const TRACK_LATERAL_GAIN: f64 = 1.2;
 /// Gain on the heading error of the tracking law, 1/metres.
-pub const TRACK_HEADING_GAIN: f64 = 1.6;
+pub const TRACK_HEADING_GAIN: f64 = 2.2;
 /// Time ahead at which the tracker reads the path's curvature, seconds
 /// (the steering needs about this long to follow a change).
 pub const TRACK_PREVIEW_S: f64 = 0.35;
+/// Stretch of path ahead whose steering the speed limit looks at, metres.
+pub const STEER_WINDOW_M: f64 = 0.8;
 /// Largest steering error at a move's start that the car waits out at a
 /// standstill, radians.
 pub const STEER_READY_RAD: f64 = 0.1;
@@ -190,6 +192,9 @@ pub struct TrackCommand {
     pub bearing_rad: f64,
     /// Lateral distance from the path, metres.
     pub cross_track_m: f64,
+    /// Fastest speed at which the wheels can turn as the next
+    /// [`STEER_WINDOW_M`] of the path asks, metres per second.
+    pub speed_limit_m_s: f64,
 }
 
 /// Follows a [`Path`] move by move: the rear axle's lateral and heading
@@ -247,18 +252,19 @@ impl PathTracker {
             .flat_map(move |(i, m)| m.samples.iter().skip(if i == 0 { skip } else { 0 }))
     }
 
-    /// The command for the rear axle at `pose` moving at `speed_m_s`
-    /// (metres per second, magnitude) with wheelbase `wheelbase_m` and
-    /// steering limit `max_steer_rad`; `lookahead_m` sets the bearing's
-    /// point. `None` once the path is finished.
+    /// The command for the rear axle of `vehicle` at `pose` moving at
+    /// `speed_m_s` (metres per second, magnitude) with the wheels at
+    /// `steer_rad` (radians); `lookahead_m` sets the bearing's point.
+    /// `None` once the path is finished.
     pub fn command(
         &mut self,
         pose: Pose,
         speed_m_s: f64,
-        wheelbase_m: f64,
-        max_steer_rad: f64,
+        steer_rad: f64,
+        vehicle: &VehicleSpec,
         lookahead_m: f64,
     ) -> Option<TrackCommand> {
+        let (wheelbase_m, max_steer_rad) = (vehicle.wheelbase_m, vehicle.max_steer_rad);
         let mv = self.path.moves.get(self.move_index)?;
         let samples = &mv.samples;
         let last = samples.len().checked_sub(1)?;
@@ -299,7 +305,16 @@ impl PathTracker {
             pose.heading + std::f64::consts::PI
         };
         let bearing = wrap_angle((p.y - pose.y).atan2(p.x - pose.x) - travel);
+        // Slow enough that the wheels can follow the path's steering over
+        // the next STEER_WINDOW_M.
+        let window = (STEER_WINDOW_M / SAMPLE_STEP_M) as usize;
+        let turn = samples[i..=(i + window).min(last)]
+            .iter()
+            .map(|q| ((q.curvature * wheelbase_m).atan().clamp(-max_steer_rad, max_steer_rad) - steer_rad).abs())
+            .fold(0.0, f64::max);
+        let speed_limit = vehicle.max_steer_rate_rad_s * STEER_WINDOW_M / turn.max(1e-9);
         Some(TrackCommand {
+            speed_limit_m_s: speed_limit,
             steer_rad: steer,
             remaining_m: remaining,
             gear: mv.gear,
@@ -374,7 +389,8 @@ mod tests {
                 }],
             );
             let mut t = PathTracker::new(path);
-            let (wb, max) = (2.6, 0.6);
+            let v = crate::vehicle::preset("i20").unwrap();
+            let (wb, max) = (v.wheelbase_m, v.max_steer_rad);
             let mut pose = Pose {
                 x: 0.0,
                 y: 0.4,
@@ -382,7 +398,7 @@ mod tests {
             };
             let mut steer = 0.0_f64;
             for _ in 0..400 {
-                let Some(cmd) = t.command(pose, 1.0, wb, max, 1.0) else {
+                let Some(cmd) = t.command(pose, 1.0, steer, &v, 1.0) else {
                     break;
                 };
                 if cmd.remaining_m < 0.05 {
@@ -392,7 +408,8 @@ mod tests {
                 pose = advance(pose, gear, steer, wb, 0.05);
             }
             assert!(pose.y.abs() < 0.05, "gear {gear}: {pose:?}");
-            assert!(pose.heading.abs() < 0.05 || (pose.heading.abs() - 0.0).abs() < 0.05);
+            assert!(pose.heading.abs() < 0.05, "gear {gear}: {pose:?}");
+            let _ = max;
         }
     }
 }
