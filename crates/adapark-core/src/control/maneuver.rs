@@ -17,7 +17,8 @@
 //!
 //! Radii from [`RADIUS_FACTORS`] × the smallest turning radius are tried in
 //! turn, and for each the candidates in order of cost; the first whose
-//! every sample keeps [`PLAN_MARGIN_M`] from every body wins. When none
+//! every sample keeps the margin ([`PLAN_MARGIN_M`], less for a wide car in
+//! a shallow slot) from every body wins. When none
 //! does from where the car is (after a detour it may be too close to the
 //! goal or too steep), the car first backs up along its heading
 //! ([`BACKUP_M`]) and plans from there.
@@ -34,15 +35,19 @@ use super::path::{Path, PathSample, Segment};
 use crate::vehicle::{wrap_angle, Pose, VehicleSpec};
 use crate::world::{Body, ParkingSlot, World};
 
-/// Least clearance between the planned footprint and any body, metres.
+/// Least clearance between the planned footprint and any body, metres
+/// (less for a car with little room at the kerb: see
+/// [`ManeuverPlanner::margin_m`]).
 pub const PLAN_MARGIN_M: f64 = 0.08;
+/// Smallest planning margin, metres.
+pub const MIN_PLAN_MARGIN_M: f64 = 0.015;
 /// Radii tried for the arcs, as multiples of the smallest turning radius,
 /// in order of preference (a little above the smallest leaves the tracker
 /// steering in hand).
 pub const RADIUS_FACTORS: [f64; 4] = [1.15, 1.0, 1.4, 1.8];
 /// Straight runs back tried when no entry is found from the current pose,
 /// metres.
-pub const BACKUP_M: [f64; 3] = [1.5, 3.0, 5.0];
+pub const BACKUP_M: [f64; 4] = [1.5, 3.0, 5.0, 7.5];
 /// Straight run at the end of an entry, metres (the tracker settles on it).
 pub const FINAL_STRAIGHT_M: f64 = 0.6;
 /// Straight run at the end of an S with no station given, metres.
@@ -169,9 +174,10 @@ impl<'a> Clearance<'a> {
 pub struct SCurve {
     /// (curvature, length) pairs: straight, arc, straight, arc, straight.
     pub pieces: [(f64, f64); 5],
-    /// Length, plus the middle straight again and half the turning times
-    /// the radius, for ranking (a clean S just before the slot first),
-    /// metres.
+    /// Length, plus the middle straight again, half the turning times the
+    /// radius and the final straight beyond its least, for ranking (a clean
+    /// S just before the slot first: the car keeps off the kerb, where the
+    /// decision module would hand over to avoidance), metres.
     pub cost: f64,
 }
 
@@ -191,9 +197,9 @@ fn arc(r: f64, a: f64, b: f64) -> (f64, f64, f64, f64) {
 /// `phi0` (radians, |φ0| < 1.2): a straight, an arc of radius `r` to a
 /// middle heading μ, a straight at μ (at least [`MIDDLE_STRAIGHT_M`]), an
 /// arc back to heading 0 and a final straight. With `end_x` given the end
-/// lies there after a final straight of [`FINAL_STRAIGHT_M`]; else there is
-/// no first straight and the final one is [`FINISH_STRAIGHT_M`]. Sorted by
-/// cost.
+/// lies there, after a final straight of [`FINAL_STRAIGHT_M`] or, for an S
+/// that turns at once, of whatever is left; else there is no first
+/// straight and the final one is [`FINISH_STRAIGHT_M`]. Sorted by cost.
 pub fn s_curves(x0: f64, y0: f64, phi0: f64, target_y: f64, end_x: Option<f64>, r: f64) -> Vec<SCurve> {
     let mut out = Vec::new();
     let phi0 = wrap_angle(phi0);
@@ -201,13 +207,18 @@ pub fn s_curves(x0: f64, y0: f64, phi0: f64, target_y: f64, end_x: Option<f64>, 
         return out;
     }
     let dy = target_y - y0;
+    let f_min = if end_x.is_some() {
+        FINAL_STRAIGHT_M
+    } else {
+        FINISH_STRAIGHT_M
+    };
     let push = |out: &mut Vec<SCurve>, p: f64, mu: f64, m: f64, f: f64| {
         let (c1, l1, _, _) = arc(r, phi0, mu);
         let (c2, l2, _, _) = arc(r, mu, 0.0);
         let turn = (mu - phi0).abs() + mu.abs();
         out.push(SCurve {
             pieces: [(0.0, p), (c1, l1), (0.0, m), (c2, l2), (0.0, f)],
-            cost: p + l1 + 2.0 * m + l2 + f + 0.5 * r * turn,
+            cost: p + l1 + 2.0 * m + l2 + f + 0.5 * r * turn + (f - f_min).max(0.0),
         });
     };
     if dy.abs() < 0.005 && phi0.abs() < 0.005 {
@@ -310,6 +321,35 @@ pub fn s_curves(x0: f64, y0: f64, phi0: f64, target_y: f64, end_x: Option<f64>, 
         }
         prev = Some((mu, g));
     }
+    // With the end given: also the S at once, then straight on to the end.
+    if let Some(xe) = end_x {
+        let early = |mu: f64| offsets(mu).1 + m0 * mu.sin() - dy;
+        let mut prev: Option<(f64, f64)> = None;
+        for &mu in &mus {
+            let g = early(mu);
+            if let Some((pm, pg)) = prev {
+                if pg.signum() != g.signum() {
+                    let (mut a, mut b, mut ga) = (pm, mu, pg);
+                    for _ in 0..40 {
+                        let mid = 0.5 * (a + b);
+                        let gm = early(mid);
+                        if gm.signum() == ga.signum() {
+                            a = mid;
+                            ga = gm;
+                        } else {
+                            b = mid;
+                        }
+                    }
+                    let mu = 0.5 * (a + b);
+                    let f = xe - x0 - offsets(mu).0 - m0 * mu.cos();
+                    if f >= f0 {
+                        push(&mut out, 0.0, mu, m0, f);
+                    }
+                }
+            }
+            prev = Some((mu, g));
+        }
+    }
     out.sort_by(|a, b| a.cost.total_cmp(&b.cost));
     out
 }
@@ -379,6 +419,18 @@ impl ManeuverPlanner {
             .collect()
     }
 
+    /// Gap between the parked car and the kerb, metres.
+    pub fn kerb_gap_m(&self) -> f64 {
+        (self.goal.center_y - self.slot.kerb_y_m).abs() - self.half_width_m
+    }
+
+    /// Least clearance a plan keeps from every body, metres:
+    /// [`PLAN_MARGIN_M`], or 40 % of the kerb gap when that is less (not
+    /// below [`MIN_PLAN_MARGIN_M`]).
+    pub fn margin_m(&self) -> f64 {
+        (0.4 * self.kerb_gap_m()).clamp(MIN_PLAN_MARGIN_M, PLAN_MARGIN_M)
+    }
+
     /// The line an entry from `from_y` lands on for arcs of radius `r`: the
     /// goal line, or above it by what the leading end's dip takes beyond
     /// the kerb gap, metres (y of the rear axle). The dip is that of the
@@ -391,7 +443,7 @@ impl ManeuverPlanner {
         let mu = (1.0 - (drop / (2.0 * r)).min(1.0)).acos();
         let h = mu.min(self.lead_m / reach);
         let dip = self.lead_m * h - 0.5 * reach * h * h;
-        let room = (self.goal.center_y - self.slot.kerb_y_m).abs() - self.half_width_m - PLAN_MARGIN_M;
+        let room = self.kerb_gap_m() - self.margin_m();
         self.goal.center_y + up * (dip - room).max(0.0)
     }
 
@@ -400,6 +452,13 @@ impl ManeuverPlanner {
     pub fn plan(&self, start: Pose, clear: &Clearance) -> Option<Path> {
         if let Some(p) = self.entry(start, clear) {
             return Some(p);
+        }
+        // Alongside the slot or past its start: into it against the gear of
+        // travel (the classic reverse-in, going forward).
+        if let Some(p) = self.finish(start, clear) {
+            if self.parks(&p) {
+                return Some(p);
+            }
         }
         for back in BACKUP_M {
             let backup = Path::from_segments(
@@ -410,7 +469,7 @@ impl ManeuverPlanner {
                     length_m: back,
                 }],
             );
-            if !clear.path_clear(&backup, PLAN_MARGIN_M) {
+            if !clear.path_clear(&backup, self.margin_m()) {
                 break;
             }
             let Some(from) = backup.end() else { continue };
@@ -419,6 +478,40 @@ impl ManeuverPlanner {
             }
         }
         None
+    }
+
+    /// True when the path ends parked: heading along the slot and the
+    /// footprint inside it.
+    fn parks(&self, path: &Path) -> bool {
+        let Some(end) = path.end() else { return false };
+        let e = wrap_angle(end.heading - self.goal.heading).abs();
+        if e > 1e-3 {
+            return false;
+        }
+        let dir = self.goal.heading.cos();
+        let (front, back) = (end.x + dir * self.front_m(), end.x - dir * self.back_m());
+        let (lo, hi) = (front.min(back), front.max(back));
+        lo >= self.slot.x_min_m && hi <= self.slot.x_max_m
+    }
+
+    /// Reach of the body ahead of the rear axle along the vehicle's
+    /// heading, metres.
+    fn front_m(&self) -> f64 {
+        if self.travel_gear > 0.0 {
+            self.lead_m
+        } else {
+            self.trail_m
+        }
+    }
+
+    /// Reach of the body behind the rear axle along the vehicle's heading,
+    /// metres.
+    fn back_m(&self) -> f64 {
+        if self.travel_gear > 0.0 {
+            self.trail_m
+        } else {
+            self.lead_m
+        }
     }
 
     /// The entry from `start` in the gear of travel, and its finish.
@@ -431,7 +524,7 @@ impl ManeuverPlanner {
             let candidates = s_curves(start.x, start.y, phi0, line, Some(self.goal.axle_x), r);
             for s in candidates.iter().take(CHECKS_PER_RADIUS) {
                 let path = Path::from_segments(start, &Self::segments(s, g));
-                if !clear.path_clear(&path, PLAN_MARGIN_M) {
+                if !clear.path_clear(&path, self.margin_m()) {
                     continue;
                 }
                 if (line - self.goal.center_y).abs() < 1e-9 {
@@ -474,7 +567,7 @@ impl ManeuverPlanner {
                 } else {
                     back
                 };
-                if clear.path_clear(&path, PLAN_MARGIN_M) {
+                if clear.path_clear(&path, self.margin_m()) {
                     return Some(path);
                 }
             }

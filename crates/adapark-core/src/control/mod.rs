@@ -13,8 +13,8 @@ pub use avoidance::{distance_variable, rule_consequent, AvoidanceController};
 pub use decision::{decide, Mode};
 pub use factors::{k_bounds, r1, r2, AdaptiveFactors, R2Reading};
 pub use maneuver::{
-    s_curves, Clearance, ManeuverPlanner, SCurve, BACKUP_M, FINAL_STRAIGHT_M, PLAN_MARGIN_M,
-    RADIUS_FACTORS,
+    s_curves, Clearance, ManeuverPlanner, SCurve, BACKUP_M, FINAL_STRAIGHT_M, FINISH_STRAIGHT_M,
+    MIDDLE_STRAIGHT_M, MIN_PLAN_MARGIN_M, PLAN_MARGIN_M, RADIUS_FACTORS,
 };
 pub use parking::{
     ParkingCommand, ParkingController, ParkingGoal, CREEP_SPEED_M_S, END_GAP_M, KERB_GAP_M,
