@@ -37,7 +37,11 @@ struct Tally {
     times: Vec<f64>,
 }
 
-fn run(scenarios: &[Arc<adapark_core::world::Scenario>], v: &VehicleSpec, reverse: bool) -> (Tally, Vec<String>) {
+fn run(
+    scenarios: &[Arc<adapark_core::world::Scenario>],
+    v: &VehicleSpec,
+    reverse: bool,
+) -> (Tally, Vec<String>) {
     let config = EpisodeConfig {
         reverse,
         ..Default::default()
@@ -159,7 +163,10 @@ fn main() {
             all.times.sort_by(f64::total_cmp);
             row(&format!("{sizes} random sizes"), dir, &all);
             if let Some((share, name)) = worst {
-                eprintln!("{dir}: least parked random size {name} at {:.1}%", 100.0 * share);
+                eprintln!(
+                    "{dir}: least parked random size {name} at {:.1}%",
+                    100.0 * share
+                );
             }
         }
     }

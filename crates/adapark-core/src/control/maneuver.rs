@@ -41,10 +41,19 @@ use crate::world::{Body, ParkingSlot, World};
 pub const PLAN_MARGIN_M: f64 = 0.08;
 /// Smallest planning margin, metres.
 pub const MIN_PLAN_MARGIN_M: f64 = 0.015;
-/// Radii tried for the arcs, as multiples of the smallest turning radius,
-/// in order of preference (a little above the smallest leaves the tracker
-/// steering in hand).
-pub const RADIUS_FACTORS: [f64; 4] = [1.15, 1.0, 1.4, 1.8];
+/// Radii tried for the first and the second arc of an S, as multiples of
+/// the smallest turning radius, in order of preference (a little above the
+/// smallest leaves the tracker steering in hand; a wide last arc makes the
+/// leading end's dip smaller).
+pub const RADIUS_FACTORS: [(f64, f64); 7] = [
+    (1.15, 1.15),
+    (1.0, 1.0),
+    (1.4, 1.4),
+    (1.8, 1.8),
+    (1.0, 2.0),
+    (1.0, 3.0),
+    (1.0, 4.0),
+];
 /// Straight runs back tried when no entry is found from the current pose,
 /// metres.
 pub const BACKUP_M: [f64; 4] = [1.5, 3.0, 5.0, 7.5];
@@ -55,6 +64,11 @@ pub const FINISH_STRAIGHT_M: f64 = 0.3;
 /// Shortest straight between the two arcs of an S, metres: the wheels turn
 /// from lock to lock on it.
 pub const MIDDLE_STRAIGHT_M: f64 = 0.5;
+/// Most S-moves of the finish (see [`ManeuverPlanner`]).
+pub const MAX_SHUFFLES: usize = 4;
+/// Shares of the lateral distance left that a finishing S tries to take,
+/// largest first.
+const SHUFFLE_SHARES: [f64; 4] = [1.0, 0.6, 0.4, 0.25];
 /// Candidates checked for collision per radius.
 const CHECKS_PER_RADIUS: usize = 8;
 /// Steps of the middle heading of an S, radians (2°).
@@ -78,7 +92,11 @@ impl<'a> Clearance<'a> {
     pub fn new(world: &'a World, vehicle: &VehicleSpec) -> Self {
         let half = [0.5 * vehicle.length_m, 0.5 * vehicle.width_m];
         Clearance {
-            bodies: world.bodies.iter().filter(|b| b.active && !b.moving).collect(),
+            bodies: world
+                .bodies
+                .iter()
+                .filter(|b| b.active && !b.moving)
+                .collect(),
             footprint: Cuboid::new(Vector::new(half[0], half[1])),
             half,
             center_offset: vehicle.center_offset_m(),
@@ -117,9 +135,8 @@ impl<'a> Clearance<'a> {
             {
                 continue;
             }
-            let fp = *fp.get_or_insert_with(|| {
-                PPose::new(Vector::new(center[0], center[1]), pose.heading)
-            });
+            let fp = *fp
+                .get_or_insert_with(|| PPose::new(Vector::new(center[0], center[1]), pose.heading));
             let d = query::distance(&fp, &self.footprint, &body.pose(), body.parry.as_ref())
                 .map(|d| d.distance)
                 .unwrap_or(0.0);
@@ -189,21 +206,34 @@ fn arc(r: f64, a: f64, b: f64) -> (f64, f64, f64, f64) {
         return (0.0, 0.0, 0.0, 0.0);
     }
     let c = turn.signum() / r;
-    (c, r * turn.abs(), (b.sin() - a.sin()) / c, (a.cos() - b.cos()) / c)
+    (
+        c,
+        r * turn.abs(),
+        (b.sin() - a.sin()) / c,
+        (a.cos() - b.cos()) / c,
+    )
 }
 
 /// The S-curves, in the frame of travel (travel along +x, the target line
 /// `y = target_y`, the end heading 0), from `(x0, y0)` at travel heading
-/// `phi0` (radians, |φ0| < 1.2): a straight, an arc of radius `r` to a
+/// `phi0` (radians, |φ0| < 1.2): a straight, an arc of radius `r.0` to a
 /// middle heading μ, a straight at μ (at least [`MIDDLE_STRAIGHT_M`]), an
-/// arc back to heading 0 and a final straight. With `end_x` given the end
+/// arc of radius `r.1` back to heading 0 and a final straight. With `end_x` given the end
 /// lies there, after a final straight of [`FINAL_STRAIGHT_M`] or, for an S
 /// that turns at once, of whatever is left; else there is no first
 /// straight and the final one is [`FINISH_STRAIGHT_M`]. Sorted by cost.
-pub fn s_curves(x0: f64, y0: f64, phi0: f64, target_y: f64, end_x: Option<f64>, r: f64) -> Vec<SCurve> {
+pub fn s_curves(
+    x0: f64,
+    y0: f64,
+    phi0: f64,
+    target_y: f64,
+    end_x: Option<f64>,
+    r: (f64, f64),
+) -> Vec<SCurve> {
     let mut out = Vec::new();
     let phi0 = wrap_angle(phi0);
-    if phi0.abs() > 1.2 || !(r.is_finite() && r > 0.0) {
+    let (r1, r2) = r;
+    if phi0.abs() > 1.2 || !(r1.is_finite() && r1 > 0.0 && r2.is_finite() && r2 > 0.0) {
         return out;
     }
     let dy = target_y - y0;
@@ -213,12 +243,12 @@ pub fn s_curves(x0: f64, y0: f64, phi0: f64, target_y: f64, end_x: Option<f64>, 
         FINISH_STRAIGHT_M
     };
     let push = |out: &mut Vec<SCurve>, p: f64, mu: f64, m: f64, f: f64| {
-        let (c1, l1, _, _) = arc(r, phi0, mu);
-        let (c2, l2, _, _) = arc(r, mu, 0.0);
-        let turn = (mu - phi0).abs() + mu.abs();
+        let (c1, l1, _, _) = arc(r1, phi0, mu);
+        let (c2, l2, _, _) = arc(r2, mu, 0.0);
+        let turn = r1 * (mu - phi0).abs() + r2 * mu.abs();
         out.push(SCurve {
             pieces: [(0.0, p), (c1, l1), (0.0, m), (c2, l2), (0.0, f)],
-            cost: p + l1 + 2.0 * m + l2 + f + 0.5 * r * turn + (f - f_min).max(0.0),
+            cost: p + l1 + 2.0 * m + l2 + f + 0.5 * turn + (f - f_min).max(0.0),
         });
     };
     if dy.abs() < 0.005 && phi0.abs() < 0.005 {
@@ -237,8 +267,8 @@ pub fn s_curves(x0: f64, y0: f64, phi0: f64, target_y: f64, end_x: Option<f64>, 
     let steps = (MU_MAX_RAD / MU_STEP_RAD) as usize;
     let mus: Vec<f64> = (1..=steps).map(|k| sign * k as f64 * MU_STEP_RAD).collect();
     let offsets = |mu: f64| {
-        let (_, _, dx1, dy1) = arc(r, phi0, mu);
-        let (_, _, dx2, dy2) = arc(r, mu, 0.0);
+        let (_, _, dx1, dy1) = arc(r1, phi0, mu);
+        let (_, _, dx2, dy2) = arc(r2, mu, 0.0);
         (dx1 + dx2, dy1 + dy2)
     };
     let (s0, c0) = phi0.sin_cos();
@@ -448,15 +478,38 @@ impl ManeuverPlanner {
     }
 
     /// A collision-free manoeuvre from the rear-axle pose `start` to the
-    /// goal, or `None` when none of the candidates is free.
-    pub fn plan(&self, start: Pose, clear: &Clearance) -> Option<Path> {
+    /// goal, or `None` when none of the candidates is free. A first move
+    /// against the gear of travel must keep the body centre within
+    /// `back_within_m` metres of the goal's (beyond the decision module's
+    /// goal threshold avoidance would turn it round); `center_offset_m` is
+    /// the body centre's distance ahead of the rear axle.
+    pub fn plan(
+        &self,
+        start: Pose,
+        clear: &Clearance,
+        back_within_m: f64,
+        center_offset_m: f64,
+    ) -> Option<Path> {
         if let Some(p) = self.entry(start, clear) {
             return Some(p);
         }
+        let within = |path: &Path| {
+            path.moves.first().is_none_or(|m| {
+                m.gear == self.travel_gear
+                    || m.samples.iter().all(|s| {
+                        let (sn, cs) = s.pose.heading.sin_cos();
+                        let c = [
+                            s.pose.x + center_offset_m * cs,
+                            s.pose.y + center_offset_m * sn,
+                        ];
+                        (c[0] - self.goal.center_x).hypot(c[1] - self.goal.center_y) < back_within_m
+                    })
+            })
+        };
         // Alongside the slot or past its start: into it against the gear of
         // travel (the classic reverse-in, going forward).
         if let Some(p) = self.finish(start, clear) {
-            if self.parks(&p) {
+            if self.parks(&p) && within(&p) {
                 return Some(p);
             }
         }
@@ -469,7 +522,7 @@ impl ManeuverPlanner {
                     length_m: back,
                 }],
             );
-            if !clear.path_clear(&backup, self.margin_m()) {
+            if !within(&backup) || !clear.path_clear(&backup, self.margin_m()) {
                 break;
             }
             let Some(from) = backup.end() else { continue };
@@ -518,9 +571,9 @@ impl ManeuverPlanner {
     fn entry(&self, start: Pose, clear: &Clearance) -> Option<Path> {
         let g = self.travel_gear;
         let phi0 = Self::travel(start.heading, g);
-        for factor in RADIUS_FACTORS {
-            let r = factor * self.r_min_m;
-            let line = self.landing_y(r, start.y);
+        for (f1, f2) in RADIUS_FACTORS {
+            let r = (f1 * self.r_min_m, f2 * self.r_min_m);
+            let line = self.landing_y(r.1, start.y);
             let candidates = s_curves(start.x, start.y, phi0, line, Some(self.goal.axle_x), r);
             for s in candidates.iter().take(CHECKS_PER_RADIUS) {
                 let path = Path::from_segments(start, &Self::segments(s, g));
@@ -539,40 +592,63 @@ impl ManeuverPlanner {
         None
     }
 
-    /// From a parallel pose above the goal line at the goal's station: an S
-    /// against the gear of travel down onto the goal line, then straight on
-    /// to the goal.
+    /// From a parallel pose above the goal line: S-moves against the gear of
+    /// travel down towards the goal line, each as large as is free (the
+    /// whole way first), each followed by a straight on to the goal's
+    /// station: the in-slot back-and-forth of a tight slot, at most
+    /// [`MAX_SHUFFLES`] times.
     fn finish(&self, end: Pose, clear: &Clearance) -> Option<Path> {
-        let g = -self.travel_gear;
-        // The frame of a move towards −x: the world turned by π.
-        let phi0 = wrap_angle(Self::travel(end.heading, g) - std::f64::consts::PI);
-        for factor in RADIUS_FACTORS {
-            let r = factor * self.r_min_m;
-            for s in s_curves(-end.x, -end.y, phi0, -self.goal.center_y, None, r)
-                .iter()
-                .take(CHECKS_PER_RADIUS)
-            {
-                let back = Path::from_segments(end, &Self::segments(s, g));
-                let Some(b) = back.end() else { continue };
-                let on = self.goal.axle_x - b.x;
-                let path = if on > 0.01 {
-                    back.chain(Path::from_segments(
-                        b,
-                        &[Segment {
-                            gear: self.travel_gear,
-                            curvature: 0.0,
-                            length_m: on,
-                        }],
-                    ))
-                } else {
-                    back
-                };
-                if clear.path_clear(&path, self.margin_m()) {
-                    return Some(path);
+        let mut path = Path::default();
+        let mut pose = end;
+        for _ in 0..MAX_SHUFFLES {
+            let left = self.goal.center_y - pose.y;
+            let mut next = None;
+            'shift: for share in SHUFFLE_SHARES {
+                let target = pose.y + share * left;
+                for (f1, f2) in RADIUS_FACTORS {
+                    let r = (f1 * self.r_min_m, f2 * self.r_min_m);
+                    if let Some(p) = self.shuffle(pose, target, r, clear) {
+                        next = Some(p);
+                        break 'shift;
+                    }
                 }
+            }
+            let step = next?;
+            pose = step.end()?;
+            path = path.chain(step);
+            if (pose.y - self.goal.center_y).abs() < 1e-6 {
+                return Some(path);
             }
         }
         None
+    }
+
+    /// One S against the gear of travel from `end` onto the line
+    /// `target_y` with radii `r` (metres), then straight on to the goal's
+    /// station, if free.
+    fn shuffle(&self, end: Pose, target_y: f64, r: (f64, f64), clear: &Clearance) -> Option<Path> {
+        let g = -self.travel_gear;
+        // The frame of a move towards −x: the world turned by π.
+        let phi0 = wrap_angle(Self::travel(end.heading, g) - std::f64::consts::PI);
+        let s = s_curves(-end.x, -end.y, phi0, -target_y, None, r)
+            .into_iter()
+            .next()?;
+        let back = Path::from_segments(end, &Self::segments(&s, g));
+        let b = back.end()?;
+        let on = self.goal.axle_x - b.x;
+        let path = if on > 0.01 {
+            back.chain(Path::from_segments(
+                b,
+                &[Segment {
+                    gear: self.travel_gear,
+                    curvature: 0.0,
+                    length_m: on,
+                }],
+            ))
+        } else {
+            back
+        };
+        clear.path_clear(&path, self.margin_m()).then_some(path)
     }
 }
 
@@ -604,8 +680,14 @@ mod tests {
 
     #[test]
     fn every_s_curve_ends_on_the_line_at_the_station_parallel() {
-        for (phi0, dy) in [(0.0, -2.4), (0.2, -1.0), (-0.3, -2.0), (0.0, 0.5), (0.1, 0.0)] {
-            let list = s_curves(1.0, 3.0, phi0, 3.0 + dy, Some(12.0), 4.0);
+        for (phi0, dy) in [
+            (0.0, -2.4),
+            (0.2, -1.0),
+            (-0.3, -2.0),
+            (0.0, 0.5),
+            (0.1, 0.0),
+        ] {
+            let list = s_curves(1.0, 3.0, phi0, 3.0 + dy, Some(12.0), (4.0, 5.0));
             assert!(!list.is_empty(), "{phi0} {dy}");
             for s in &list {
                 let e = end_of(1.0, 3.0, phi0, s);
@@ -617,18 +699,27 @@ mod tests {
             assert!(list.windows(2).all(|w| w[0].cost <= w[1].cost));
         }
         // Without a station: the shortest S onto the line.
-        let list = s_curves(0.0, 0.0, 0.0, -0.8, None, 4.0);
+        let list = s_curves(0.0, 0.0, 0.0, -0.8, None, (4.0, 4.0));
         let e = end_of(0.0, 0.0, 0.0, &list[0]);
         assert!((e.y + 0.8).abs() < 1e-3 && e.heading.abs() < 1e-6);
-        // 2R(1 − cos μ) = 0.8 with sin μ · 2R = x.
-        let mu = (1.0f64 - 0.8 / 8.0).acos();
-        assert!((e.x - 8.0 * mu.sin()).abs() < 1e-3, "{e:?}");
+        // 2R(1 − cos μ) + m sin μ = 0.8 with x = 2R sin μ + m cos μ + f.
+        let (mut lo, mut hi) = (0.0f64, 1.5f64);
+        for _ in 0..60 {
+            let mu = 0.5 * (lo + hi);
+            if 8.0 * (1.0 - mu.cos()) + MIDDLE_STRAIGHT_M * mu.sin() < 0.8 {
+                lo = mu;
+            } else {
+                hi = mu;
+            }
+        }
+        let x = 8.0 * lo.sin() + MIDDLE_STRAIGHT_M * lo.cos() + FINISH_STRAIGHT_M;
+        assert!((e.x - x).abs() < 1e-3, "{e:?} {x}");
     }
 
     #[test]
     fn no_s_curve_for_a_station_behind_or_a_car_across_the_road() {
-        assert!(s_curves(5.0, 0.0, 0.0, -2.0, Some(4.0), 4.0).is_empty());
-        assert!(s_curves(0.0, 0.0, 1.5, -2.0, Some(20.0), 4.0).is_empty());
+        assert!(s_curves(5.0, 0.0, 0.0, -2.0, Some(4.0), (4.0, 4.0)).is_empty());
+        assert!(s_curves(0.0, 0.0, 1.5, -2.0, Some(20.0), (4.0, 4.0)).is_empty());
     }
 
     #[test]
@@ -643,7 +734,10 @@ mod tests {
             let small = fwd.landing_y(r, fwd.goal.center_y + 0.05);
             assert!(small - fwd.goal.center_y < 0.05, "{name}: {small}");
             let rev = ManeuverPlanner::new(ParkingGoal::new(&sc, &v, true), sc.slot, &v, true);
-            assert!(rev.landing_y(1.8 * r, lane) - rev.goal.center_y < 1e-9, "{name}");
+            assert!(
+                rev.landing_y(1.8 * r, lane) - rev.goal.center_y < 1e-9,
+                "{name}"
+            );
         }
     }
 }

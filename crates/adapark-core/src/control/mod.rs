@@ -17,8 +17,8 @@ pub use maneuver::{
     MIDDLE_STRAIGHT_M, MIN_PLAN_MARGIN_M, PLAN_MARGIN_M, RADIUS_FACTORS,
 };
 pub use parking::{
-    ParkingCommand, ParkingController, ParkingGoal, CREEP_SPEED_M_S, END_GAP_M, KERB_GAP_M,
-    LOST_M, MAX_CORRECTIONS, RETRY_TICKS, STOP_DISTANCE_M,
+    ParkingCommand, ParkingController, ParkingGoal, BACK_MARGIN_M, CREEP_SPEED_M_S, END_GAP_M,
+    KERB_GAP_M, LOST_M, MAX_CORRECTIONS, ON_PLAN_M, ON_PLAN_RAD, RETRY_TICKS, STOP_DISTANCE_M,
 };
 pub use path::{
     drive, Move, Path, PathSample, PathTracker, Segment, TrackCommand, SAMPLE_STEP_M,

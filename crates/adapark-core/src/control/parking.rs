@@ -88,6 +88,13 @@ pub struct ParkingCommand {
 pub const MAX_CORRECTIONS: u32 = 3;
 /// Ticks between attempts while no free plan exists.
 pub const RETRY_TICKS: u32 = 20;
+/// How far inside the decision module's goal threshold a move against the
+/// gear of travel keeps the body centre, metres.
+pub const BACK_MARGIN_M: f64 = 0.3;
+/// Distance from the plan within which a hand-back keeps it, metres.
+pub const ON_PLAN_M: f64 = 0.15;
+/// Heading error from the plan within which a hand-back keeps it, radians.
+pub const ON_PLAN_RAD: f64 = 0.1;
 /// Cross-track error beyond which the plan counts as lost and is made
 /// again, metres.
 pub const LOST_M: f64 = 0.5;
@@ -108,6 +115,9 @@ pub struct ParkingController {
     pub lookahead_m: f64,
     vehicle: VehicleSpec,
     corrections: u32,
+    stopped: bool,
+    exposed: bool,
+    goal_threshold_m: f64,
     wait: u32,
     stale: bool,
     static_bodies: usize,
@@ -129,6 +139,9 @@ impl ParkingController {
             lookahead_m: LOOKAHEAD_FACTOR * vehicle.min_turn_radius_m(),
             vehicle: vehicle.clone(),
             corrections: 0,
+            stopped: true,
+            exposed: false,
+            goal_threshold_m: f64::INFINITY,
             wait: 0,
             stale: true,
             static_bodies: usize::MAX,
@@ -138,18 +151,33 @@ impl ParkingController {
         }
     }
 
-    /// Asks for a new plan at the next command (the avoidance controller
-    /// handed back).
-    pub fn replan(&mut self) {
-        self.stale = true;
-        self.wait = 0;
+    /// The avoidance controller handed back with the rear axle at `pose`:
+    /// a new plan at the next command, unless the car is still on the plan
+    /// (within [`ON_PLAN_M`] and [`ON_PLAN_RAD`] of it) in a move in the gear
+    /// of travel.
+    pub fn replan(&mut self, pose: Pose) {
+        let travel = self.planner.travel_gear;
+        let on_plan = self.tracker.as_ref().is_some_and(|t| {
+            // A move against the gear of travel was just turned round by
+            // avoidance: never keep it.
+            t.current().is_some_and(|m| m.gear == travel)
+                && t.remaining_samples().take(1).all(|s| {
+                    (s.pose.x - pose.x).hypot(s.pose.y - pose.y) <= ON_PLAN_M
+                        && wrap_angle(s.pose.heading - pose.heading).abs() <= ON_PLAN_RAD
+                })
+        });
+        if self.stale || !on_plan {
+            self.stale = true;
+            self.wait = 0;
+        }
     }
 
     fn plan(&mut self, pose: Pose, world: &World) {
         self.plans += 1;
         let clear = Clearance::new(world, &self.vehicle);
         self.static_bodies = clear.len();
-        match self.planner.plan(pose, &clear) {
+        let within = self.goal_threshold_m - BACK_MARGIN_M;
+        match self.planner.plan(pose, &clear, within, self.center_offset) {
             Some(path) => {
                 self.tracker = Some(PathTracker::new(path));
                 self.stale = false;
@@ -189,8 +217,28 @@ impl ParkingController {
     }
 
     /// The command for a car whose rear axle is at `pose` with the wheels at
-    /// `steer_rad` (radians) among the bodies of `world`.
-    pub fn command(&mut self, pose: Pose, steer_rad: f64, world: &World) -> ParkingCommand {
+    /// `steer_rad` (radians) among the bodies of `world`, with the decision
+    /// module's goal threshold `goal_threshold_m` (metres): beyond it
+    /// avoidance may take over, so a plan's first move against the gear of
+    /// travel must stay [`BACK_MARGIN_M`] inside it (else avoidance would
+    /// turn the car round tick after tick), and a failed plan is tried again
+    /// as soon as the car comes inside.
+    pub fn command(
+        &mut self,
+        pose: Pose,
+        steer_rad: f64,
+        world: &World,
+        goal_threshold_m: f64,
+    ) -> ParkingCommand {
+        let (sn, cs) = pose.heading.sin_cos();
+        let g = (pose.x + self.center_offset * cs - self.goal.center_x)
+            .hypot(pose.y + self.center_offset * sn - self.goal.center_y);
+        let exposed = g > goal_threshold_m - BACK_MARGIN_M;
+        if self.exposed && !exposed && self.stale {
+            self.wait = 0;
+        }
+        self.exposed = exposed;
+        self.goal_threshold_m = goal_threshold_m;
         if self.stale {
             if self.wait == 0 {
                 self.plan(pose, world);
@@ -200,7 +248,11 @@ impl ParkingController {
         } else {
             // A body that appeared (or went) since the plan: is the rest
             // of the plan still free?
-            let n = world.bodies.iter().filter(|b| b.active && !b.moving).count();
+            let n = world
+                .bodies
+                .iter()
+                .filter(|b| b.active && !b.moving)
+                .count();
             if n != self.static_bodies {
                 let clear = Clearance::new(world, &self.vehicle);
                 self.static_bodies = n;
@@ -224,6 +276,7 @@ impl ParkingController {
             };
             if cmd.remaining_m <= STOP_DISTANCE_M {
                 tracker.next_move();
+                self.stopped = true;
                 // Stop here; the next tick starts the next move.
                 let steer = tracker
                     .command(pose, 0.0, steer_rad, v, self.lookahead_m)
@@ -239,7 +292,11 @@ impl ParkingController {
                 self.stale = true;
                 self.wait = 0;
             }
-            let ready = (cmd.steer_rad - steer_rad).abs() <= STEER_READY_RAD;
+            // After a stop the wheels turn for the next move first.
+            let ready = !self.stopped || (cmd.steer_rad - steer_rad).abs() <= STEER_READY_RAD;
+            if ready {
+                self.stopped = false;
+            }
             let speed = if ready || tracker.started() {
                 (STOP_GAIN * cmd.remaining_m)
                     .min(cmd.speed_limit_m_s)

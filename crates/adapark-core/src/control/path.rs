@@ -310,7 +310,13 @@ impl PathTracker {
         let window = (STEER_WINDOW_M / SAMPLE_STEP_M) as usize;
         let turn = samples[i..=(i + window).min(last)]
             .iter()
-            .map(|q| ((q.curvature * wheelbase_m).atan().clamp(-max_steer_rad, max_steer_rad) - steer_rad).abs())
+            .map(|q| {
+                ((q.curvature * wheelbase_m)
+                    .atan()
+                    .clamp(-max_steer_rad, max_steer_rad)
+                    - steer_rad)
+                    .abs()
+            })
             .fold(0.0, f64::max);
         let speed_limit = vehicle.max_steer_rate_rad_s * STEER_WINDOW_M / turn.max(1e-9);
         Some(TrackCommand {

@@ -245,10 +245,12 @@ impl Planner {
             .map(|r| r * self.config.avoid_threshold_factor);
         let mode = decide(goal_distance_m, self.goal_threshold_m, d, thresholds);
         if mode == Mode::Parking && self.last_mode == Mode::Avoiding {
-            self.parking.replan();
+            self.parking.replan(pose);
         }
         self.last_mode = mode;
-        let park = self.parking.command(pose, steer_rad, world);
+        let park = self
+            .parking
+            .command(pose, steer_rad, world, self.goal_threshold_m);
         if self.config.variant == PlannerVariant::Adaptive
             && (self.config.update_policy == UpdatePolicy::EveryTick || mode == Mode::Avoiding)
         {
