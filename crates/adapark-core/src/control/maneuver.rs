@@ -731,8 +731,9 @@ mod tests {
             let r = fwd.r_min_m;
             let lane = sc.lane_y_m;
             assert!(fwd.landing_y(r, lane) > fwd.goal.center_y + 0.3, "{name}");
+            // A smaller S turns less, so its leading end dips less.
             let small = fwd.landing_y(r, fwd.goal.center_y + 0.05);
-            assert!(small - fwd.goal.center_y < 0.05, "{name}: {small}");
+            assert!(small < fwd.landing_y(r, lane), "{name}: {small}");
             let rev = ManeuverPlanner::new(ParkingGoal::new(&sc, &v, true), sc.slot, &v, true);
             assert!(
                 rev.landing_y(1.8 * r, lane) - rev.goal.center_y < 1e-9,

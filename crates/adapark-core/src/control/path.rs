@@ -173,7 +173,7 @@ pub const TRACK_HEADING_GAIN: f64 = 2.2;
 /// (the steering needs about this long to follow a change).
 pub const TRACK_PREVIEW_S: f64 = 0.35;
 /// Stretch of path ahead whose steering the speed limit looks at, metres.
-pub const STEER_WINDOW_M: f64 = 0.8;
+pub const STEER_WINDOW_M: f64 = 0.4;
 /// Largest steering error at a move's start that the car waits out at a
 /// standstill, radians.
 pub const STEER_READY_RAD: f64 = 0.1;
