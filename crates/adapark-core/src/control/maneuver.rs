@@ -69,6 +69,11 @@ pub const MAX_SHUFFLES: usize = 4;
 /// Shares of the lateral distance left that a finishing S tries to take,
 /// largest first.
 const SHUFFLE_SHARES: [f64; 4] = [1.0, 0.6, 0.4, 0.25];
+/// Finishes looked for per entry (each tries up to [`MAX_SHUFFLES`] S-moves
+/// of several sizes and radii).
+const FINISH_TRIES: usize = 2;
+/// Radii tried per finishing S (the first of [`RADIUS_FACTORS`]).
+const SHUFFLE_RADII: usize = 3;
 /// Candidates checked for collision per radius.
 const CHECKS_PER_RADIUS: usize = 8;
 /// Steps of the middle heading of an S, radians (2°).
@@ -571,6 +576,8 @@ impl ManeuverPlanner {
     fn entry(&self, start: Pose, clear: &Clearance) -> Option<Path> {
         let g = self.travel_gear;
         let phi0 = Self::travel(start.heading, g);
+        // A finish is costly to look for: at most FINISH_TRIES per entry.
+        let mut finishes = 0;
         for (f1, f2) in RADIUS_FACTORS {
             let r = (f1 * self.r_min_m, f2 * self.r_min_m);
             let line = self.landing_y(r.1, start.y);
@@ -584,9 +591,15 @@ impl ManeuverPlanner {
                     return Some(path);
                 }
                 let end = path.end()?;
+                if finishes >= FINISH_TRIES {
+                    return None;
+                }
+                finishes += 1;
                 if let Some(finish) = self.finish(end, clear) {
                     return Some(path.chain(finish));
                 }
+                // Another S of this radius ends in the same place.
+                break;
             }
         }
         None
@@ -605,7 +618,7 @@ impl ManeuverPlanner {
             let mut next = None;
             'shift: for share in SHUFFLE_SHARES {
                 let target = pose.y + share * left;
-                for (f1, f2) in RADIUS_FACTORS {
+                for &(f1, f2) in RADIUS_FACTORS.iter().take(SHUFFLE_RADII) {
                     let r = (f1 * self.r_min_m, f2 * self.r_min_m);
                     if let Some(p) = self.shuffle(pose, target, r, clear) {
                         next = Some(p);
