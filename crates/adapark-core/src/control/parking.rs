@@ -270,10 +270,7 @@ impl ParkingController {
         let Some(tracker) = self.tracker.as_mut() else {
             return self.hold(pose);
         };
-        loop {
-            let Some(cmd) = tracker.command(pose, cruise, steer_rad, v, self.lookahead_m) else {
-                break;
-            };
+        if let Some(cmd) = tracker.command(pose, cruise, steer_rad, v, self.lookahead_m) {
             if cmd.remaining_m <= STOP_DISTANCE_M {
                 tracker.next_move();
                 self.stopped = true;
