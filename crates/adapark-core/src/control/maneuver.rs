@@ -325,68 +325,55 @@ pub fn s_curves(
     }
     // With the shortest: where the residual changes sign between grid
     // headings.
-    let mut prev: Option<(f64, f64)> = None;
-    for &mu in &mus {
-        let g = residual(mu);
-        if let Some((pm, pg)) = prev {
-            if pg.signum() != g.signum() {
-                let (mut a, mut b, mut ga) = (pm, mu, pg);
-                for _ in 0..40 {
-                    let mid = 0.5 * (a + b);
-                    let gm = residual(mid);
-                    if gm.signum() == ga.signum() {
-                        a = mid;
-                        ga = gm;
-                    } else {
-                        b = mid;
-                    }
-                }
-                let mu = 0.5 * (a + b);
-                let (xa, _) = offsets(mu);
-                match end_x {
-                    Some(xe) => {
-                        let p = (xe - x0 - xa - m0 * mu.cos() - f0) / c0;
-                        if p >= 0.0 {
-                            push(&mut out, p, mu, m0, f0);
-                        }
-                    }
-                    None => push(&mut out, 0.0, mu, m0, f0),
+    for mu in sign_changes(&mus, residual) {
+        let (xa, _) = offsets(mu);
+        match end_x {
+            Some(xe) => {
+                let p = (xe - x0 - xa - m0 * mu.cos() - f0) / c0;
+                if p >= 0.0 {
+                    push(&mut out, p, mu, m0, f0);
                 }
             }
+            None => push(&mut out, 0.0, mu, m0, f0),
         }
-        prev = Some((mu, g));
     }
     // With the end given: also the S at once, then straight on to the end.
     if let Some(xe) = end_x {
         let early = |mu: f64| offsets(mu).1 + m0 * mu.sin() - dy;
-        let mut prev: Option<(f64, f64)> = None;
-        for &mu in &mus {
-            let g = early(mu);
-            if let Some((pm, pg)) = prev {
-                if pg.signum() != g.signum() {
-                    let (mut a, mut b, mut ga) = (pm, mu, pg);
-                    for _ in 0..40 {
-                        let mid = 0.5 * (a + b);
-                        let gm = early(mid);
-                        if gm.signum() == ga.signum() {
-                            a = mid;
-                            ga = gm;
-                        } else {
-                            b = mid;
-                        }
-                    }
-                    let mu = 0.5 * (a + b);
-                    let f = xe - x0 - offsets(mu).0 - m0 * mu.cos();
-                    if f >= f0 {
-                        push(&mut out, 0.0, mu, m0, f);
-                    }
-                }
+        for mu in sign_changes(&mus, early) {
+            let f = xe - x0 - offsets(mu).0 - m0 * mu.cos();
+            if f >= f0 {
+                push(&mut out, 0.0, mu, m0, f);
             }
-            prev = Some((mu, g));
         }
     }
     out.sort_by(|a, b| a.cost.total_cmp(&b.cost));
     out
+}
+
+/// The roots of `f` between consecutive points of `grid` where its sign
+/// changes, to about 1e-12 of the grid step (bisection).
+fn sign_changes(grid: &[f64], f: impl Fn(f64) -> f64) -> Vec<f64> {
+    let mut roots = Vec::new();
+    for w in grid.windows(2) {
+        let (mut a, mut b) = (w[0], w[1]);
+        let (mut fa, fb) = (f(a), f(b));
+        if fa.signum() == fb.signum() {
+            continue;
+        }
+        for _ in 0..40 {
+            let mid = 0.5 * (a + b);
+            let fm = f(mid);
+            if fm.signum() == fa.signum() {
+                a = mid;
+                fa = fm;
+            } else {
+                b = mid;
+            }
+        }
+        roots.push(0.5 * (a + b));
+    }
+    roots
 }
 
 /// The planner of one car's manoeuvres into one slot.

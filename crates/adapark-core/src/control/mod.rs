@@ -21,8 +21,8 @@ pub use parking::{
     KERB_GAP_M, LOST_M, MAX_CORRECTIONS, ON_PLAN_M, ON_PLAN_RAD, RETRY_TICKS, STOP_DISTANCE_M,
 };
 pub use path::{
-    drive, Move, Path, PathSample, PathTracker, Segment, TrackCommand, SAMPLE_STEP_M,
-    STEER_READY_RAD, TRACK_HEADING_GAIN, TRACK_LATERAL_GAIN, TRACK_PREVIEW_S,
+    Move, Path, PathSample, PathTracker, Segment, TrackCommand, SAMPLE_STEP_M, STEER_READY_RAD,
+    TRACK_HEADING_GAIN, TRACK_LATERAL_GAIN, TRACK_PREVIEW_S,
 };
 pub use planner::{
     Adaptation, Planner, PlannerConfig, PlannerOutput, PlannerVariant, UpdatePolicy, DEFAULT_ETA,

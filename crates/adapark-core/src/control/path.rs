@@ -8,7 +8,7 @@
 //! [`SAMPLE_STEP_M`] along it with the curvature driven there, so that the
 //! tracker and the collision check read the same poses.
 
-use crate::vehicle::{wrap_angle, Pose, VehicleSpec};
+use crate::vehicle::{drive, wrap_angle, Pose, VehicleSpec};
 
 /// Spacing of the samples of a move along the rear axle's path, metres.
 pub const SAMPLE_STEP_M: f64 = 0.05;
@@ -55,28 +55,6 @@ impl Move {
     /// The pose where the move ends.
     pub fn end(&self) -> Option<Pose> {
         self.samples.last().map(|s| s.pose)
-    }
-}
-
-/// The rear-axle pose after driving `signed_m` metres (negative in reverse)
-/// on an arc of `curvature` (1/metres) from `pose`: the arc of
-/// [`crate::vehicle::advance`].
-#[inline]
-pub fn drive(pose: Pose, signed_m: f64, curvature: f64) -> Pose {
-    let (s0, c0) = pose.heading.sin_cos();
-    if curvature.abs() < 1e-9 {
-        return Pose {
-            x: pose.x + signed_m * c0,
-            y: pose.y + signed_m * s0,
-            heading: pose.heading,
-        };
-    }
-    let heading = pose.heading + signed_m * curvature;
-    let (s1, c1) = heading.sin_cos();
-    Pose {
-        x: pose.x + (s1 - s0) / curvature,
-        y: pose.y + (c0 - c1) / curvature,
-        heading: wrap_angle(heading),
     }
 }
 
