@@ -51,11 +51,11 @@ fn main() {
         }
     }
     println!(
-        "{} {:?} goal ({:.2},{:.2}) plans {}",
+        "{} {:?} goal ({:.2},{:.2}) step_x {:.2}",
         ep.outcome.as_str(),
         ep.metrics,
         ep.planner.parking.goal.center_x,
         ep.planner.parking.goal.center_y,
-        ep.planner.parking.plans
+        ep.planner.parking.step_x
     );
 }

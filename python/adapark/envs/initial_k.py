@@ -59,8 +59,7 @@ class InitialKEnv(NativeEnv):
     ## Episode End
 
     Every episode is one step: terminated when it ended parked or in a collision, truncated on
-    a timeout. ``info`` holds ``reward_terms``, ``outcome`` and the core's ``metrics`` (with
-    ``gear_changes`` and ``time_to_park_s``, as in ``adapark/Parking-v0``).
+    a timeout. ``info`` holds ``reward_terms``, ``outcome`` and the core's ``metrics``.
 
     ## Arguments
 

@@ -107,10 +107,7 @@ class ParkingEnv(NativeEnv):
       registration's ``max_episode_steps`` is 2400.
 
     ``info`` holds ``reward_terms`` and ``outcome`` (``"running"``, ``"parked"``, ``"collision"``,
-    ``"timeout"``) at every step, and the core's ``metrics`` at the end: among them
-    ``gear_changes`` (direction changes of the car, each stop between a forward and a reverse
-    move) and ``time_to_park_s`` (seconds from the start to the parked stop, ``None`` unless
-    parked).
+    ``"timeout"``) at every step, and the core's ``metrics`` at the end.
 
     ## Arguments
 
