@@ -18,6 +18,7 @@ __all__ = [
     "OBS_NAMES",
     "OBS_SIZE",
     "OUTCOME_NAMES",
+    "REWARD_PRESETS",
     "REWARD_TERM_NAMES",
     "SPEED_OBS_MAX",
     "AdaparkError",
@@ -66,6 +67,9 @@ MAX_SCENARIO_DRAWS: Final[int]
 #: Each action mode's name to ``dim`` (int), ``low`` and ``high`` (default bounds, lists of
 #: float; η up to ``DEFAULT_ETA_MAX``) and ``agent`` (bool: a Gymnasium env exposes it).
 ACTION_MODES: Final[dict[str, dict[str, Any]]]
+#: Each reward preset's name (``"shaped"``, ``"success"``) to its weights by field
+#: (``progress``, ``clearance``, ``time``, ``success``, ``collision``; floats).
+REWARD_PRESETS: Final[dict[str, dict[str, float]]]
 
 _VehicleLike = str | tuple[float, float]
 

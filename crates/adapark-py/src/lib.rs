@@ -15,7 +15,9 @@ use adapark_core::batch::{
     MAX_TICKS_PER_STEP, OUTCOME_NAMES, REWARD_TERM_NAMES,
 };
 use adapark_core::control::DEFAULT_ETA;
-use adapark_core::sim::{K_OBS_MAX, OBS_NAMES, OBS_SIZE, SPEED_OBS_MAX};
+use adapark_core::sim::{
+    RewardConfig, K_OBS_MAX, OBS_NAMES, OBS_SIZE, REWARD_PRESET_NAMES, SPEED_OBS_MAX,
+};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -52,6 +54,21 @@ fn action_modes(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     Ok(modes)
 }
 
+/// `REWARD_PRESETS`: each reward preset's name to its weights by field.
+fn reward_presets(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let presets = PyDict::new(py);
+    for name in REWARD_PRESET_NAMES {
+        let d = PyDict::new(py);
+        if let Some(preset) = RewardConfig::preset(name) {
+            for (field, weight) in preset.weights() {
+                d.set_item(field, weight)?;
+            }
+        }
+        presets.set_item(name, d)?;
+    }
+    Ok(presets)
+}
+
 /// The native module.
 #[pymodule]
 fn _adapark(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -82,6 +99,7 @@ fn _adapark(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("MAX_TICKS_PER_STEP", MAX_TICKS_PER_STEP)?;
     m.add("MAX_SCENARIO_DRAWS", MAX_SCENARIO_DRAWS)?;
     m.add("ACTION_MODES", action_modes(m.py())?)?;
+    m.add("REWARD_PRESETS", reward_presets(m.py())?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -716,6 +716,7 @@ impl Episode {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sim::RewardConfig;
     use crate::vehicle::{advance, preset};
 
     fn episode() -> Episode {
@@ -831,6 +832,41 @@ mod tests {
             hits += usize::from(hit.is_some());
         }
         assert!(hits > 100, "{hits}");
+    }
+
+    #[test]
+    fn the_success_reward_returns_the_parked_indicator_and_leaves_the_episode_alone() {
+        let mut outcomes = Vec::new();
+        for (name, car, reverse) in [
+            ("paper-static", "i20", false),
+            ("paper-static", "range-rover", false),
+            ("paper-static", "range-rover", true),
+            ("u-shape", "i20", false),
+        ] {
+            let s = Arc::new(crate::world::embedded(name).unwrap());
+            let run = |reward: RewardConfig| {
+                let config = EpisodeConfig {
+                    reverse,
+                    reward,
+                    ..EpisodeConfig::default()
+                };
+                let mut ep = Episode::new(s.clone(), preset(car).unwrap(), config, 3).unwrap();
+                let mut total = 0.0;
+                while ep.outcome == Outcome::Running {
+                    total += ep.tick(Control::Planner(Default::default())).unwrap().total();
+                }
+                (ep.outcome, ep.metrics.clone(), total)
+            };
+            let (shaped_outcome, shaped_metrics, _) = run(RewardConfig::shaped());
+            let (outcome, metrics, total) = run(RewardConfig::success_only());
+            assert_eq!(outcome, shaped_outcome, "{name} {car}");
+            assert_eq!(metrics, shaped_metrics, "{name} {car}");
+            let parked = f64::from(u8::from(outcome == Outcome::Parked));
+            assert_eq!(total.to_bits(), parked.to_bits(), "{name} {car}: {total}");
+            outcomes.push(outcome);
+        }
+        assert!(outcomes.contains(&Outcome::Parked), "{outcomes:?}");
+        assert!(outcomes.iter().any(|o| *o != Outcome::Parked), "{outcomes:?}");
     }
 
     impl Episode {
