@@ -32,6 +32,50 @@ INITIAL_K_RANGE = _adapark.INITIAL_K_RANGE
 K_OBS_MAX = _adapark.K_OBS_MAX
 SPEED_OBS_MAX = _adapark.SPEED_OBS_MAX
 
+#: The reward presets by name (weights of ``adapark.REWARD_TERM_NAMES``), from the core:
+#: ``"shaped"`` (progress 1 per metre, clearance 0.1, time 0.01 per tick, success 10,
+#: collision 10) and ``"success"`` (+1 when parked, nothing else).
+REWARD_PRESETS: dict[str, dict[str, float]] = {
+    name: dict(weights) for name, weights in _adapark.REWARD_PRESETS.items()
+}
+
+
+def default_reward(action_mode: str) -> str:
+    """The reward preset an env uses when ``reward`` is not given: ``"success"`` for
+    ``InitialK-v0`` (``action_mode="initial_k"``, a bandit whose return is then the parked
+    indicator), ``"shaped"`` for ``Parking-v0`` (dense credit over up to 2400 ticks)."""
+    return "success" if action_mode == "initial_k" else "shaped"
+
+
+def reward_weights(reward: Any, what: str = "reward") -> dict[str, float]:
+    """The weights of a ``reward`` keyword: a preset name (``REWARD_PRESETS``) or a dict of
+    weights by term name (terms left out weigh 0). Raises ``InvalidConfigError`` naming
+    ``what`` and the weight."""
+    if isinstance(reward, str):
+        if reward not in REWARD_PRESETS:
+            raise InvalidConfigError(
+                f"{what} must be one of {sorted(REWARD_PRESETS)} or a dict of weights, "
+                f"got {reward!r}"
+            )
+        return dict(REWARD_PRESETS[reward])
+    if not isinstance(reward, Mapping):
+        raise InvalidConfigError(
+            f"{what} must be one of {sorted(REWARD_PRESETS)} or a dict of weights, "
+            f"got {type(reward).__name__}"
+        )
+    names = tuple(_adapark.REWARD_TERM_NAMES)
+    unknown = sorted(str(k) for k in reward if k not in names)
+    if unknown:
+        raise InvalidConfigError(f"{what}: unknown weights {unknown}; known: {list(names)}")
+    weights = dict.fromkeys(names, 0.0)
+    for name, value in reward.items():
+        if not _is_number(value) or not math.isfinite(value) or value < 0:
+            raise InvalidConfigError(
+                f"{what}.{name} must be a finite number >= 0, got {value!r}"
+            )
+        weights[name] = float(value)
+    return weights
+
 
 @dataclass(frozen=True)
 class ScenarioArg:
@@ -134,8 +178,14 @@ def episode_config(
     sensor_noise: float,
     record_trace: bool,
     config: Mapping[str, Any] | None,
+    reward: Any = None,
+    default: str = "shaped",
 ) -> dict[str, Any]:
-    """The episode configuration: defaults, then ``config`` overrides, then the keywords."""
+    """The episode configuration: defaults, then ``config`` overrides, then the keywords.
+
+    The reward: ``reward`` (a preset or weights); without it ``config["reward"]`` overrides the
+    core's default weights (the shaped ones) as before; without either, the preset ``default``.
+    """
     if planner not in PLANNER_VARIANTS:
         raise InvalidConfigError(f"planner must be one of {PLANNER_VARIANTS}, got {planner!r}")
     if not (isinstance(sensor_noise, int | float) and math.isfinite(sensor_noise)):
@@ -146,6 +196,14 @@ def episode_config(
             merged[key] = {**merged[key], **value}
         else:
             merged[key] = value
+    if reward is not None:
+        if config is not None and "reward" in config:
+            raise InvalidConfigError(
+                "reward and config['reward'] both set the reward weights; give one of them"
+            )
+        merged["reward"] = reward_weights(reward)
+    elif config is None or "reward" not in config:
+        merged["reward"] = reward_weights(default)
     merged["reverse"] = bool(reverse)
     merged["record_trace"] = bool(record_trace) or bool(merged.get("record_trace", False))
     merged["planner"]["variant"] = planner

@@ -229,6 +229,17 @@ def _train_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int)
     p.add_argument("--torch-threads", type=int, dest="torch_threads", help="default 1")
     p.add_argument("--eval-freq", type=int, dest="eval_freq", help="steps between evaluations")
+    p.add_argument(
+        "--n-eval-episodes",
+        type=int,
+        dest="n_eval_episodes",
+        help="episodes per evaluation, the same ones each time (default 512)",
+    )
+    p.add_argument(
+        "--reward",
+        choices=("shaped", "success"),
+        help="reward preset (default: the env's, shaped for Parking-v0, success for InitialK-v0)",
+    )
     p.add_argument("--checkpoint-freq", type=int, dest="checkpoint_freq")
     p.add_argument("--out", dest="out_dir", help="directory of the run's files")
     p.add_argument("--no-progress", dest="progress_bar", action="store_const", const=False)

@@ -232,7 +232,10 @@ def plot_success_by_size(
 def plot_training_curves(
     curves: list[tuple[str, list[dict[str, float]]]], path: str | Path
 ) -> None:
-    """Evaluation success rate and return against training steps, one line per model."""
+    """Evaluation success rate and return against training steps, one line per model, with
+    the success rate's 95 % interval where the curve records its evaluations' ``episodes``."""
+    from adapark.bench.statistics import wilson
+
     plt = _plt()
     fig, (sx, rx) = plt.subplots(1, 2, figsize=(12, 4), constrained_layout=True)
     for i, (name, curve) in enumerate(curves):
@@ -241,7 +244,20 @@ def plot_training_curves(
         colour = PLANNER_COLOURS[(i + 4) % len(PLANNER_COLOURS)]
         t = [c["timesteps"] for c in curve]
         if all("success_rate" in c for c in curve):
-            sx.plot(t, [100 * c["success_rate"] for c in curve], color=colour, label=name)
+            rate = [100 * c["success_rate"] for c in curve]
+            sx.plot(t, rate, color=colour, label=name)
+            if all(c.get("episodes") for c in curve):
+                # 95 % Wilson intervals of each evaluation (curves that record their size).
+                lo, hi = zip(
+                    *(
+                        wilson(round(c["success_rate"] * c["episodes"]), int(c["episodes"]))
+                        for c in curve
+                    ),
+                    strict=True,
+                )
+                sx.fill_between(
+                    t, [100 * v for v in lo], [100 * v for v in hi], color=colour, alpha=0.2
+                )
         rx.plot(t, [c["mean_return"] for c in curve], color=colour, label=name)
     sx.set_xlabel("environment steps")
     sx.set_ylabel("evaluation success (%)")

@@ -84,6 +84,7 @@ def native_spec(
     ticks_per_step: int = 1,
     planner: str = "adaptive",
     config: dict[str, Any] | None = None,
+    reward: Any = None,
     record_trace: bool = False,
 ) -> NativeSpec:
     """Resolves the keywords shared by every environment (see ``ParkingEnv``)."""
@@ -95,6 +96,8 @@ def native_spec(
         sensor_noise=sensor_noise,
         record_trace=record_trace,
         config=config,
+        reward=reward,
+        default=_config.default_reward(action_mode),
     )
     low, high = _config.observation_bounds(
         episode_config, scenario_arg.world_size_m, vehicle_arg.max_aspect
@@ -250,6 +253,8 @@ class NativeEnv(gym.Env[np.ndarray, np.ndarray]):
         }
         if ended:
             info["metrics"] = self._native.metrics(0)
+            # The key stable-baselines3 (EvalCallback, Monitor users) reads at an episode's end.
+            info["is_success"] = info["outcome"] == "parked"
         return info
 
     def _result(

@@ -48,9 +48,13 @@ class InitialKEnv(NativeEnv):
 
     ## Rewards
 
-    The episode's shaped reward of ``Parking-v0`` summed over all its ticks: progress towards
-    the goal, penalties for clearance below the safe distances and for time, +10 when parked,
-    −10 on a collision. ``info["reward_terms"]`` holds the sums per term.
+    The episode's reward of ``Parking-v0`` summed over all its ticks, with the weights of
+    ``reward=`` (``info["reward_terms"]`` holds the sums per term; see ``Parking-v0`` for the
+    terms). The default, ``"success"``, is 1 when the episode parked and 0 after a collision or
+    a timeout: the bandit's expected reward is the parked rate of its choice, and the mean
+    return of an evaluation is its success rate. ``reward="shaped"`` gives the shaped return
+    (progress, clearance and time terms, +10 parked, −10 collision; what the shipped
+    ``learned-initial-k`` model was trained on), whose order is not the parked rate's.
 
     ## Starting State
 
@@ -59,7 +63,8 @@ class InitialKEnv(NativeEnv):
     ## Episode End
 
     Every episode is one step: terminated when it ended parked or in a collision, truncated on
-    a timeout. ``info`` holds ``reward_terms``, ``outcome`` and the core's ``metrics``.
+    a timeout. ``info`` holds ``reward_terms``, ``outcome``, ``is_success`` (parked) and the
+    core's ``metrics``.
 
     ## Arguments
 
@@ -71,8 +76,9 @@ class InitialKEnv(NativeEnv):
     ```
 
     The keywords of ``Parking-v0`` except ``action_mode`` and ``ticks_per_step``: ``scenario``,
-    ``vehicle``, ``reverse``, ``sensor_noise``, ``planner``, ``eta_max``, ``config``,
-    ``render_mode`` (the frame after the step shows the whole path).
+    ``vehicle``, ``reverse``, ``sensor_noise``, ``planner``, ``eta_max``, ``reward``
+    (``"success"`` by default here), ``config``, ``render_mode`` (the frame after the step
+    shows the whole path).
 
     ## Vectorized environment
 
@@ -83,7 +89,8 @@ class InitialKEnv(NativeEnv):
 
     ## Version History
 
-    - v0: initial version.
+    - v0: initial version; the default reward became ``"success"`` (it was the shaped
+      return) and ``info["is_success"]`` was added.
     """
 
     def __init__(self, *, eta_max: float = _config.DEFAULT_ETA_MAX, **kwargs: Any) -> None:

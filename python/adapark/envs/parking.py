@@ -82,15 +82,27 @@ class ParkingEnv(NativeEnv):
     ## Rewards
 
     Per control tick, summed over the ticks of a step (``info["reward_terms"]`` holds the
-    terms):
+    terms). ``reward=`` picks the weights: a preset of ``adapark.REWARD_PRESETS`` or a dict of
+    weights by term (terms left out weigh 0; every weight finite and ≥ 0).
 
-    - ``progress``: metres gained towards the goal (weight 1);
-    - ``clearance``: −0.1 · Σi max(0, dis − di)/dis below the safe distances d1s = d3s = 0.5 m,
-      d2s = 1 m;
-    - ``time``: −0.01 per tick;
-    - ``success``: +10 when parked; ``collision``: −10 on a collision.
+    | term | per tick | ``"shaped"`` (default) | ``"success"`` |
+    |------|----------|------------------------|---------------|
+    | ``progress`` | + w · metres gained towards the goal | 1 | 0 |
+    | ``clearance`` | − w · Σi max(0, dis − di)/dis below d1s = d3s = 0.5 m, d2s = 1 m | 0.1 | 0 |
+    | ``time`` | − w | 0.01 | 0 |
+    | ``success`` | + w on the tick the car is parked | 10 | 1 |
+    | ``collision`` | − w on the tick of a collision | 10 | 0 |
 
-    Weights come from ``config={"reward": {...}}``.
+    Scale of ``"shaped"``: an episode's progress sums to the start's goal distance minus the
+    end's (about 10-15 m); clearance costs at most 0.3 per tick; a 2400-tick timeout costs 24 in
+    time. So its return is not ordered like the parked rate: a quick collision can out-score a
+    slow park. ``"success"``'s episode return is 1 when the episode parks and 0 otherwise, so
+    the mean return of a set of episodes *is* their parked rate (undiscounted). Collisions are
+    deliberately worth 0 there: any collision penalty lets a policy that parks less but crashes
+    less have the higher return. ``"shaped"`` stays the default here: with up to 2400 ticks per
+    episode its dense terms give per-step credit, and the shipped models were trained on it.
+    Weights can also come from ``config={"reward": {...}}`` (over the shaped defaults), but not
+    together with ``reward=``.
 
     ## Starting State
 
@@ -107,7 +119,8 @@ class ParkingEnv(NativeEnv):
       registration's ``max_episode_steps`` is 2400.
 
     ``info`` holds ``reward_terms`` and ``outcome`` (``"running"``, ``"parked"``, ``"collision"``,
-    ``"timeout"``) at every step, and the core's ``metrics`` at the end.
+    ``"timeout"``) at every step, and the core's ``metrics`` and ``is_success`` (parked) at the
+    end.
 
     ## Arguments
 
@@ -131,6 +144,7 @@ class ParkingEnv(NativeEnv):
     - ``ticks_per_step``: control ticks of 0.05 s per step (default 1).
     - ``planner``: ``"adaptive"`` (default), ``"dimension-aware"`` or ``"static"``.
     - ``eta_max``: upper bound of the ``"eta"`` actions, m².
+    - ``reward``: ``"shaped"`` (default), ``"success"`` or a dict of weights (see Rewards).
     - ``config``: overrides of the core's episode configuration (``dt_s``, ``max_ticks``,
       ``sensors``, ``planner``, ``reward``...).
     - ``render_mode``: ``None``, ``"rgb_array"`` (a top-down uint8 frame drawn in Rust) or
@@ -147,7 +161,8 @@ class ParkingEnv(NativeEnv):
 
     ## Version History
 
-    - v0: initial version.
+    - v0: initial version; ``reward=`` and ``info["is_success"]`` added later (the default
+      reward unchanged).
     """
 
     def __init__(

@@ -23,6 +23,8 @@ from stable_baselines3.common.vec_env.base_vec_env import (
 from adapark._adapark import OUTCOME_NAMES, CallOrderError, InvalidConfigError
 from adapark.envs.vector import InitialKVectorEnv, NativeVectorEnv, ParkingVectorEnv
 
+_PARKED = OUTCOME_NAMES.index("parked")
+
 _VECTOR_ENVS: dict[str, type[NativeVectorEnv]] = {
     "adapark/Parking-v0": ParkingVectorEnv,
     "adapark/InitialK-v0": InitialKVectorEnv,
@@ -39,13 +41,15 @@ class ParkingVecEnv(VecEnv):
     ``VecEnv`` of ``num_envs`` lanes of one native batch.
 
     Keywords are those of the env (``action_mode``, ``scenario``, ``vehicle``, ``reverse``,
-    ``sensor_noise``, ``ticks_per_step``, ``planner``, ``eta_max``, ``config``, ``render_mode``
+    ``sensor_noise``, ``ticks_per_step``, ``planner``, ``eta_max``, ``reward``, ``config``,
+    ``render_mode``
     — ``"rgb_array"`` only — and ``frame_size``), plus ``max_episode_steps`` (the
     registration's by default: 2400 for ``Parking-v0``, none for ``InitialK-v0``).
 
     As SB3's ``DummyVecEnv`` does, ``step_wait`` resets ended lanes itself; the info of an
     ended lane holds ``terminal_observation``, ``TimeLimit.truncated`` (truncated and not
-    terminated), ``outcome`` (``"parked"``, ``"collision"``, ``"timeout"``) and the core's
+    terminated), ``outcome`` (``"parked"``, ``"collision"``, ``"timeout"``), ``is_success``
+    (parked: what ``EvalCallback`` logs as ``eval/success_rate``) and the core's
     ``metrics``; the infos of running lanes are empty. ``reset_infos[i]`` holds the core's
     ``episode_seed`` of lane ``i``'s episode. ``seed(s)`` seeds lane ``i`` with ``s + i`` at the
     next ``reset()``, so lane ``i`` runs the episodes of ``gymnasium.make(env_id)`` reset with
@@ -139,6 +143,7 @@ class ParkingVecEnv(VecEnv):
                     "terminal_observation": final_obs[i],
                     "TimeLimit.truncated": bool(truncated[i] and not terminated[i]),
                     "outcome": OUTCOME_NAMES[outcomes[i]],
+                    "is_success": bool(outcomes[i] == _PARKED),
                     "metrics": ended.get(i, {}),
                 }
                 self.reset_infos[i] = {"episode_seed": int(seeds[i])}

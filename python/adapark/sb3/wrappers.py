@@ -111,7 +111,8 @@ class ConcatVecEnv(VecEnv):
 
 class UnitActionVecEnv(VecEnvWrapper):
     """The agent acts in [-1, 1]^n, mapped affinely onto the wrapped env's action box; the
-    infos of ended lanes gain ``is_success`` (parked), which ``EvalCallback`` logs."""
+    infos of ended lanes hold ``is_success`` (parked), which ``EvalCallback`` logs (set here
+    from ``outcome`` when the wrapped VecEnv did not set it)."""
 
     def __init__(self, venv: VecEnv) -> None:
         box = venv.action_space
@@ -129,5 +130,5 @@ class UnitActionVecEnv(VecEnvWrapper):
     def step_wait(self) -> VecEnvStepReturn:
         obs, rewards, dones, infos = self.venv.step_wait()
         for i in np.flatnonzero(dones):
-            infos[i]["is_success"] = infos[i].get("outcome") == "parked"
+            infos[i].setdefault("is_success", infos[i].get("outcome") == "parked")
         return obs, rewards, dones, infos

@@ -39,6 +39,8 @@ def run_cli(args: argparse.Namespace) -> int:
             "seed",
             "torch_threads",
             "eval_freq",
+            "n_eval_episodes",
+            "reward",
             "checkpoint_freq",
             "out_dir",
             "progress_bar",

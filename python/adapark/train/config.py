@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from adapark import policy
+from adapark import _config, policy
 from adapark._adapark import InvalidConfigError
 from adapark._config import TRAIN_GENERATOR
 from adapark._files import read_table
@@ -82,6 +82,9 @@ class TrainConfig:
     ticks_per_step: int = 1
     #: Upper bound of η actions, m² (None: the env's default, 5 × DEFAULT_ETA).
     eta_max: float | None = None
+    #: Reward: a preset (``"shaped"``, ``"success"``), a dict of weights, or None for the
+    #: env's default (``"shaped"`` for ``Parking-v0``, ``"success"`` for ``InitialK-v0``).
+    reward: str | dict[str, float] | None = None
     #: Normalise observations and rewards with VecNormalize.
     normalize: bool = True
     #: The agent acts in [-1, 1], mapped onto the action box.
@@ -90,9 +93,10 @@ class TrainConfig:
     hyperparams: dict[str, Any] = field(default_factory=dict)
     #: Evaluate every this many environment steps (0: never).
     eval_freq: int = 50_000
-    #: Episodes per evaluation, and the lanes of the evaluation env.
-    n_eval_episodes: int = 64
-    eval_envs: int = 32
+    #: Episodes per evaluation (the same ones each time), and the lanes of the evaluation env.
+    #: 512 episodes put a 95 % interval of about ±4 points on a success rate near 60 %.
+    n_eval_episodes: int = 512
+    eval_envs: int = 64
     #: Seed of the evaluation episodes (the same episodes at every evaluation).
     eval_seed: int = 1_000_000
     #: Save a checkpoint every this many environment steps (0: never).
@@ -136,6 +140,8 @@ class TrainConfig:
             raise bad("sensor_noise", f"must be in [0, 1) metres, got {self.sensor_noise!r}")
         if self.kind == "initial_k" and self.ticks_per_step != 1:
             raise bad("ticks_per_step", "does not apply to initial_k")
+        if self.reward is not None:
+            _config.reward_weights(self.reward, what="train config: reward")
         if not self.name or "/" in self.name:
             raise bad("name", f"must be a plain file name, got {self.name!r}")
 
@@ -184,6 +190,8 @@ def env_kwargs(config: TrainConfig) -> dict[str, Any]:
     kw: dict[str, Any] = {"sensor_noise": float(config.sensor_noise)}
     if config.eta_max is not None:
         kw["eta_max"] = float(config.eta_max)
+    if config.reward is not None:
+        kw["reward"] = config.reward
     if config.kind != "initial_k":
         kw["action_mode"] = config.kind
         kw["ticks_per_step"] = config.ticks_per_step

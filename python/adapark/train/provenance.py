@@ -83,22 +83,27 @@ def provenance(
 
 
 def read_curve(npz: Path) -> list[dict[str, float]]:
-    """EvalCallback's ``evaluations.npz`` as rows: timesteps, mean return, success rate."""
+    """EvalCallback's ``evaluations.npz`` as rows: timesteps, mean return, success rate (when
+    the infos held ``is_success``) and the number of episodes of the evaluation."""
     if not npz.is_file():
         return []
     data = np.load(npz)
     rows = []
     for i, t in enumerate(data["timesteps"]):
-        row = {"timesteps": int(t), "mean_return": float(np.mean(data["results"][i]))}
+        results = data["results"][i]
+        row: dict[str, float] = {"timesteps": int(t), "mean_return": float(np.mean(results))}
         if "successes" in data and i < len(data["successes"]):
             row["success_rate"] = float(np.mean(data["successes"][i]))
+        row["episodes"] = len(results)
         rows.append(row)
     return rows
 
 
 def write_curve(path: Path, curve: list[dict[str, float]]) -> None:
     with path.open("w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=["timesteps", "mean_return", "success_rate"])
+        w = csv.DictWriter(
+            f, fieldnames=["timesteps", "mean_return", "success_rate", "episodes"]
+        )
         w.writeheader()
         for row in curve:
             w.writerow(row)
