@@ -32,6 +32,9 @@ def test_config_from_json_and_toml_with_overrides(tmp_path):
         ({"directions": ["up"]}, "directions"),
         ({"sensor_noise": -1.0}, "sensor_noise"),
         ({"whatever": 1}, "unknown fields"),
+        ({"reward": "sparse"}, r"train config: reward must be one of \['shaped', 'success'\]"),
+        ({"reward": {"succes": 1.0}}, r"train config: reward: unknown weights \['succes'\]"),
+        ({"reward": {"success": -1}}, r"train config: reward\.success must be"),
     ],
 )
 def test_bad_configs_name_the_field(fields, message):
@@ -74,6 +77,8 @@ def test_train_save_load_and_bench_the_model(tmp_path, capsys):
         "512",
         "--checkpoint-freq",
         "512",
+        "--n-eval-episodes",
+        "16",
         "--out",
         str(out),
         "--name",
@@ -87,6 +92,10 @@ def test_train_save_load_and_bench_the_model(tmp_path, capsys):
     meta = json.loads((out / "tiny.json").read_text())
     assert meta["kind"] == "eta" and meta["seed"] == 0 and meta["timesteps"] >= 1024
     assert meta["command"].startswith("adapark train") and meta["curve"]
+    assert meta["config"]["n_eval_episodes"] == 16 and meta["config"]["reward"] is None
+    assert all(row["episodes"] == 16 and "success_rate" in row for row in meta["curve"])
+    header = (out / "tiny.curve.csv").read_text().splitlines()[0]
+    assert header == "timesteps,mean_return,success_rate,episodes"
     assert list((out / "checkpoints").glob("*.zip"))
     pol = policy.load_policy(out / "tiny.zip")
     obs = np.zeros((4, 26), dtype=np.float32)
@@ -133,3 +142,64 @@ def test_initial_k_training_run(tmp_path):
     assert pol.action_mode == "initial_k"
     a, _ = pol.predict(np.zeros(26, dtype=np.float32))
     assert a.shape == (6,)
+
+
+def test_reward_field_defaults_to_the_envs_and_reaches_the_env_kwargs():
+    cfg = train.load_config(None, {})
+    assert cfg.reward is None and "reward" not in train.env_kwargs(cfg)
+    assert cfg.n_eval_episodes >= 500
+    cfg = train.load_config(None, {"kind": "initial_k", "reward": "shaped"})
+    assert train.env_kwargs(cfg)["reward"] == "shaped"
+    cfg = train.load_config(None, {"reward": {"success": 1.0, "collision": 0.1}})
+    assert train.env_kwargs(cfg)["reward"] == {"success": 1.0, "collision": 0.1}
+
+
+def test_shipped_configs_evaluate_on_at_least_500_episodes():
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1] / "training"
+    files = [f for f in root.iterdir() if f.suffix in (".json", ".toml") and "sweep" not in f.name]
+    assert files
+    for f in files:
+        cfg = train.load_config(f)
+        assert cfg.n_eval_episodes >= 500, f.name
+    # The shipped learned-initial-k model was trained on the shaped return: its file says so.
+    assert train.load_config(root / "initial_k_ppo.json").reward == "shaped"
+    assert train.load_config(root / "initial_k_success_ppo.json").reward == "success"
+
+
+def test_initial_k_success_run_logs_a_return_equal_to_its_success_rate(tmp_path):
+    cfg = train.load_config(
+        None,
+        {
+            "kind": "initial_k",
+            "timesteps": 64,
+            "num_envs": 8,
+            "eval_freq": 32,
+            "n_eval_episodes": 24,
+            "eval_envs": 8,
+            "checkpoint_freq": 0,
+            "name": "iks",
+            "out_dir": str(tmp_path),
+            "progress_bar": False,
+            "hyperparams": {"n_steps": 4, "batch_size": 32},
+        },
+    )
+    meta = train.train(cfg)
+    assert meta["curve"]
+    for row in meta["curve"]:
+        assert row["episodes"] == 24
+        assert row["mean_return"] == pytest.approx(row["success_rate"], abs=1e-6)
+
+
+def test_training_curve_plot_draws_intervals_when_the_curve_has_episodes(tmp_path):
+    pytest.importorskip("matplotlib")
+    from adapark import plot
+
+    curve = [
+        {"timesteps": 100, "mean_return": 0.5, "success_rate": 0.5, "episodes": 512},
+        {"timesteps": 200, "mean_return": 0.6, "success_rate": 0.6, "episodes": 512},
+    ]
+    old = [{k: v for k, v in row.items() if k != "episodes"} for row in curve]
+    plot.plot_training_curves([("new", curve), ("old", old)], tmp_path / "c.png")
+    assert (tmp_path / "c.png").read_bytes()[:8] == PNG

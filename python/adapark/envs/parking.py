@@ -93,14 +93,17 @@ class ParkingEnv(NativeEnv):
     | ``success`` | + w on the tick the car is parked | 10 | 1 |
     | ``collision`` | − w on the tick of a collision | 10 | 0 |
 
-    Scale of ``"shaped"``: an episode's progress sums to the start's goal distance minus the
-    end's (about 10-15 m); clearance costs at most 0.3 per tick; a 2400-tick timeout costs 24 in
-    time. So its return is not ordered like the parked rate: a quick collision can out-score a
-    slow park. ``"success"``'s episode return is 1 when the episode parks and 0 otherwise, so
-    the mean return of a set of episodes *is* their parked rate (undiscounted). Collisions are
-    deliberately worth 0 there: any collision penalty lets a policy that parks less but crashes
-    less have the higher return. ``"shaped"`` stays the default here: with up to 2400 ticks per
-    episode its dense terms give per-step credit, and the shipped models were trained on it.
+    Scale of ``"shaped"``, measured over 512 episodes of the paper's adaptive planner on the
+    ``"random"`` generator with random presets: progress sums to 1-15 per episode (median
+    13.7: the start's goal distance minus the end's), clearance to 0 down to −32 (median −12;
+    at most 0.3 per tick), time to −0.15 down to −18.5 (a 2400-tick timeout costs 24). So its
+    return is not ordered like the parked rate: 16 % of those parked episodes returned less
+    than the best episode that did not park. ``"success"``'s episode return is 1 when the
+    episode parks and 0 otherwise, so the mean return of a set of episodes *is* their parked
+    rate (undiscounted). Collisions are deliberately worth 0 there: any collision penalty lets
+    a policy that parks less but crashes less have the higher return. ``"shaped"`` stays the
+    default here: with up to 2400 ticks per episode its dense terms give per-step credit, and
+    the shipped models were trained on it.
     Weights can also come from ``config={"reward": {...}}`` (over the shaped defaults), but not
     together with ``reward=``.
 
