@@ -70,9 +70,7 @@ def reward_weights(reward: Any, what: str = "reward") -> dict[str, float]:
     weights = dict.fromkeys(names, 0.0)
     for name, value in reward.items():
         if not _is_number(value) or not math.isfinite(value) or value < 0:
-            raise InvalidConfigError(
-                f"{what}.{name} must be a finite number >= 0, got {value!r}"
-            )
+            raise InvalidConfigError(f"{what}.{name} must be a finite number >= 0, got {value!r}")
         weights[name] = float(value)
     return weights
 

@@ -101,9 +101,7 @@ def read_curve(npz: Path) -> list[dict[str, float]]:
 
 def write_curve(path: Path, curve: list[dict[str, float]]) -> None:
     with path.open("w", newline="") as f:
-        w = csv.DictWriter(
-            f, fieldnames=["timesteps", "mean_return", "success_rate", "episodes"]
-        )
+        w = csv.DictWriter(f, fieldnames=["timesteps", "mean_return", "success_rate", "episodes"])
         w.writeheader()
         for row in curve:
             w.writerow(row)

@@ -853,7 +853,10 @@ mod tests {
                 let mut ep = Episode::new(s.clone(), preset(car).unwrap(), config, 3).unwrap();
                 let mut total = 0.0;
                 while ep.outcome == Outcome::Running {
-                    total += ep.tick(Control::Planner(Default::default())).unwrap().total();
+                    total += ep
+                        .tick(Control::Planner(Default::default()))
+                        .unwrap()
+                        .total();
                 }
                 (ep.outcome, ep.metrics.clone(), total)
             };
@@ -866,7 +869,10 @@ mod tests {
             outcomes.push(outcome);
         }
         assert!(outcomes.contains(&Outcome::Parked), "{outcomes:?}");
-        assert!(outcomes.iter().any(|o| *o != Outcome::Parked), "{outcomes:?}");
+        assert!(
+            outcomes.iter().any(|o| *o != Outcome::Parked),
+            "{outcomes:?}"
+        );
     }
 
     impl Episode {

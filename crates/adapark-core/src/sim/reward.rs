@@ -139,7 +139,10 @@ mod tests {
             let preset = RewardConfig::preset(name).unwrap();
             preset.validate().unwrap();
         }
-        assert_eq!(RewardConfig::preset("shaped"), Some(RewardConfig::default()));
+        assert_eq!(
+            RewardConfig::preset("shaped"),
+            Some(RewardConfig::default())
+        );
         assert_eq!(RewardConfig::preset("sparse"), None);
     }
 
