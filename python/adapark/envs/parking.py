@@ -82,15 +82,30 @@ class ParkingEnv(NativeEnv):
     ## Rewards
 
     Per control tick, summed over the ticks of a step (``info["reward_terms"]`` holds the
-    terms):
+    terms). ``reward=`` picks the weights: a preset of ``adapark.REWARD_PRESETS`` or a dict of
+    weights by term (terms left out weigh 0; every weight finite and ≥ 0).
 
-    - ``progress``: metres gained towards the goal (weight 1);
-    - ``clearance``: −0.1 · Σi max(0, dis − di)/dis below the safe distances d1s = d3s = 0.5 m,
-      d2s = 1 m;
-    - ``time``: −0.01 per tick;
-    - ``success``: +10 when parked; ``collision``: −10 on a collision.
+    | term | per tick | ``"shaped"`` (default) | ``"success"`` |
+    |------|----------|------------------------|---------------|
+    | ``progress`` | + w · metres gained towards the goal | 1 | 0 |
+    | ``clearance`` | − w · Σi max(0, dis − di)/dis below d1s = d3s = 0.5 m, d2s = 1 m | 0.1 | 0 |
+    | ``time`` | − w | 0.01 | 0 |
+    | ``success`` | + w on the tick the car is parked | 10 | 1 |
+    | ``collision`` | − w on the tick of a collision | 10 | 0 |
 
-    Weights come from ``config={"reward": {...}}``.
+    Scale of ``"shaped"``, measured over 512 episodes of the paper's adaptive planner on the
+    ``"random"`` generator with random presets: progress sums to 1-15 per episode (median
+    13.7: the start's goal distance minus the end's), clearance to 0 down to −32 (median −12;
+    at most 0.3 per tick), time to −0.15 down to −18.5 (a 2400-tick timeout costs 24). So its
+    return is not ordered like the parked rate: 16 % of those parked episodes returned less
+    than the best episode that did not park. ``"success"``'s episode return is 1 when the
+    episode parks and 0 otherwise, so the mean return of a set of episodes *is* their parked
+    rate (undiscounted). Collisions are deliberately worth 0 there: any collision penalty lets
+    a policy that parks less but crashes less have the higher return. ``"shaped"`` stays the
+    default here: with up to 2400 ticks per episode its dense terms give per-step credit, and
+    the shipped models were trained on it.
+    Weights can also come from ``config={"reward": {...}}`` (over the shaped defaults), but not
+    together with ``reward=``.
 
     ## Starting State
 
@@ -107,7 +122,8 @@ class ParkingEnv(NativeEnv):
       registration's ``max_episode_steps`` is 2400.
 
     ``info`` holds ``reward_terms`` and ``outcome`` (``"running"``, ``"parked"``, ``"collision"``,
-    ``"timeout"``) at every step, and the core's ``metrics`` at the end.
+    ``"timeout"``) at every step, and the core's ``metrics`` and ``is_success`` (parked) at the
+    end.
 
     ## Arguments
 
@@ -131,6 +147,7 @@ class ParkingEnv(NativeEnv):
     - ``ticks_per_step``: control ticks of 0.05 s per step (default 1).
     - ``planner``: ``"adaptive"`` (default), ``"dimension-aware"`` or ``"static"``.
     - ``eta_max``: upper bound of the ``"eta"`` actions, m².
+    - ``reward``: ``"shaped"`` (default), ``"success"`` or a dict of weights (see Rewards).
     - ``config``: overrides of the core's episode configuration (``dt_s``, ``max_ticks``,
       ``sensors``, ``planner``, ``reward``...).
     - ``render_mode``: ``None``, ``"rgb_array"`` (a top-down uint8 frame drawn in Rust) or
@@ -147,7 +164,8 @@ class ParkingEnv(NativeEnv):
 
     ## Version History
 
-    - v0: initial version.
+    - v0: initial version; ``reward=`` and ``info["is_success"]`` added later (the default
+      reward unchanged).
     """
 
     def __init__(
