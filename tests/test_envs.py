@@ -170,6 +170,37 @@ def test_scenario_keyword_forms(tmp_path):
     assert gen.reset(seed=5)[0].shape == (26,)
 
 
+def test_bounded_slots_lie_between_parked_cars_sized_for_the_car():
+    import json
+
+    from adapark import _adapark
+
+    bounded = {"parked_cars_probability": 1.0}
+    env = adapark.ParkingEnv(scenario=bounded, vehicle="van")
+    length = _adapark.vehicle_spec("van")["length_m"]
+    widths = []
+    for seed in range(5):
+        env.reset(seed=seed)
+        sc = json.loads(env.native.scenario_json(0))
+        names = [o["name"] for o in sc["obstacles"]]
+        assert names[-2:] == ["parked car behind", "parked car ahead"]
+        slot = sc["slot"]["x_max_m"] - sc["slot"]["x_min_m"]
+        assert length + 1.0 - 1e-9 <= slot <= 2 * length + 1e-9
+        widths.append(sc["world"]["width_m"])
+    # The goal-distance bound covers the longest road the generator makes.
+    world = _adapark.generator_world_size(json.dumps(bounded))
+    assert max(widths) <= world[0]
+    assert env.observation_space.high[18] == pytest.approx(np.hypot(*world), rel=1e-6)
+    # Without parked cars the road and the bound are as before.
+    assert _adapark.generator_world_size("{}") == (20.0, 20.0)
+    text = _adapark.generate_scenario("{}", 4)
+    assert text == _adapark.generate_scenario("{}", 4, car_length_m=6.0)
+    with pytest.raises(adapark.InvalidScenarioError, match="parked_cars_probability"):
+        adapark.ParkingEnv(scenario={"parked_cars_probability": 2})
+    with pytest.raises(adapark.AdaparkError, match="car_length_m"):
+        _adapark.generate_scenario(json.dumps(bounded), 0, car_length_m=-1.0)
+
+
 def test_ticks_per_step_advances_several_ticks():
     env = make(ticks_per_step=5, scenario="empty")
     env.reset(seed=0)

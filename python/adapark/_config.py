@@ -112,8 +112,9 @@ def resolve_scenario(scenario: Any) -> ScenarioArg:
 
 def _generated(config: dict[str, Any]) -> ScenarioArg:
     text = json.dumps(config)
-    world = json.loads(_adapark.generate_scenario(text, 0))["world"]
-    return ScenarioArg("empty", text, (world["width_m"], world["height_m"]), "random")
+    # The largest world of any seed and car: a bounded slot lengthens the road.
+    world = _adapark.generator_world_size(text)
+    return ScenarioArg("empty", text, world, "random")
 
 
 @dataclass(frozen=True)

@@ -37,9 +37,20 @@ fn main() {
     let first: u64 = std::env::var("FIRST_SEED")
         .map(|t| t.parse().expect("FIRST_SEED is an unsigned integer"))
         .unwrap_or(0);
-    let scenarios: Vec<_> = (first..first + n)
-        .map(|s| Arc::new(generator.generate(s).expect("generated scenario")))
-        .collect();
+    // Each car gets its own scenarios: a bounded slot (GENERATOR with
+    // parked_cars_probability > 0) is sized for the car; every other draw is
+    // the same for every car.
+    let scenarios_for = |length_m: f64| -> Vec<_> {
+        (first..first + n)
+            .map(|s| {
+                Arc::new(
+                    generator
+                        .generate_for(s, length_m)
+                        .expect("generated scenario"),
+                )
+            })
+            .collect()
+    };
     println!("| vehicle | planner | parked | collision | timeout |");
     println!("|---|---|---|---|---|");
     let variants: Vec<PlannerVariant> = match std::env::var("VARIANTS") {
@@ -57,6 +68,7 @@ fn main() {
         ],
     };
     for v in all_presets() {
+        let scenarios = scenarios_for(v.length_m);
         for &variant in &variants {
             let config = EpisodeConfig {
                 reverse,

@@ -81,6 +81,7 @@ fn _adapark(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate::scenario_names, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::scenario_json, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::generate_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate::generator_world_size, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::validate_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::default_config_json, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::vehicle_spec, m)?)?;

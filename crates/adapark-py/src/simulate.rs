@@ -79,17 +79,40 @@ pub fn scenario_json(name_or_path: &str) -> Result<String> {
     Ok(load(name_or_path)?.to_json())
 }
 
+fn generator(generator_json: &str) -> Result<GeneratorConfig> {
+    let g: GeneratorConfig = serde_json::from_str(generator_json)
+        .map_err(|e| Error::new(ErrorKind::Config, format!("generator configuration: {e}")))?;
+    g.validate()?;
+    Ok(g)
+}
+
+// The signatures below spell these defaults as literals, so that the text
+// signature (and the stub) shows them.
+const _: () = assert!(adapark_core::world::REFERENCE_CAR_LENGTH_M == 4.5);
+const _: () = assert!(adapark_core::vehicle::MAX_LENGTH_M == 20.0);
+
 /// The JSON text of the scenario the generator makes for `seed`
-/// (`generator_json`: a `GeneratorConfig`, `"{}"` for the defaults).
+/// (`generator_json`: a `GeneratorConfig`, `"{}"` for the defaults) for a
+/// car `car_length_m` metres long (which sizes a bounded slot only).
 #[pyfunction]
-#[pyo3(signature = (generator_json = "{}", seed = 0))]
+#[pyo3(signature = (generator_json = "{}", seed = 0, car_length_m = 4.5))]
 pub fn generate_scenario(
     generator_json: &str,
     #[pyo3(from_py_with = crate::convert::seed_arg)] seed: u64,
+    car_length_m: f64,
 ) -> Result<String> {
-    let g: GeneratorConfig = serde_json::from_str(generator_json)
-        .map_err(|e| Error::new(ErrorKind::Config, format!("generator configuration: {e}")))?;
-    Ok(g.generate(seed)?.to_json())
+    Ok(generator(generator_json)?
+        .generate_for(seed, car_length_m)?
+        .to_json())
+}
+
+/// The largest world (width, height, metres) the generator makes for a car
+/// up to `car_length_m` metres long.
+#[pyfunction]
+#[pyo3(signature = (generator_json = "{}", car_length_m = 20.0))]
+pub fn generator_world_size(generator_json: &str, car_length_m: f64) -> Result<(f64, f64)> {
+    let [w, h] = generator(generator_json)?.largest_world_m(car_length_m);
+    Ok((w, h))
 }
 
 /// Validates scenario JSON text, returning it normalised.

@@ -30,7 +30,7 @@ pub enum ScenarioSource {
     /// The same scenario every episode.
     Fixed(Arc<Scenario>),
     /// A fresh scenario from the generator, seeded by the episode's seed.
-    Generated(GeneratorConfig),
+    Generated(Box<GeneratorConfig>),
 }
 
 impl ScenarioSource {
@@ -42,7 +42,7 @@ impl ScenarioSource {
             let config: GeneratorConfig = serde_json::from_str(text)
                 .map_err(|e| BatchError::Config(format!("generator configuration: {e}")))?;
             config.validate()?;
-            return Ok(ScenarioSource::Generated(config));
+            return Ok(ScenarioSource::Generated(Box::new(config)));
         }
         let parsed = if scenario.trim_start().starts_with('{') {
             Scenario::from_json(scenario, "scenario JSON")?
@@ -52,11 +52,18 @@ impl ScenarioSource {
         Ok(ScenarioSource::Fixed(Arc::new(parsed)))
     }
 
-    /// The scenario of an episode seeded by `seed`.
+    /// The scenario of an episode seeded by `seed` (a generated bounded slot
+    /// sized for a car of [`crate::world::REFERENCE_CAR_LENGTH_M`]).
     pub fn get(&self, seed: u64) -> Result<Arc<Scenario>, BatchError> {
+        self.get_for(seed, crate::world::REFERENCE_CAR_LENGTH_M)
+    }
+
+    /// The scenario of an episode seeded by `seed` for a car `car_length_m`
+    /// metres long (which sizes a generated bounded slot).
+    pub fn get_for(&self, seed: u64, car_length_m: f64) -> Result<Arc<Scenario>, BatchError> {
         match self {
             ScenarioSource::Fixed(s) => Ok(Arc::clone(s)),
-            ScenarioSource::Generated(g) => Ok(Arc::new(g.generate(seed)?)),
+            ScenarioSource::Generated(g) => Ok(Arc::new(g.generate_for(seed, car_length_m)?)),
         }
     }
 
@@ -84,7 +91,8 @@ impl ScenarioSource {
         let mut attempt = 0;
         loop {
             let scenario_seed = redraw_seed(seed, attempt);
-            match Episode::new(self.get(scenario_seed)?, vehicle.clone(), config.clone(), seed) {
+            let scenario = self.get_for(scenario_seed, vehicle.length_m)?;
+            match Episode::new(scenario, vehicle.clone(), config.clone(), seed) {
                 Err(SimError::StartBlocked { .. })
                     if matches!(self, ScenarioSource::Generated(_))
                         && attempt + 1 < MAX_SCENARIO_DRAWS =>

@@ -20,6 +20,12 @@ pub const SLOT_DEPTH_M: f64 = 2.5;
 pub const LANE_Y_M: f64 = 8.6;
 /// Speed of a moving generated obstacle, metres per second.
 pub const MOVING_SPEED_M_S: f64 = 0.6;
+/// Car length a bounded slot is sized for when the generator is not told
+/// the car's ([`GeneratorConfig::generate`]), metres.
+pub const REFERENCE_CAR_LENGTH_M: f64 = 4.5;
+/// Room left between a bounded road's end wall and the parked car ahead,
+/// metres.
+pub const END_ROOM_M: f64 = 0.5;
 
 /// Parameters of the randomised scenarios (all ranges inclusive, metres
 /// unless named otherwise). The road is that of the embedded presets: a
@@ -52,6 +58,19 @@ pub const MOVING_SPEED_M_S: f64 = 0.6;
 ///
 /// A moving obstacle shuttles across the road between the corridor's edge
 /// and the kerb or wall on its side, so it never enters the corridor.
+///
+/// # Bounded slots
+///
+/// With probability `parked_cars_probability` (default 0: the slot runs to
+/// the road's end wall with nothing behind it) the slot is bounded by two
+/// parked cars, boxes seen by the sensors like any obstacle: one behind the
+/// slot, where the unbounded slot would begin (so the obstacles and the
+/// start are drawn and placed exactly as without it), and one ahead. The
+/// gap between them, the slot, is drawn for the car that parks, of length
+/// `L`: uniformly from `L + bounded_slot_tight_m` (tight) to
+/// `bounded_slot_roomy_factor × L` (roomy; never less than the tight end).
+/// The road grows past x = 20 m when the slot and the car ahead need it
+/// (the kerb and the upper wall run on to the new end wall).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct GeneratorConfig {
@@ -88,6 +107,19 @@ pub struct GeneratorConfig {
     /// Least gap between any obstacle and the slot rectangle, before it and
     /// above it, metres (rule 3).
     pub slot_clearance_m: f64,
+    /// Probability that the slot is bounded by parked cars ahead and behind
+    /// (see "Bounded slots" above).
+    pub parked_cars_probability: f64,
+    /// Length of a tight bounded slot beyond the car's length L, metres.
+    pub bounded_slot_tight_m: f64,
+    /// Length of a roomy bounded slot as a multiple of the car's length L.
+    pub bounded_slot_roomy_factor: f64,
+    /// Range of a parked car's length, metres.
+    pub parked_car_length_m: [f64; 2],
+    /// Range of a parked car's width, metres.
+    pub parked_car_width_m: [f64; 2],
+    /// Range of a parked car's gap to the kerb, metres.
+    pub parked_car_kerb_gap_m: [f64; 2],
 }
 
 fn default_corridor_width() -> f64 {
@@ -101,6 +133,24 @@ fn default_start_clearance() -> f64 {
 }
 fn default_slot_clearance() -> f64 {
     1.0
+}
+fn default_parked_cars_probability() -> f64 {
+    0.0
+}
+fn default_bounded_slot_tight() -> f64 {
+    1.0
+}
+fn default_bounded_slot_roomy_factor() -> f64 {
+    2.0
+}
+fn default_parked_car_length() -> [f64; 2] {
+    [3.8, 5.0]
+}
+fn default_parked_car_width() -> [f64; 2] {
+    [1.65, 1.9]
+}
+fn default_parked_car_kerb_gap() -> [f64; 2] {
+    [0.1, 0.35]
 }
 
 impl Default for GeneratorConfig {
@@ -120,6 +170,12 @@ impl Default for GeneratorConfig {
             corridor_center_y_m: default_corridor_center(),
             start_clearance_m: default_start_clearance(),
             slot_clearance_m: default_slot_clearance(),
+            parked_cars_probability: default_parked_cars_probability(),
+            bounded_slot_tight_m: default_bounded_slot_tight(),
+            bounded_slot_roomy_factor: default_bounded_slot_roomy_factor(),
+            parked_car_length_m: default_parked_car_length(),
+            parked_car_width_m: default_parked_car_width(),
+            parked_car_kerb_gap_m: default_parked_car_kerb_gap(),
         }
     }
 }
@@ -168,6 +224,19 @@ impl GeneratorConfig {
                 ROAD_KERB_Y_M,
                 ROAD_WALL_Y_M,
             ),
+            ("parked_car_length_m", self.parked_car_length_m, 2.0, 8.0),
+            (
+                "parked_car_width_m",
+                self.parked_car_width_m,
+                1.0,
+                SLOT_DEPTH_M,
+            ),
+            (
+                "parked_car_kerb_gap_m",
+                self.parked_car_kerb_gap_m,
+                0.0,
+                1.0,
+            ),
         ];
         for (f, [lo, hi], min, max) in ranges {
             if !(lo.is_finite() && hi.is_finite() && min <= lo && lo <= hi && hi <= max) {
@@ -180,6 +249,7 @@ impl GeneratorConfig {
         for (f, p) in [
             ("appear_probability", self.appear_probability),
             ("moving_probability", self.moving_probability),
+            ("parked_cars_probability", self.parked_cars_probability),
         ] {
             if !(0.0..=1.0).contains(&p) {
                 return err(f, format!("must be a probability in [0, 1], got {p}"));
@@ -214,6 +284,30 @@ impl GeneratorConfig {
             if !(v.is_finite() && (0.0..=10.0).contains(&v)) {
                 return err(f, format!("must be between 0 and 10 m, got {v}"));
             }
+        }
+        if self.parked_car_width_m[1] + self.parked_car_kerb_gap_m[1] > SLOT_DEPTH_M {
+            return err(
+                "parked_car_width_m",
+                format!(
+                    "a parked car {} m wide {} m from the kerb would stick out of the {SLOT_DEPTH_M} m \
+                     deep slot",
+                    self.parked_car_width_m[1], self.parked_car_kerb_gap_m[1]
+                ),
+            );
+        }
+        let t = self.bounded_slot_tight_m;
+        if !(t.is_finite() && (0.2..=5.0).contains(&t)) {
+            return err(
+                "bounded_slot_tight_m",
+                format!("must be between 0.2 and 5 m, got {t}"),
+            );
+        }
+        let f = self.bounded_slot_roomy_factor;
+        if !(f.is_finite() && (1.0..=4.0).contains(&f)) {
+            return err(
+                "bounded_slot_roomy_factor",
+                format!("must be between 1 and 4, got {f}"),
+            );
         }
         // The tightest x window, for an obstacle beside the slot's approach.
         let window = SLOT_END_X_M
@@ -252,8 +346,24 @@ impl GeneratorConfig {
         ])
     }
 
-    /// The scenario of `seed`: the same seed gives the same scenario.
+    /// The scenario of `seed`: the same seed gives the same scenario. A
+    /// bounded slot is sized for a car [`REFERENCE_CAR_LENGTH_M`] long; use
+    /// [`GeneratorConfig::generate_for`] to size it for the car that parks.
     pub fn generate(&self, seed: u64) -> Result<Scenario, ScenarioError> {
+        self.generate_for(seed, REFERENCE_CAR_LENGTH_M)
+    }
+
+    /// The scenario of `seed` for a car `car_length_m` metres long (which
+    /// only sizes a bounded slot: every other draw is the same for every
+    /// car, and with `parked_cars_probability` 0 the scenario is that of
+    /// [`GeneratorConfig::generate`]).
+    pub fn generate_for(&self, seed: u64, car_length_m: f64) -> Result<Scenario, ScenarioError> {
+        if !(car_length_m.is_finite() && (1.0..=20.0).contains(&car_length_m)) {
+            return Err(ScenarioError::field(
+                "car_length_m".into(),
+                format!("must be between 1 and 20 m, got {car_length_m}"),
+            ));
+        }
         let corridor = self.corridor(seed)?;
         let mut rng = Pcg64Mcg::seed_from_u64(seed ^ 0x5CE7_A210_0000_0001);
         let slot_len = draw(&mut rng, self.slot_length_m);
@@ -318,8 +428,86 @@ impl GeneratorConfig {
         scenario.slot = slot;
         scenario.start = start;
         scenario.obstacles = obstacles;
+        // Its own stream, so that the draws above are those of an unbounded
+        // slot whatever this one does.
+        let mut rng = Pcg64Mcg::seed_from_u64(seed ^ 0xBA2C_ED5A_0000_0004);
+        if draw(&mut rng, [0.0, 1.0]) < self.parked_cars_probability {
+            self.bound_slot(&mut rng, &mut scenario, car_length_m);
+            scenario.description.push_str(&format!(
+                "; slot {:.3} m long between parked cars",
+                scenario.slot.length_m()
+            ));
+        }
         scenario.validate()?;
         Ok(scenario)
+    }
+
+    /// The largest world (width, height, metres) of any scenario this
+    /// configuration makes for a car up to `car_length_m` metres long: the
+    /// embedded road's 20 m × 20 m unless a bounded slot and the car ahead
+    /// of it need a longer road.
+    pub fn largest_world_m(&self, car_length_m: f64) -> [f64; 2] {
+        let base = [20.0, 20.0];
+        if self.parked_cars_probability <= 0.0 {
+            return base;
+        }
+        let x0 = SLOT_END_X_M - self.slot_length_m[0];
+        let slot = (self.bounded_slot_roomy_factor * car_length_m)
+            .max(car_length_m + self.bounded_slot_tight_m);
+        let end = x0 + 2.0 * self.parked_car_length_m[1] + slot + END_ROOM_M;
+        [base[0].max(end), base[1]]
+    }
+
+    /// Puts a parked car where the unbounded slot begins and the slot, sized
+    /// for a car `car_length_m` long, between it and a parked car ahead;
+    /// lengthens the road (the world, the kerb and the upper wall) when the
+    /// car ahead would not fit before x = 20 m.
+    fn bound_slot(&self, rng: &mut Pcg64Mcg, scenario: &mut Scenario, car_length_m: f64) {
+        let car = |rng: &mut Pcg64Mcg| {
+            let length = draw(rng, self.parked_car_length_m);
+            let width = draw(rng, self.parked_car_width_m);
+            let gap = draw(rng, self.parked_car_kerb_gap_m);
+            (length, width, gap)
+        };
+        let behind = car(rng);
+        let ahead = car(rng);
+        let tight = car_length_m + self.bounded_slot_tight_m;
+        let roomy = (self.bounded_slot_roomy_factor * car_length_m).max(tight);
+        let length = draw(rng, [tight, roomy]);
+        let x0 = scenario.slot.x_min_m;
+        let x_min = x0 + behind.0;
+        let x_max = x_min + length;
+        let end = x_max + ahead.0 + END_ROOM_M;
+        let kerb = scenario.slot.kerb_y_m;
+        let parked = |name: &str, x: f64, (l, w, gap): (f64, f64, f64)| Obstacle {
+            name: name.to_string(),
+            shape: ShapeSpec::Box {
+                center: [x + 0.5 * l, kerb + gap + 0.5 * w],
+                size: [l, w],
+                angle_rad: 0.0,
+            },
+            appear: Appearance::Always,
+            motion: None,
+        };
+        scenario
+            .obstacles
+            .push(parked("parked car behind", x0, behind));
+        scenario
+            .obstacles
+            .push(parked("parked car ahead", x_max, ahead));
+        scenario.slot.x_min_m = x_min;
+        scenario.slot.x_max_m = x_max;
+        if end > scenario.world.width_m {
+            let old = scenario.world.width_m;
+            scenario.world.width_m = end;
+            for wall in &mut scenario.walls {
+                for p in [&mut wall.from, &mut wall.to] {
+                    if p[0] == old {
+                        p[0] = end;
+                    }
+                }
+            }
+        }
     }
 
     /// Moves (and if needed shrinks) the box drawn at `center` with `size`
@@ -400,6 +588,136 @@ mod tests {
         assert_eq!(g.generate(7).unwrap(), g.generate(7).unwrap());
         assert_ne!(g.generate(7).unwrap(), g.generate(8).unwrap());
         assert_eq!(g.corridor(7).unwrap(), g.corridor(7).unwrap());
+    }
+
+    #[test]
+    fn without_parked_cars_the_car_length_changes_nothing() {
+        let g = GeneratorConfig::default();
+        for seed in 0..20 {
+            let s = g.generate(seed).unwrap();
+            assert_eq!(s, g.generate_for(seed, 3.4).unwrap());
+            assert_eq!(s, g.generate_for(seed, 6.2).unwrap());
+            assert!(s.obstacles.iter().all(|o| !o.name.starts_with("parked")));
+        }
+    }
+
+    #[test]
+    fn a_bounded_slot_lies_between_two_parked_cars_and_fits_the_car() {
+        let g = GeneratorConfig {
+            parked_cars_probability: 1.0,
+            ..Default::default()
+        };
+        let free = GeneratorConfig::default();
+        let x_range = |o: &Obstacle| match o.shape {
+            ShapeSpec::Box { center, size, .. } => {
+                [center[0] - 0.5 * size[0], center[0] + 0.5 * size[0]]
+            }
+            _ => panic!("parked cars are boxes"),
+        };
+        for seed in 0..100 {
+            for l in [3.4, 4.5, 6.2] {
+                let s = g.generate_for(seed, l).unwrap();
+                let unbounded = free.generate_for(seed, l).unwrap();
+                // The start and the obstacles are those of the unbounded slot.
+                assert_eq!(s.start, unbounded.start);
+                assert_eq!(
+                    s.obstacles[..unbounded.obstacles.len()],
+                    unbounded.obstacles[..]
+                );
+                let [behind, ahead] = &s.obstacles[unbounded.obstacles.len()..] else {
+                    panic!("two parked cars, got {:?}", s.obstacles);
+                };
+                assert_eq!(behind.name, "parked car behind");
+                assert_eq!(ahead.name, "parked car ahead");
+                let len = s.slot.length_m();
+                assert!(
+                    len >= l + 1.0 - 1e-9 && len <= 2.0 * l + 1e-9,
+                    "{len} for L {l}"
+                );
+                assert!((x_range(behind)[0] - unbounded.slot.x_min_m).abs() < 1e-9);
+                assert!((x_range(behind)[1] - s.slot.x_min_m).abs() < 1e-9);
+                assert!((x_range(ahead)[0] - s.slot.x_max_m).abs() < 1e-9);
+                let end = x_range(ahead)[1] + END_ROOM_M;
+                assert!(s.world.width_m >= end - 1e-9 && s.world.width_m >= 20.0);
+                for wall in &s.walls {
+                    assert_eq!(wall.from[0].max(wall.to[0]), s.world.width_m, "{wall:?}");
+                }
+                assert!(s.description.contains("between parked cars"));
+            }
+        }
+        // Some are not bounded at a lower probability, and the same seed is
+        // the same scenario.
+        let half = GeneratorConfig {
+            parked_cars_probability: 0.5,
+            ..Default::default()
+        };
+        let bounded = (0..100)
+            .filter(|&seed| half.generate(seed).unwrap().description.contains("parked"))
+            .count();
+        assert!((25..=75).contains(&bounded), "{bounded}");
+        assert_eq!(
+            half.generate_for(3, 5.0).unwrap(),
+            half.generate_for(3, 5.0).unwrap()
+        );
+        let widest = (0..100)
+            .map(|seed| g.generate_for(seed, 6.2).unwrap().world.width_m)
+            .fold(0.0, f64::max);
+        assert!(
+            widest > 20.0 && widest <= g.largest_world_m(6.2)[0],
+            "{widest}"
+        );
+        assert_eq!(free.largest_world_m(20.0), [20.0, 20.0]);
+    }
+
+    #[test]
+    fn bounded_slot_fields_are_checked_by_name() {
+        let msg = |g: GeneratorConfig| g.validate().unwrap_err().to_string();
+        for (g, field) in [
+            (
+                GeneratorConfig {
+                    parked_cars_probability: 1.5,
+                    ..Default::default()
+                },
+                "parked_cars_probability",
+            ),
+            (
+                GeneratorConfig {
+                    bounded_slot_tight_m: 0.0,
+                    ..Default::default()
+                },
+                "bounded_slot_tight_m",
+            ),
+            (
+                GeneratorConfig {
+                    bounded_slot_roomy_factor: f64::NAN,
+                    ..Default::default()
+                },
+                "bounded_slot_roomy_factor",
+            ),
+            (
+                GeneratorConfig {
+                    parked_car_length_m: [5.0, 4.0],
+                    ..Default::default()
+                },
+                "parked_car_length_m",
+            ),
+            (
+                GeneratorConfig {
+                    parked_car_width_m: [2.3, 2.4],
+                    parked_car_kerb_gap_m: [0.3, 0.3],
+                    ..Default::default()
+                },
+                "parked_car_width_m",
+            ),
+        ] {
+            let e = msg(g);
+            assert!(e.contains(&format!("generator.{field}")), "{e}");
+        }
+        let e = GeneratorConfig::default()
+            .generate_for(0, f64::INFINITY)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("car_length_m"), "{e}");
     }
 
     #[test]

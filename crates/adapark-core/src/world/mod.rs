@@ -9,7 +9,7 @@ mod shape;
 mod world;
 
 pub use error::ScenarioError;
-pub use generator::GeneratorConfig;
+pub use generator::{GeneratorConfig, REFERENCE_CAR_LENGTH_M};
 pub use scenario::{
     Appearance, Obstacle, ParkingSlot, PathMotion, Scenario, StartPose, Wall, WorldBounds,
     MAX_FILE_BYTES, MAX_ITEMS, MAX_OBSTACLE_SPEED_M_S, MAX_WAYPOINTS, SCENARIO_VERSION,
