@@ -137,7 +137,8 @@ def compare_with_sync(env_id, mode, n, steps, **kwargs):
 
 @pytest.mark.parametrize("mode", [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP])
 def test_every_lane_equals_a_single_env_bit_for_bit(mode):
-    resets, ends = compare_with_sync(PARKING, mode, n=5, steps=260, max_episode_steps=90, **VARIED)
+    # Long enough that some episodes end in the core (parking takes 10-25 s, 200-500 steps).
+    resets, ends = compare_with_sync(PARKING, mode, n=5, steps=900, max_episode_steps=280, **VARIED)
     assert resets.sum() >= 10 and (resets >= 2).all(), resets
     assert ends["terminated"] > 0 and ends["truncated"] > 0, ends
 

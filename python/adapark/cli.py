@@ -58,6 +58,8 @@ def simulate_summary(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str
         "avoiding_ticks": m["avoiding_ticks"],
         "stalled": m["stalled"],
         "collided_with": m["collided_with"],
+        "gear_changes": m["gear_changes"],
+        "time_to_park_s": m["time_to_park_s"],
         "time_s": m["steps"] * config["dt_s"],
         "scenario": result["scenario"]["name"],
         "vehicle": {"name": v["name"], "length_m": v["length_m"], "width_m": v["width_m"]},

@@ -112,10 +112,38 @@ fn main() {
                     })
                     .count();
                 let stalled = batch.lanes.iter().filter(|l| l.metrics.stalled).count();
+                // Collisions by cause: a moving obstacle, a static one, the
+                // kerb (a wall touched with a corner at the kerb), another
+                // wall.
+                let mut causes = [0usize; 4];
+                for l in batch
+                    .lanes
+                    .iter()
+                    .filter(|l| l.outcome == Outcome::Collision)
+                {
+                    let sc = &l.world.scenario;
+                    let what = l.metrics.collided_with.as_deref().unwrap_or("");
+                    let obstacle = what
+                        .strip_prefix("obstacles[")
+                        .and_then(|r| r.split(']').next())
+                        .and_then(|k| k.parse::<usize>().ok());
+                    let cause = match obstacle {
+                        Some(k) if sc.obstacles.get(k).is_some_and(|o| o.motion.is_some()) => 0,
+                        Some(_) => 1,
+                        None if l.corners().iter().any(|c| c[1] < sc.slot.kerb_y_m + 0.1) => 2,
+                        None => 3,
+                    };
+                    causes[cause] += 1;
+                }
                 eprintln!(
-                    "{} {variant:?} collision [{}] ({walls} with a wall) timeout [{}] ({stalled} stalled)",
+                    "{} {variant:?} collision [{}] ({walls} with a wall; moving obstacle {}, \
+                     obstacle {}, kerb {}, other wall {}) timeout [{}] ({stalled} stalled)",
                     v.name,
                     seeds(Outcome::Collision),
+                    causes[0],
+                    causes[1],
+                    causes[2],
+                    causes[3],
                     seeds(Outcome::Timeout)
                 );
             }

@@ -51,11 +51,11 @@ fn main() {
         }
     }
     println!(
-        "{} {:?} goal ({:.2},{:.2}) step_x {:.2}",
+        "{} {:?} goal ({:.2},{:.2}) plans {}",
         ep.outcome.as_str(),
         ep.metrics,
         ep.planner.parking.goal.center_x,
         ep.planner.parking.goal.center_y,
-        ep.planner.parking.step_x
+        ep.planner.parking.plans
     );
 }

@@ -123,7 +123,9 @@ class ParkingEnv(NativeEnv):
 
     ``info`` holds ``reward_terms`` and ``outcome`` (``"running"``, ``"parked"``, ``"collision"``,
     ``"timeout"``) at every step, and the core's ``metrics`` and ``is_success`` (parked) at the
-    end.
+    end: among the metrics ``gear_changes`` (direction changes of the car, each stop between a
+    forward and a reverse move) and ``time_to_park_s`` (seconds from the start to the parked
+    stop, ``None`` unless parked).
 
     ## Arguments
 

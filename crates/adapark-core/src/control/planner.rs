@@ -8,7 +8,7 @@ use super::{
     decide, r1, r2, AdaptiveFactors, AvoidanceController, Mode, ParkingController, R2Reading,
 };
 use crate::vehicle::{preset, Pose, VehicleSpec};
-use crate::world::Scenario;
+use crate::world::{Scenario, World};
 
 /// Which planner of the paper's experiments.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -226,12 +226,16 @@ impl Planner {
         [0, 1, 2].map(|i| self.radii[i] * self.factors.k[i])
     }
 
-    /// One control tick for the rear axle at `pose`, group distances `d`
-    /// (metres, frame of travel) and body-centre distance to the goal
-    /// `goal_distance_m`.
+    /// One control tick for the rear axle at `pose` with the wheels at
+    /// `steer_rad` (radians), group distances `d` (metres, frame of travel),
+    /// body-centre distance to the goal `goal_distance_m`, among the bodies
+    /// of `world` (the parking controller plans against them when it takes
+    /// charge).
     pub fn tick(
         &mut self,
         pose: Pose,
+        steer_rad: f64,
+        world: &World,
         d: [f64; 3],
         goal_distance_m: f64,
         adaptation: Adaptation,
@@ -244,7 +248,9 @@ impl Planner {
             self.parking.replan(pose);
         }
         self.last_mode = mode;
-        let park = self.parking.command(pose);
+        let park = self
+            .parking
+            .command(pose, steer_rad, world, self.goal_threshold_m);
         if self.config.variant == PlannerVariant::Adaptive
             && (self.config.update_policy == UpdatePolicy::EveryTick || mode == Mode::Avoiding)
         {

@@ -140,6 +140,8 @@ pub struct Episode {
     corner_radius: f64,
     trig: HeadingTrig,
     reading_order: ReadingOrder,
+    /// Sign of the last non-zero speed (0 before the car first moves).
+    gear: f64,
 }
 
 impl Episode {
@@ -204,6 +206,7 @@ impl Episode {
             corner_radius,
             trig: HeadingTrig::of(pose.heading),
             reading_order: ReadingOrder::default(),
+            gear: 0.0,
             config,
         };
         if let Some(i) = ep.colliding_body() {
@@ -596,9 +599,14 @@ impl Episode {
                         )));
                     }
                 }
-                let out = self
-                    .planner
-                    .tick(self.pose, self.groups, before, adaptation);
+                let out = self.planner.tick(
+                    self.pose,
+                    self.steer_rad,
+                    &self.world,
+                    self.groups,
+                    before,
+                    adaptation,
+                );
                 self.mode = out.mode;
                 (out.steer_rad, out.speed_m_s, out.done)
             }
@@ -623,6 +631,13 @@ impl Episode {
             self.steer_rad + (steer_cmd - self.steer_rad).clamp(-max_change, max_change);
         self.metrics.steering_effort_rad += (new_steer - self.steer_rad).abs();
         self.steer_rad = new_steer;
+        if speed != 0.0 {
+            let sign = speed.signum();
+            if self.gear != 0.0 && sign != self.gear {
+                self.metrics.gear_changes += 1;
+            }
+            self.gear = sign;
+        }
         self.speed_m_s = speed;
 
         // Signed, as `advance` computes it.
@@ -691,6 +706,7 @@ impl Episode {
             };
             if stopped && self.parked_pose() {
                 self.outcome = Outcome::Parked;
+                self.metrics.time_to_park_s = Some(self.time_s);
                 terms.success = w.success;
             } else if done {
                 // The planner stopped at the goal's station but not in a

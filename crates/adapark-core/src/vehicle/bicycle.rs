@@ -23,18 +23,23 @@ pub struct Pose {
 /// straight line when the curvature is below 1e-9 1/m.
 #[inline]
 pub fn advance(pose: Pose, speed_m_s: f64, steer_rad: f64, wheelbase_m: f64, dt_s: f64) -> Pose {
-    let distance = speed_m_s * dt_s;
-    let curvature = steer_rad.tan() / wheelbase_m;
+    drive(pose, speed_m_s * dt_s, steer_rad.tan() / wheelbase_m)
+}
+
+/// The rear-axle pose after driving `signed_m` metres (negative in reverse)
+/// on an arc of signed `curvature` (1/metres, positive left; a straight
+/// below 1e-9) from `pose`: the arc of [`advance`].
+#[inline]
+pub fn drive(pose: Pose, signed_m: f64, curvature: f64) -> Pose {
     let (s0, c0) = pose.heading.sin_cos();
     if curvature.abs() < 1e-9 {
         return Pose {
-            x: pose.x + distance * c0,
-            y: pose.y + distance * s0,
+            x: pose.x + signed_m * c0,
+            y: pose.y + signed_m * s0,
             heading: pose.heading,
         };
     }
-    let turn = distance * curvature;
-    let heading = pose.heading + turn;
+    let heading = pose.heading + signed_m * curvature;
     let (s1, c1) = heading.sin_cos();
     Pose {
         x: pose.x + (s1 - s0) / curvature,
