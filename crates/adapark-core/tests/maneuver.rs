@@ -4,7 +4,9 @@
 
 use std::sync::Arc;
 
-use adapark_core::control::{Clearance, ManeuverPlanner, ParkingGoal, SAMPLE_STEP_M};
+use adapark_core::control::{
+    Clearance, ManeuverPlanner, ParkingGoal, Path, Segment, SAMPLE_STEP_M,
+};
 use adapark_core::vehicle::{Pose, VehicleSpec};
 use adapark_core::world::{embedded, Obstacle, ShapeSpec, World};
 use parry2d_f64::math::{Pose as PPose, Vector};
@@ -99,5 +101,46 @@ proptest! {
             let end = path.end().unwrap();
             prop_assert!((end.y - goal.center_y).abs() < 1e-3, "{:?} {:?}", c, end);
         }
+    }
+
+    /// The pruned check of segments gives the answer of the check of every
+    /// sample of the path they make, and its end.
+    #[test]
+    fn segments_clear_agrees_with_the_path_check(
+        start in (0.5..19.0f64, 5.2..11.8f64, -3.2..3.2f64),
+        pieces in proptest::collection::vec(
+            (prop_oneof![Just(1.0), Just(-1.0)], prop_oneof![Just(0.0), -0.25..0.25f64], 0.0..6.0f64),
+            0..6,
+        ),
+        margin in prop_oneof![Just(0.0), Just(0.015), 0.0..0.3f64],
+        parked in any::<bool>(),
+        scenario in prop_oneof![Just("empty"), Just("paper-static"), Just("paper-narrow")],
+    ) {
+        let mut sc = embedded(scenario).unwrap();
+        if parked {
+            sc.obstacles.push(Obstacle {
+                name: "parked car".into(),
+                shape: ShapeSpec::Box {
+                    center: [sc.slot.x_min_m - 2.0, sc.slot.kerb_y_m + 1.1],
+                    size: [4.0, 1.8],
+                    angle_rad: 0.0,
+                },
+                appear: Default::default(),
+                motion: None,
+            });
+        }
+        let mut world = World::new(Arc::new(sc));
+        // Late enough for obstacles that appear on a timer.
+        world.update(100.0, 0.0);
+        let v = VehicleSpec::from_length_width(4.5, 1.8).unwrap();
+        let clear = Clearance::new(&world, &v);
+        let pose = Pose { x: start.0, y: start.1, heading: start.2 };
+        let segments: Vec<Segment> = pieces
+            .iter()
+            .map(|&(gear, curvature, length_m)| Segment { gear, curvature, length_m })
+            .collect();
+        let path = Path::from_segments(pose, &segments);
+        let expected = clear.path_clear(&path, margin).then(|| path.end());
+        prop_assert_eq!(clear.segments_clear(pose, &segments, margin), expected);
     }
 }

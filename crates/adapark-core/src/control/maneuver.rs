@@ -31,8 +31,8 @@ use parry2d_f64::query;
 use parry2d_f64::shape::Cuboid;
 
 use super::parking::ParkingGoal;
-use super::path::{Path, PathSample, Segment};
-use crate::vehicle::{wrap_angle, Pose, VehicleSpec};
+use super::path::{Path, PathSample, Segment, SAMPLE_STEP_M};
+use crate::vehicle::{drive, wrap_angle, Pose, VehicleSpec};
 use crate::world::{Body, ParkingSlot, World};
 
 /// Least clearance between the planned footprint and any body, metres
@@ -89,7 +89,15 @@ pub struct Clearance<'a> {
     footprint: Cuboid,
     half: [f64; 2],
     center_offset: f64,
+    /// Farthest point of the footprint from the rear axle, metres.
+    axle_reach: f64,
+    /// Farthest point of the footprint from its centre, metres.
+    circumradius: f64,
 }
+
+/// Slack kept when a clearance bound lets samples go unchecked, metres
+/// (rounding).
+const SKIP_SLACK_M: f64 = 1e-9;
 
 impl<'a> Clearance<'a> {
     /// The active, non-moving bodies of `world` against the footprint of
@@ -105,6 +113,8 @@ impl<'a> Clearance<'a> {
             footprint: Cuboid::new(Vector::new(half[0], half[1])),
             half,
             center_offset: vehicle.center_offset_m(),
+            axle_reach: (vehicle.center_offset_m().abs() + half[0]).hypot(half[1]),
+            circumradius: half[0].hypot(half[1]),
         }
     }
 
@@ -150,6 +160,101 @@ impl<'a> Clearance<'a> {
             }
         }
         true
+    }
+
+    /// A lower bound of the clearance of the footprint at `pose` from every
+    /// body, metres, when it keeps `margin_m` from each (the same test as
+    /// [`pose_clear`](Self::pose_clear)); `None` when it does not.
+    fn clearance(&self, pose: Pose, margin_m: f64) -> Option<f64> {
+        let (s, c) = pose.heading.sin_cos();
+        let center = [
+            pose.x + self.center_offset * c,
+            pose.y + self.center_offset * s,
+        ];
+        let mut fp: Option<PPose> = None;
+        let mut least = f64::INFINITY;
+        for body in &self.bodies {
+            // The bounding circle first: a body no nearer than the nearest
+            // so far changes neither the answer nor the bound.
+            let (bc, br) = body.shape.bounding_circle();
+            let circle = (center[0] - bc[0]).hypot(center[1] - bc[1]) - br - self.circumradius;
+            if circle >= least && circle >= margin_m {
+                continue;
+            }
+            let bound = body
+                .shape
+                .box_distance_lower_bound(center, [c, s], self.half);
+            let d = if bound >= margin_m {
+                bound
+            } else {
+                let fp = *fp.get_or_insert_with(|| {
+                    PPose::new(Vector::new(center[0], center[1]), pose.heading)
+                });
+                let d = query::distance(&fp, &self.footprint, &body.pose(), body.parry.as_ref())
+                    .map(|d| d.distance)
+                    .unwrap_or(0.0);
+                if d < margin_m {
+                    return None;
+                }
+                d
+            };
+            least = least.min(d.max(circle));
+        }
+        Some(least)
+    }
+
+    /// The end of the path driven from `start` through `segments` (as
+    /// [`Path::from_segments`] makes it) when every one of its samples keeps
+    /// `margin_m` metres from every body, else `None`; the same answer as
+    /// [`path_clear`](Self::path_clear) on that path, without making it.
+    ///
+    /// Samples are checked in order and the first that fails ends the
+    /// check. A sample whose clearance exceeds the margin by `c` lets the
+    /// following ones go unchecked while no point of the footprint can
+    /// have moved `c` (on an arc of curvature κ a point ρ from the rear
+    /// axle moves at most `(1 + |κ| ρ)` times the axle's distance).
+    pub fn segments_clear(
+        &self,
+        start: Pose,
+        segments: &[Segment],
+        margin_m: f64,
+    ) -> Option<Option<Pose>> {
+        // A path of no move has no sample.
+        if !segments.iter().any(|s| s.length_m > 1e-3) {
+            return Some(None);
+        }
+        let mut budget = self.clearance(start, margin_m)? - margin_m - SKIP_SLACK_M;
+        let mut pose = start;
+        for seg in segments.iter().filter(|s| s.length_m > 1e-3) {
+            let len = seg.length_m;
+            let rate = 1.0 + seg.curvature.abs() * self.axle_reach;
+            let steps = (len / SAMPLE_STEP_M).ceil().max(1.0) as usize;
+            let from = pose;
+            // Distance along the segment of the last sample checked (or
+            // the segment's start) and index of that sample.
+            let (mut at, mut k) = (0.0, 0usize);
+            let mut end = None;
+            while k < steps {
+                let covered = at + budget / rate;
+                if covered >= len {
+                    // The rest of the segment, its end included, is clear.
+                    budget -= (len - at) * rate;
+                    break;
+                }
+                // The first sample beyond what the bound covers.
+                let j = (((covered / SAMPLE_STEP_M).floor() as usize) + 1).clamp(k + 1, steps);
+                let d = (j as f64 * SAMPLE_STEP_M).min(len);
+                let p = drive(from, seg.gear * d, seg.curvature);
+                budget = self.clearance(p, margin_m)? - margin_m - SKIP_SLACK_M;
+                at = d;
+                k = j;
+                if j == steps {
+                    end = Some(p);
+                }
+            }
+            pose = end.unwrap_or_else(|| drive(from, seg.gear * len, seg.curvature));
+        }
+        Some(Some(pose))
     }
 
     /// True when every sample keeps `margin_m` metres from every body.
@@ -349,6 +454,17 @@ pub fn s_curves(
     }
     out.sort_by(|a, b| a.cost.total_cmp(&b.cost));
     out
+}
+
+/// Where the path driven from `start` through `segments` ends (as
+/// [`Path::from_segments`] makes it), `None` for a path of no move.
+fn end_of(start: Pose, segments: &[Segment]) -> Option<Pose> {
+    let mut end = None;
+    for seg in segments.iter().filter(|s| s.length_m > 1e-3) {
+        let from = end.unwrap_or(start);
+        end = Some(drive(from, seg.gear * seg.length_m, seg.curvature));
+    }
+    end
 }
 
 /// The roots of `f` between consecutive points of `grid` where its sign
@@ -570,20 +686,20 @@ impl ManeuverPlanner {
             let line = self.landing_y(r.1, start.y);
             let candidates = s_curves(start.x, start.y, phi0, line, Some(self.goal.axle_x), r);
             for s in candidates.iter().take(CHECKS_PER_RADIUS) {
-                let path = Path::from_segments(start, &Self::segments(s, g));
-                if !clear.path_clear(&path, self.margin_m()) {
+                let segments = Self::segments(s, g);
+                let Some(end) = clear.segments_clear(start, &segments, self.margin_m()) else {
                     continue;
-                }
+                };
                 if (line - self.goal.center_y).abs() < 1e-9 {
-                    return Some(path);
+                    return Some(Path::from_segments(start, &segments));
                 }
-                let end = path.end()?;
+                let end = end?;
                 if finishes >= FINISH_TRIES {
                     return None;
                 }
                 finishes += 1;
                 if let Some(finish) = self.finish(end, clear) {
-                    return Some(path.chain(finish));
+                    return Some(Path::from_segments(start, &segments).chain(finish));
                 }
                 // Another S of this radius ends in the same place.
                 break;
@@ -633,22 +749,25 @@ impl ManeuverPlanner {
         let s = s_curves(-end.x, -end.y, phi0, -target_y, None, r)
             .into_iter()
             .next()?;
-        let back = Path::from_segments(end, &Self::segments(&s, g));
-        let b = back.end()?;
+        let mut segments = Self::segments(&s, g);
+        let b = end_of(end, &segments)?;
+        let moves_back = segments.len();
         let on = self.goal.axle_x - b.x;
-        let path = if on > 0.01 {
-            back.chain(Path::from_segments(
-                b,
-                &[Segment {
-                    gear: self.travel_gear,
-                    curvature: 0.0,
-                    length_m: on,
-                }],
-            ))
+        let straight_on = Segment {
+            gear: self.travel_gear,
+            curvature: 0.0,
+            length_m: on,
+        };
+        if on > 0.01 {
+            segments.push(straight_on);
+        }
+        clear.segments_clear(end, &segments, self.margin_m())?;
+        let back = Path::from_segments(end, &segments[..moves_back]);
+        Some(if on > 0.01 {
+            back.chain(Path::from_segments(b, &[straight_on]))
         } else {
             back
-        };
-        clear.path_clear(&path, self.margin_m()).then_some(path)
+        })
     }
 }
 
