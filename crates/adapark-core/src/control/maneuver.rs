@@ -308,20 +308,35 @@ pub struct SCurve {
     pub cost: f64,
 }
 
-/// Offsets of an arc of radius `r` from travel heading `a` to `b`
-/// (radians): (curvature, length, dx, dy).
-fn arc(r: f64, a: f64, b: f64) -> (f64, f64, f64, f64) {
+/// Curvature and length of an arc of radius `r` from travel heading `a` to
+/// `b` (radians).
+fn arc(r: f64, a: f64, b: f64) -> (f64, f64) {
     let turn = b - a;
     if turn.abs() < 1e-12 {
-        return (0.0, 0.0, 0.0, 0.0);
+        return (0.0, 0.0);
+    }
+    (turn.signum() / r, r * turn.abs())
+}
+
+/// Offsets (dx, dy) of that arc, given the sines and cosines of `a` and
+/// `b`.
+fn arc_offsets(r: f64, a: f64, b: f64, (sa, ca): (f64, f64), (sb, cb): (f64, f64)) -> (f64, f64) {
+    let turn = b - a;
+    if turn.abs() < 1e-12 {
+        return (0.0, 0.0);
     }
     let c = turn.signum() / r;
-    (
-        c,
-        r * turn.abs(),
-        (b.sin() - a.sin()) / c,
-        (a.cos() - b.cos()) / c,
-    )
+    ((sb - sa) / c, (ca - cb) / c)
+}
+
+/// A middle heading μ of an S with what the search reads of it.
+#[derive(Clone, Copy)]
+struct Middle {
+    mu: f64,
+    /// sin μ, cos μ.
+    sc: (f64, f64),
+    /// Offsets of the two arcs together, metres.
+    offsets: (f64, f64),
 }
 
 /// The S-curves, in the frame of travel (travel along +x, the target line
@@ -353,8 +368,8 @@ pub fn s_curves(
         FINISH_STRAIGHT_M
     };
     let push = |out: &mut Vec<SCurve>, p: f64, mu: f64, m: f64, f: f64| {
-        let (c1, l1, _, _) = arc(r1, phi0, mu);
-        let (c2, l2, _, _) = arc(r2, mu, 0.0);
+        let (c1, l1) = arc(r1, phi0, mu);
+        let (c2, l2) = arc(r2, mu, 0.0);
         let turn = r1 * (mu - phi0).abs() + r2 * mu.abs();
         out.push(SCurve {
             pieces: [(0.0, p), (c1, l1), (0.0, m), (c2, l2), (0.0, f)],
@@ -374,23 +389,32 @@ pub fn s_curves(
     } else {
         -phi0.signum()
     };
-    let steps = (MU_MAX_RAD / MU_STEP_RAD) as usize;
-    let mus: Vec<f64> = (1..=steps).map(|k| sign * k as f64 * MU_STEP_RAD).collect();
-    let offsets = |mu: f64| {
-        let (_, _, dx1, dy1) = arc(r1, phi0, mu);
-        let (_, _, dx2, dy2) = arc(r2, mu, 0.0);
-        (dx1 + dx2, dy1 + dy2)
-    };
     let (s0, c0) = phi0.sin_cos();
+    // Each heading's sine and cosine once (the search reads them several
+    // times).
+    let middle = |mu: f64| {
+        let sc = mu.sin_cos();
+        let (dx1, dy1) = arc_offsets(r1, phi0, mu, (s0, c0), sc);
+        let (dx2, dy2) = arc_offsets(r2, mu, 0.0, sc, (0.0, 1.0));
+        Middle {
+            mu,
+            sc,
+            offsets: (dx1 + dx2, dy1 + dy2),
+        }
+    };
+    let steps = (MU_MAX_RAD / MU_STEP_RAD) as usize;
+    let grid: Vec<Middle> = (1..=steps)
+        .map(|k| middle(sign * k as f64 * MU_STEP_RAD))
+        .collect();
     let (m0, f0) = match end_x {
         Some(_) => (MIDDLE_STRAIGHT_M, FINAL_STRAIGHT_M),
         None => (MIDDLE_STRAIGHT_M, FINISH_STRAIGHT_M),
     };
     // The y left over by an S with the shortest middle straight whose first
     // straight makes up the x (when the end is given).
-    let residual = |mu: f64| {
-        let (xa, ya) = offsets(mu);
-        let (sm, cm) = mu.sin_cos();
+    let residual = |h: &Middle| {
+        let (xa, ya) = h.offsets;
+        let (sm, cm) = h.sc;
         match end_x {
             Some(xe) => {
                 let p = (xe - x0 - xa - m0 * cm - f0) / c0;
@@ -400,9 +424,10 @@ pub fn s_curves(
         }
     };
     // With a longer middle straight.
-    for &mu in &mus {
-        let (xa, ya) = offsets(mu);
-        let (sm, cm) = mu.sin_cos();
+    for h in &grid {
+        let mu = h.mu;
+        let (xa, ya) = h.offsets;
+        let (sm, cm) = h.sc;
         match end_x {
             Some(xe) => {
                 let x = xe - x0 - xa - f0;
@@ -430,25 +455,25 @@ pub fn s_curves(
     }
     // With the shortest: where the residual changes sign between grid
     // headings.
-    for mu in sign_changes(&mus, residual) {
-        let (xa, _) = offsets(mu);
+    for h in sign_changes(&grid, middle, residual) {
+        let (xa, _) = h.offsets;
         match end_x {
             Some(xe) => {
-                let p = (xe - x0 - xa - m0 * mu.cos() - f0) / c0;
+                let p = (xe - x0 - xa - m0 * h.sc.1 - f0) / c0;
                 if p >= 0.0 {
-                    push(&mut out, p, mu, m0, f0);
+                    push(&mut out, p, h.mu, m0, f0);
                 }
             }
-            None => push(&mut out, 0.0, mu, m0, f0),
+            None => push(&mut out, 0.0, h.mu, m0, f0),
         }
     }
     // With the end given: also the S at once, then straight on to the end.
     if let Some(xe) = end_x {
-        let early = |mu: f64| offsets(mu).1 + m0 * mu.sin() - dy;
-        for mu in sign_changes(&mus, early) {
-            let f = xe - x0 - offsets(mu).0 - m0 * mu.cos();
+        let early = |h: &Middle| h.offsets.1 + m0 * h.sc.0 - dy;
+        for h in sign_changes(&grid, middle, early) {
+            let f = xe - x0 - h.offsets.0 - m0 * h.sc.1;
             if f >= f0 {
-                push(&mut out, 0.0, mu, m0, f);
+                push(&mut out, 0.0, h.mu, m0, f);
             }
         }
     }
@@ -467,19 +492,25 @@ fn end_of(start: Pose, segments: &[Segment]) -> Option<Pose> {
     end
 }
 
-/// The roots of `f` between consecutive points of `grid` where its sign
-/// changes, to about 1e-12 of the grid step (bisection).
-fn sign_changes(grid: &[f64], f: impl Fn(f64) -> f64) -> Vec<f64> {
+/// The roots of `f` between consecutive headings of `grid` where its sign
+/// changes, to about 1e-12 of the grid step (bisection; `at` makes a
+/// heading between).
+fn sign_changes(
+    grid: &[Middle],
+    at: impl Fn(f64) -> Middle,
+    f: impl Fn(&Middle) -> f64,
+) -> Vec<Middle> {
     let mut roots = Vec::new();
-    for w in grid.windows(2) {
-        let (mut a, mut b) = (w[0], w[1]);
-        let (mut fa, fb) = (f(a), f(b));
+    let values: Vec<f64> = grid.iter().map(&f).collect();
+    for (w, v) in grid.windows(2).zip(values.windows(2)) {
+        let (mut a, mut b) = (w[0].mu, w[1].mu);
+        let (mut fa, fb) = (v[0], v[1]);
         if fa.signum() == fb.signum() {
             continue;
         }
         for _ in 0..40 {
             let mid = 0.5 * (a + b);
-            let fm = f(mid);
+            let fm = f(&at(mid));
             if fm.signum() == fa.signum() {
                 a = mid;
                 fa = fm;
@@ -487,7 +518,7 @@ fn sign_changes(grid: &[f64], f: impl Fn(f64) -> f64) -> Vec<f64> {
                 b = mid;
             }
         }
-        roots.push(0.5 * (a + b));
+        roots.push(at(0.5 * (a + b)));
     }
     roots
 }
