@@ -98,6 +98,9 @@ pub struct Clearance<'a> {
 /// Slack kept when a clearance bound lets samples go unchecked, metres
 /// (rounding).
 const SKIP_SLACK_M: f64 = 1e-9;
+/// Clearance beyond the margin past which a body's bounding circle alone
+/// bounds it in [`Clearance::segments_clear`], metres.
+const FAR_M: f64 = 1.0;
 
 impl<'a> Clearance<'a> {
     /// The active, non-moving bodies of `world` against the footprint of
@@ -162,43 +165,62 @@ impl<'a> Clearance<'a> {
         true
     }
 
-    /// A lower bound of the clearance of the footprint at `pose` from every
-    /// body, metres, when it keeps `margin_m` from each (the same test as
-    /// [`pose_clear`](Self::pose_clear)); `None` when it does not.
-    fn clearance(&self, pose: Pose, margin_m: f64) -> Option<f64> {
+    /// A lower bound of the clearance of the footprint centred at `center`
+    /// with heading `heading` (`axis` its cosine and sine) from `body`,
+    /// metres, when it keeps `margin_m` (the test of
+    /// [`pose_clear`](Self::pose_clear)); `None` when it does not. A body
+    /// more than [`FAR_M`] beyond the margin by its bounding circle is
+    /// bounded by that circle alone.
+    fn body_clearance(
+        &self,
+        body: &Body,
+        center: [f64; 2],
+        heading: f64,
+        axis: [f64; 2],
+        margin_m: f64,
+    ) -> Option<f64> {
+        let (bc, br) = body.shape.bounding_circle();
+        let (dx, dy) = (center[0] - bc[0], center[1] - bc[1]);
+        let circle = (dx * dx + dy * dy).sqrt() - br - self.circumradius;
+        if circle >= margin_m + FAR_M {
+            return Some(circle);
+        }
+        let bound = body.shape.box_distance_lower_bound(center, axis, self.half);
+        if bound >= margin_m {
+            return Some(bound.max(circle));
+        }
+        let fp = PPose::new(Vector::new(center[0], center[1]), heading);
+        let d = query::distance(&fp, &self.footprint, &body.pose(), body.parry.as_ref())
+            .map(|d| d.distance)
+            .unwrap_or(0.0);
+        (d >= margin_m).then_some(d)
+    }
+
+    /// At the rear-axle pose `pose`, where the footprint has moved at most
+    /// `odometer` metres (any point of it) since the check began: checks
+    /// again every body whose entry of `until` (the odometer up to which
+    /// its last clearance vouches for it) is below `wanted`, and returns
+    /// the least entry, or `None` when a body is nearer than `margin_m`.
+    fn refresh(
+        &self,
+        pose: Pose,
+        margin_m: f64,
+        odometer: f64,
+        wanted: f64,
+        until: &mut [f64],
+    ) -> Option<f64> {
         let (s, c) = pose.heading.sin_cos();
         let center = [
             pose.x + self.center_offset * c,
             pose.y + self.center_offset * s,
         ];
-        let mut fp: Option<PPose> = None;
         let mut least = f64::INFINITY;
-        for body in &self.bodies {
-            // The bounding circle first: a body no nearer than the nearest
-            // so far changes neither the answer nor the bound.
-            let (bc, br) = body.shape.bounding_circle();
-            let circle = (center[0] - bc[0]).hypot(center[1] - bc[1]) - br - self.circumradius;
-            if circle >= least && circle >= margin_m {
-                continue;
+        for (body, u) in self.bodies.iter().zip(until.iter_mut()) {
+            if *u < wanted {
+                let d = self.body_clearance(body, center, pose.heading, [c, s], margin_m)?;
+                *u = odometer + d - margin_m - SKIP_SLACK_M;
             }
-            let bound = body
-                .shape
-                .box_distance_lower_bound(center, [c, s], self.half);
-            let d = if bound >= margin_m {
-                bound
-            } else {
-                let fp = *fp.get_or_insert_with(|| {
-                    PPose::new(Vector::new(center[0], center[1]), pose.heading)
-                });
-                let d = query::distance(&fp, &self.footprint, &body.pose(), body.parry.as_ref())
-                    .map(|d| d.distance)
-                    .unwrap_or(0.0);
-                if d < margin_m {
-                    return None;
-                }
-                d
-            };
-            least = least.min(d.max(circle));
+            least = least.min(*u);
         }
         Some(least)
     }
@@ -209,10 +231,12 @@ impl<'a> Clearance<'a> {
     /// [`path_clear`](Self::path_clear) on that path, without making it.
     ///
     /// Samples are checked in order and the first that fails ends the
-    /// check. A sample whose clearance exceeds the margin by `c` lets the
-    /// following ones go unchecked while no point of the footprint can
-    /// have moved `c` (on an arc of curvature κ a point ρ from the rear
-    /// axle moves at most `(1 + |κ| ρ)` times the axle's distance).
+    /// check. A body's clearance beyond the margin, `c`, vouches for it
+    /// until no point of the footprint can have moved `c` (on an arc of
+    /// curvature κ a point ρ from the rear axle moves at most `(1 + |κ| ρ)`
+    /// times the axle's distance): samples every body vouches for go
+    /// unchecked, and at a sample checked only the bodies that would not
+    /// vouch for the next one are looked at again.
     pub fn segments_clear(
         &self,
         start: Pose,
@@ -223,35 +247,37 @@ impl<'a> Clearance<'a> {
         if !segments.iter().any(|s| s.length_m > 1e-3) {
             return Some(None);
         }
-        let mut budget = self.clearance(start, margin_m)? - margin_m - SKIP_SLACK_M;
+        let mut until = vec![f64::NEG_INFINITY; self.bodies.len()];
+        let mut horizon = self.refresh(start, margin_m, 0.0, 0.0, &mut until)?;
+        let mut odometer = 0.0;
         let mut pose = start;
         for seg in segments.iter().filter(|s| s.length_m > 1e-3) {
             let len = seg.length_m;
             let rate = 1.0 + seg.curvature.abs() * self.axle_reach;
             let steps = (len / SAMPLE_STEP_M).ceil().max(1.0) as usize;
             let from = pose;
-            // Distance along the segment of the last sample checked (or
-            // the segment's start) and index of that sample.
-            let (mut at, mut k) = (0.0, 0usize);
+            // Index of the last sample checked in this segment (0: its
+            // start).
+            let mut k = 0usize;
             let mut end = None;
             while k < steps {
-                let covered = at + budget / rate;
+                // Distance along the segment the bodies vouch for.
+                let covered = (horizon - odometer) / rate;
                 if covered >= len {
-                    // The rest of the segment, its end included, is clear.
-                    budget -= (len - at) * rate;
                     break;
                 }
-                // The first sample beyond what the bound covers.
+                // The first sample beyond it.
                 let j = (((covered / SAMPLE_STEP_M).floor() as usize) + 1).clamp(k + 1, steps);
                 let d = (j as f64 * SAMPLE_STEP_M).min(len);
                 let p = drive(from, seg.gear * d, seg.curvature);
-                budget = self.clearance(p, margin_m)? - margin_m - SKIP_SLACK_M;
-                at = d;
+                let at = odometer + d * rate;
+                horizon = self.refresh(p, margin_m, at, at + SAMPLE_STEP_M * rate, &mut until)?;
                 k = j;
                 if j == steps {
                     end = Some(p);
                 }
             }
+            odometer += len * rate;
             pose = end.unwrap_or_else(|| drive(from, seg.gear * len, seg.curvature));
         }
         Some(Some(pose))
