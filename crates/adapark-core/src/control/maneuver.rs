@@ -658,17 +658,19 @@ impl ManeuverPlanner {
         if let Some(p) = self.entry(start, clear) {
             return Some(p);
         }
+        let near = |pose: Pose| {
+            let (sn, cs) = pose.heading.sin_cos();
+            let c = [pose.x + center_offset_m * cs, pose.y + center_offset_m * sn];
+            (c[0] - self.goal.center_x).hypot(c[1] - self.goal.center_y) < back_within_m
+        };
+        // The finish and the back-ups start with a move against the gear of
+        // travel from `start`: of no use unless it is near enough.
+        if !near(start) {
+            return None;
+        }
         let within = |path: &Path| {
             path.moves.first().is_none_or(|m| {
-                m.gear == self.travel_gear
-                    || m.samples.iter().all(|s| {
-                        let (sn, cs) = s.pose.heading.sin_cos();
-                        let c = [
-                            s.pose.x + center_offset_m * cs,
-                            s.pose.y + center_offset_m * sn,
-                        ];
-                        (c[0] - self.goal.center_x).hypot(c[1] - self.goal.center_y) < back_within_m
-                    })
+                m.gear == self.travel_gear || m.samples.iter().all(|s| near(s.pose))
             })
         };
         // Alongside the slot or past its start: into it against the gear of
