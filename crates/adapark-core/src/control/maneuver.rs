@@ -33,7 +33,7 @@ use parry2d_f64::shape::Cuboid;
 use super::parking::ParkingGoal;
 use super::path::{Path, PathSample, Segment, SAMPLE_STEP_M};
 use crate::vehicle::{drive, wrap_angle, Pose, VehicleSpec};
-use crate::world::{Body, ParkingSlot, World};
+use crate::world::{Body, ConvexShape, ParkingSlot, World};
 
 /// Least clearance between the planned footprint and any body, metres
 /// (less for a car with little room at the kerb: see
@@ -86,39 +86,83 @@ const MU_MAX_RAD: f64 = 80.0 * std::f64::consts::PI / 180.0;
 #[derive(Debug, Clone)]
 pub struct Clearance<'a> {
     bodies: Vec<&'a Body>,
+    /// Bounding boxes of the bodies: x min, y min, x max, y max, metres.
+    boxes: Vec<[f64; 4]>,
     footprint: Cuboid,
     half: [f64; 2],
     center_offset: f64,
     /// Farthest point of the footprint from the rear axle, metres.
     axle_reach: f64,
-    /// Farthest point of the footprint from its centre, metres.
-    circumradius: f64,
 }
 
 /// Slack kept when a clearance bound lets samples go unchecked, metres
 /// (rounding).
 const SKIP_SLACK_M: f64 = 1e-9;
-/// Clearance beyond the margin past which a body's bounding circle alone
+/// Clearance beyond the margin past which a body's bounding box alone
 /// bounds it in [`Clearance::segments_clear`], metres.
 const FAR_M: f64 = 1.0;
+/// Samples between those [`Clearance::segments_clear`] checks before the
+/// rest.
+const COARSE_SAMPLES: usize = 10;
 
 impl<'a> Clearance<'a> {
     /// The active, non-moving bodies of `world` against the footprint of
     /// `vehicle`.
     pub fn new(world: &'a World, vehicle: &VehicleSpec) -> Self {
         let half = [0.5 * vehicle.length_m, 0.5 * vehicle.width_m];
+        let bodies: Vec<&Body> = world
+            .bodies
+            .iter()
+            .filter(|b| b.active && !b.moving)
+            .collect();
+        let boxes = bodies
+            .iter()
+            .map(|b| match &b.shape {
+                ConvexShape::Polygon { vertices, .. } => vertices.iter().fold(
+                    [
+                        f64::INFINITY,
+                        f64::INFINITY,
+                        f64::NEG_INFINITY,
+                        f64::NEG_INFINITY,
+                    ],
+                    |a, v| {
+                        [
+                            a[0].min(v[0]),
+                            a[1].min(v[1]),
+                            a[2].max(v[0]),
+                            a[3].max(v[1]),
+                        ]
+                    },
+                ),
+                ConvexShape::Circle { center, radius } => [
+                    center[0] - radius,
+                    center[1] - radius,
+                    center[0] + radius,
+                    center[1] + radius,
+                ],
+            })
+            .collect();
         Clearance {
-            bodies: world
-                .bodies
-                .iter()
-                .filter(|b| b.active && !b.moving)
-                .collect(),
+            bodies,
+            boxes,
             footprint: Cuboid::new(Vector::new(half[0], half[1])),
             half,
             center_offset: vehicle.center_offset_m(),
             axle_reach: (vehicle.center_offset_m().abs() + half[0]).hypot(half[1]),
-            circumradius: half[0].hypot(half[1]),
         }
+    }
+
+    /// A lower bound of the distance between the footprint centred at
+    /// `center` with axis `axis` and the body of bounding box `b`: the gap
+    /// between their bounding boxes, metres.
+    fn box_gap(&self, center: [f64; 2], axis: [f64; 2], b: &[f64; 4]) -> f64 {
+        let [c, s] = axis;
+        let [hl, hw] = self.half;
+        let ex = hl * c.abs() + hw * s.abs();
+        let ey = hl * s.abs() + hw * c.abs();
+        let gx = (b[0] - center[0] - ex).max(center[0] - ex - b[2]).max(0.0);
+        let gy = (b[1] - center[1] - ey).max(center[1] - ey - b[3]).max(0.0);
+        (gx * gx + gy * gy).sqrt()
     }
 
     /// Number of bodies checked.
@@ -169,31 +213,44 @@ impl<'a> Clearance<'a> {
     /// with heading `heading` (`axis` its cosine and sine) from `body`,
     /// metres, when it keeps `margin_m` (the test of
     /// [`pose_clear`](Self::pose_clear)); `None` when it does not. A body
-    /// more than [`FAR_M`] beyond the margin by its bounding circle is
-    /// bounded by that circle alone.
+    /// more than [`FAR_M`] beyond the margin by its bounding box is bounded
+    /// by that box alone.
     fn body_clearance(
         &self,
-        body: &Body,
+        (body, aabb): (&Body, &[f64; 4]),
         center: [f64; 2],
         heading: f64,
         axis: [f64; 2],
         margin_m: f64,
     ) -> Option<f64> {
-        let (bc, br) = body.shape.bounding_circle();
-        let (dx, dy) = (center[0] - bc[0], center[1] - bc[1]);
-        let circle = (dx * dx + dy * dy).sqrt() - br - self.circumradius;
-        if circle >= margin_m + FAR_M {
-            return Some(circle);
+        let gap = self.box_gap(center, axis, aabb);
+        if gap >= margin_m + FAR_M {
+            return Some(gap);
         }
         let bound = body.shape.box_distance_lower_bound(center, axis, self.half);
         if bound >= margin_m {
-            return Some(bound.max(circle));
+            return Some(bound.max(gap));
         }
         let fp = PPose::new(Vector::new(center[0], center[1]), heading);
         let d = query::distance(&fp, &self.footprint, &body.pose(), body.parry.as_ref())
             .map(|d| d.distance)
             .unwrap_or(0.0);
         (d >= margin_m).then_some(d)
+    }
+
+    /// [`pose_clear`](Self::pose_clear), the bounding boxes first.
+    fn quick_clear(&self, pose: Pose, margin_m: f64) -> bool {
+        let (s, c) = pose.heading.sin_cos();
+        let center = [
+            pose.x + self.center_offset * c,
+            pose.y + self.center_offset * s,
+        ];
+        self.bodies.iter().zip(&self.boxes).all(|(body, aabb)| {
+            self.box_gap(center, [c, s], aabb) >= margin_m
+                || self
+                    .body_clearance((body, aabb), center, pose.heading, [c, s], margin_m)
+                    .is_some()
+        })
     }
 
     /// At the rear-axle pose `pose`, where the footprint has moved at most
@@ -215,9 +272,10 @@ impl<'a> Clearance<'a> {
             pose.y + self.center_offset * s,
         ];
         let mut least = f64::INFINITY;
-        for (body, u) in self.bodies.iter().zip(until.iter_mut()) {
+        for ((body, aabb), u) in self.bodies.iter().zip(&self.boxes).zip(until.iter_mut()) {
             if *u < wanted {
-                let d = self.body_clearance(body, center, pose.heading, [c, s], margin_m)?;
+                let d =
+                    self.body_clearance((body, aabb), center, pose.heading, [c, s], margin_m)?;
                 *u = odometer + d - margin_m - SKIP_SLACK_M;
             }
             least = least.min(*u);
@@ -246,6 +304,24 @@ impl<'a> Clearance<'a> {
         // A path of no move has no sample.
         if !segments.iter().any(|s| s.length_m > 1e-3) {
             return Some(None);
+        }
+        // A path that fails mostly goes on into the body it meets: the end
+        // of each segment and every COARSE_SAMPLES-th sample first.
+        let mut pose = start;
+        for seg in segments.iter().filter(|s| s.length_m > 1e-3) {
+            let len = seg.length_m;
+            let steps = (len / SAMPLE_STEP_M).ceil().max(1.0) as usize;
+            let end = drive(pose, seg.gear * len, seg.curvature);
+            if !self.quick_clear(end, margin_m) {
+                return None;
+            }
+            for j in (COARSE_SAMPLES..steps).step_by(COARSE_SAMPLES) {
+                let d = (j as f64 * SAMPLE_STEP_M).min(len);
+                if !self.quick_clear(drive(pose, seg.gear * d, seg.curvature), margin_m) {
+                    return None;
+                }
+            }
+            pose = end;
         }
         let mut until = vec![f64::NEG_INFINITY; self.bodies.len()];
         let mut horizon = self.refresh(start, margin_m, 0.0, 0.0, &mut until)?;
