@@ -124,6 +124,10 @@ pub struct ParkingController {
     slot: ParkingSlot,
     center_offset: f64,
     half_size: [f64; 2],
+    /// What the last plan that failed was asked: the pose, the margin
+    /// inside the goal threshold and the static bodies (indices in the
+    /// world). The same question has the same answer.
+    failed: Option<(Pose, f64, Vec<usize>)>,
 }
 
 impl ParkingController {
@@ -148,6 +152,7 @@ impl ParkingController {
             slot: scenario.slot,
             center_offset: vehicle.center_offset_m(),
             half_size: [0.5 * vehicle.length_m, 0.5 * vehicle.width_m],
+            failed: None,
         }
     }
 
@@ -174,17 +179,40 @@ impl ParkingController {
 
     fn plan(&mut self, pose: Pose, world: &World) {
         self.plans += 1;
-        let clear = Clearance::new(world, &self.vehicle);
-        self.static_bodies = clear.len();
         let within = self.goal_threshold_m - BACK_MARGIN_M;
-        match self.planner.plan(pose, &clear, within, self.center_offset) {
+        let bodies: Vec<usize> = world
+            .bodies
+            .iter()
+            .enumerate()
+            .filter(|(_, b)| b.active && !b.moving)
+            .map(|(i, _)| i)
+            .collect();
+        self.static_bodies = bodies.len();
+        let same = |p: &Pose, w: f64, b: &Vec<usize>| {
+            p.x.to_bits() == pose.x.to_bits()
+                && p.y.to_bits() == pose.y.to_bits()
+                && p.heading.to_bits() == pose.heading.to_bits()
+                && w.to_bits() == within.to_bits()
+                && *b == bodies
+        };
+        // A car standing where a plan failed, among the same bodies: the
+        // same search would fail again.
+        let path = if self.failed.as_ref().is_some_and(|(p, w, b)| same(p, *w, b)) {
+            None
+        } else {
+            let clear = Clearance::new(world, &self.vehicle);
+            self.planner.plan(pose, &clear, within, self.center_offset)
+        };
+        match path {
             Some(path) => {
                 self.tracker = Some(PathTracker::new(path));
                 self.stale = false;
+                self.failed = None;
             }
             None => {
                 self.stale = true;
                 self.wait = RETRY_TICKS;
+                self.failed = Some((pose, within, bodies));
             }
         }
     }
