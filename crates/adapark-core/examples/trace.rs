@@ -1,7 +1,8 @@
 //! Prints the trace of one episode.
 //!
 //! `cargo run --release -p adapark-core --example trace -- SCENARIO VEHICLE VARIANT [forward|reverse] [ETA]`
-//! (SCENARIO: an embedded name, a JSON path, or `random-SEED` for a generated one)
+//! (SCENARIO: an embedded name, a JSON path, or `random-SEED` for a generated one;
+//! `GENERATOR` a GeneratorConfig JSON for the generated ones)
 
 use std::sync::Arc;
 
@@ -14,13 +15,19 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let name = args.get(1).map(String::as_str).unwrap_or("paper-static");
     // `random-SEED` is the generated scenario of that seed.
+    let vehicle = preset(args.get(2).map(String::as_str).unwrap_or("i20")).expect("vehicle");
+    // GENERATOR: a GeneratorConfig JSON for `random-SEED` (default: the
+    // defaults); a bounded slot is sized for this vehicle.
+    let generator: GeneratorConfig = match std::env::var("GENERATOR") {
+        Ok(text) => serde_json::from_str(&text).expect("GENERATOR is a GeneratorConfig JSON"),
+        Err(_) => GeneratorConfig::default(),
+    };
     let scenario = Arc::new(match name.strip_prefix("random-").map(str::parse::<u64>) {
-        Some(Ok(seed)) => GeneratorConfig::default()
-            .generate(seed)
+        Some(Ok(seed)) => generator
+            .generate_for(seed, vehicle.length_m)
             .expect("generated scenario"),
         _ => load(name).expect("scenario"),
     });
-    let vehicle = preset(args.get(2).map(String::as_str).unwrap_or("i20")).expect("vehicle");
     let variant = match args.get(3).map(String::as_str).unwrap_or("adaptive") {
         "static" => PlannerVariant::Static,
         "dimension-aware" => PlannerVariant::DimensionAware,
