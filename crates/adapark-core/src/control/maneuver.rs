@@ -57,6 +57,9 @@ pub const RADIUS_FACTORS: [(f64, f64); 7] = [
 /// Straight runs back tried when no entry is found from the current pose,
 /// metres.
 pub const BACKUP_M: [f64; 4] = [1.5, 3.0, 5.0, 7.5];
+/// Straight runs on in the gear of travel tried before a finish back into
+/// the slot when no entry fits, metres.
+pub const PULL_FORWARD_M: [f64; 6] = [1.0, 2.0, 3.0, 4.5, 6.0, 8.0];
 /// Straight run at the end of an entry, metres (the tracker settles on it).
 pub const FINAL_STRAIGHT_M: f64 = 0.6;
 /// Straight run at the end of an S with no station given, metres.
@@ -754,6 +757,35 @@ impl ManeuverPlanner {
         if let Some(p) = self.finish(start, clear) {
             if self.parks(&p) && within(&p) {
                 return Some(p);
+            }
+        }
+        // Past the slot's start with no room to descend: on in the gear of
+        // travel, alongside what bounds the slot ahead, then the finish back
+        // into it (the classic reverse-in between parked cars).
+        let against_near = |path: &Path| {
+            path.moves
+                .iter()
+                .filter(|m| m.gear != self.travel_gear)
+                .all(|m| m.samples.iter().all(|s| near(s.pose)))
+        };
+        for ahead in PULL_FORWARD_M {
+            let pull = Path::from_segments(
+                start,
+                &[Segment {
+                    gear: self.travel_gear,
+                    curvature: 0.0,
+                    length_m: ahead,
+                }],
+            );
+            if !clear.path_clear(&pull, self.margin_m()) {
+                break;
+            }
+            let Some(from) = pull.end() else { continue };
+            if let Some(p) = self.finish(from, clear) {
+                let p = pull.chain(p);
+                if self.parks(&p) && against_near(&p) {
+                    return Some(p);
+                }
             }
         }
         for back in BACKUP_M {
