@@ -60,6 +60,27 @@ pub const BACKUP_M: [f64; 4] = [1.5, 3.0, 5.0, 7.5];
 /// Straight runs on in the gear of travel tried before a finish back into
 /// the slot when no entry fits, metres.
 pub const PULL_FORWARD_M: [f64; 6] = [1.0, 2.0, 3.0, 4.5, 6.0, 8.0];
+/// Radius of the arcs of the tight-slot manoeuvre, as a multiple of the
+/// smallest turning radius (a little above it leaves the tracker some
+/// steering in hand).
+pub const TIGHT_RADIUS_FACTOR: f64 = 1.05;
+/// Headings from the slot's at which the first move of the tight-slot
+/// manoeuvre counter-steers, degrees: from 6° in steps of 3°.
+const TIGHT_SWITCH_DEG: (f64, f64, usize) = (6.0, 3.0, 19);
+/// Straights at the switch heading of the tight-slot manoeuvre's first
+/// move, metres (the wheels turn from lock to lock on them; a longer one
+/// goes deeper).
+const TIGHT_STRAIGHTS_M: [f64; 3] = [MIDDLE_STRAIGHT_M, 1.0, 1.6];
+/// Most moves of the tight-slot manoeuvre after the first (the shuffles at
+/// full lock in the slot).
+pub const MAX_TIGHT_MOVES: usize = 8;
+/// Shortest shuffle of the tight-slot manoeuvre, metres: a car that can
+/// move less either way is stuck.
+const MIN_TIGHT_MOVE_M: f64 = 0.05;
+/// Margin inside the slot's kerb-side and road-side edges that the end of
+/// a tight-slot manoeuvre keeps, metres (the controller's own alignment
+/// test asks 0.02 m; the rest is for tracking).
+const TIGHT_SIDE_MARGIN_M: f64 = 0.05;
 /// Straight run at the end of an entry, metres (the tracker settles on it).
 pub const FINAL_STRAIGHT_M: f64 = 0.6;
 /// Straight run at the end of an S with no station given, metres.
@@ -805,7 +826,237 @@ impl ManeuverPlanner {
                 return Some(backup.chain(p));
             }
         }
-        None
+        // A slot too short for S-moves: the multi-move manoeuvre of tight
+        // spots, from here or after a pull forward.
+        self.tight_from(start, clear, &against_near)
+    }
+
+    /// The tight-slot manoeuvre ([`tight`](Self::tight)) from `start` or
+    /// after a straight run on in the gear of travel ([`PULL_FORWARD_M`]),
+    /// with the fewest gear changes (then the shortest); its moves against
+    /// the gear of travel must pass `ok`.
+    fn tight_from(&self, start: Pose, clear: &Clearance, ok: &dyn Fn(&Path) -> bool) -> Option<Path> {
+        let mut best: Option<Path> = None;
+        let mut consider = |p: Path| {
+            if ok(&p)
+                && best.as_ref().is_none_or(|b| {
+                    (p.gear_changes(), p.length_m()) < (b.gear_changes(), b.length_m())
+                })
+            {
+                best = Some(p);
+            }
+        };
+        if let Some(p) = self.tight(start, clear) {
+            consider(p);
+        }
+        for ahead in PULL_FORWARD_M {
+            let pull = [Segment {
+                gear: self.travel_gear,
+                curvature: 0.0,
+                length_m: ahead,
+            }];
+            let Some(Some(from)) = clear.segments_clear(start, &pull, self.margin_m()) else {
+                break;
+            };
+            if let Some(p) = self.tight(from, clear) {
+                consider(Path::from_segments(start, &pull).chain(p));
+            }
+        }
+        best
+    }
+
+    /// The longest run from `start` in `gear` at `curvature`, at most
+    /// `cap_m` metres, whose samples (as [`Path::from_segments`] makes
+    /// them) all keep `margin_m` from every body, metres.
+    fn free_run(
+        clear: &Clearance,
+        start: Pose,
+        gear: f64,
+        curvature: f64,
+        cap_m: f64,
+        margin_m: f64,
+    ) -> f64 {
+        let steps = (cap_m / SAMPLE_STEP_M).ceil().max(0.0) as usize;
+        let mut free = 0.0;
+        for k in 1..=steps {
+            let d = (k as f64 * SAMPLE_STEP_M).min(cap_m);
+            if !clear.quick_clear(drive(start, gear * d, curvature), margin_m) {
+                break;
+            }
+            free = d;
+        }
+        free
+    }
+
+    /// From `pose`, moves at full lock ([`TIGHT_RADIUS_FACTOR`]) that turn
+    /// the car parallel to the slot, the first in `gear`, then alternating,
+    /// each as long as is free and ending where the heading is the goal's,
+    /// at most [`MAX_TIGHT_MOVES`]; the segments to append and the end.
+    fn settle(&self, pose: Pose, gear: f64, clear: &Clearance) -> Option<(Vec<Segment>, Pose)> {
+        let k = 1.0 / (TIGHT_RADIUS_FACTOR * self.r_min_m);
+        let margin = self.margin_m();
+        let mut segments = Vec::new();
+        let mut pose = pose;
+        let mut gear = gear;
+        let mut stuck = 0;
+        for _ in 0..MAX_TIGHT_MOVES {
+            let e = wrap_angle(pose.heading - self.goal.heading);
+            if e.abs() < 1e-9 {
+                return Some((segments, pose));
+            }
+            // dθ = gear κ ds: turn the heading error away.
+            let curvature = -e.signum() * k * gear;
+            let cap = e.abs() / k;
+            let run = Self::free_run(clear, pose, gear, curvature, cap, margin);
+            if run < MIN_TIGHT_MOVE_M {
+                stuck += 1;
+                if stuck == 2 {
+                    return None;
+                }
+            } else {
+                stuck = 0;
+                let seg = Segment {
+                    gear,
+                    curvature,
+                    length_m: run,
+                };
+                pose = drive(pose, gear * run, curvature);
+                if run >= cap {
+                    pose.heading = self.goal.heading;
+                }
+                segments.push(seg);
+            }
+            gear = -gear;
+        }
+        (wrap_angle(pose.heading - self.goal.heading).abs() < 1e-9).then_some((segments, pose))
+    }
+
+    /// True when the car parallel to the slot with its rear axle at `pose`
+    /// is inside the slot, [`TIGHT_SIDE_MARGIN_M`] from its sides.
+    fn inside(&self, pose: Pose) -> bool {
+        let dir = self.goal.heading.cos();
+        let (front, back) = (pose.x + dir * self.front_m(), pose.x - dir * self.back_m());
+        let (lo, hi) = (front.min(back), front.max(back));
+        let (kerb, top) = (self.slot.kerb_y_m, self.slot.kerb_y_m + self.slot.depth_m);
+        let (ylo, yhi) = (kerb.min(top), kerb.max(top));
+        let m = TIGHT_SIDE_MARGIN_M;
+        lo >= self.slot.x_min_m + m
+            && hi <= self.slot.x_max_m - m
+            && pose.y - self.half_width_m >= ylo + m
+            && pose.y + self.half_width_m <= yhi - m
+    }
+
+    /// The multi-move manoeuvre of a tight slot from the parallel pose
+    /// `start` beside it: against the gear of travel at full lock with the
+    /// leading end towards the kerb, to a switch heading, straight on and
+    /// counter-steered at full lock as far as is free; then short moves at
+    /// full lock either way in the slot until parallel ([`settle`]); then
+    /// straight towards the goal's station as far as is free. Of the switch
+    /// headings and straights tried, the end nearest the goal line with
+    /// the fewest gear changes. From a pose already in the slot (a
+    /// correction) the settling alone.
+    ///
+    /// [`settle`]: Self::settle
+    fn tight(&self, start: Pose, clear: &Clearance) -> Option<Path> {
+        let k = 1.0 / (TIGHT_RADIUS_FACTOR * self.r_min_m);
+        let margin = self.margin_m();
+        let g1 = -self.travel_gear;
+        let up = (self.goal.center_y - self.slot.kerb_y_m).signum();
+        let e0 = wrap_angle(start.heading - self.goal.heading);
+        // Moving towards −x, turning left (the heading growing) takes the
+        // car towards −y: towards the kerb when the kerb is below.
+        let kappa1 = up * k * g1;
+        let mut best: Option<(usize, f64, Vec<Segment>)> = None;
+        let mut finish = |mut segments: Vec<Segment>, end: Pose| {
+            // Straight on towards the goal's station.
+            let dx = self.goal.axle_x - end.x;
+            let gear = (dx * self.goal.heading.cos()).signum();
+            let run = Self::free_run(clear, end, gear, 0.0, dx.abs(), margin);
+            let end = if run > 1e-3 {
+                segments.push(Segment {
+                    gear,
+                    curvature: 0.0,
+                    length_m: run,
+                });
+                drive(end, gear * run, 0.0)
+            } else {
+                end
+            };
+            if !self.inside(end) {
+                return;
+            }
+            let changes = segments
+                .windows(2)
+                .filter(|w| w[0].gear != w[1].gear && w[1].length_m > 1e-3)
+                .count();
+            let miss = (end.y - self.goal.center_y).abs() + 0.1 * (end.x - self.goal.axle_x).abs();
+            if best
+                .as_ref()
+                .is_none_or(|b| (changes, miss) < (b.0, b.1))
+            {
+                best = Some((changes, miss, segments));
+            }
+        };
+        // Already in the slot: the settling alone.
+        if self.in_slot(start) {
+            for gear in [g1, -g1] {
+                if let Some((segments, end)) = self.settle(start, gear, clear) {
+                    finish(segments, end);
+                }
+            }
+        }
+        let (deg0, step, n) = TIGHT_SWITCH_DEG;
+        for i in 0..n {
+            let theta = (deg0 + step * i as f64).to_radians();
+            let l1 = (theta - up * e0) / k;
+            if l1 <= SAMPLE_STEP_M {
+                continue;
+            }
+            if Self::free_run(clear, start, g1, kappa1, l1, margin) < l1 {
+                continue;
+            }
+            let p1 = drive(start, g1 * l1, kappa1);
+            for straight in TIGHT_STRAIGHTS_M {
+                if Self::free_run(clear, p1, g1, 0.0, straight, margin) < straight {
+                    break;
+                }
+                let p2 = drive(p1, g1 * straight, 0.0);
+                let Some((rest, end)) = self.settle(p2, g1, clear) else {
+                    continue;
+                };
+                let mut segments = vec![
+                    Segment {
+                        gear: g1,
+                        curvature: kappa1,
+                        length_m: l1,
+                    },
+                    Segment {
+                        gear: g1,
+                        curvature: 0.0,
+                        length_m: straight,
+                    },
+                ];
+                segments.extend(rest);
+                finish(segments, end);
+            }
+        }
+        let (_, _, segments) = best?;
+        // The whole plan once more, as the tracker will read it.
+        clear.segments_clear(start, &segments, margin)?;
+        let path = Path::from_segments(start, &segments);
+        self.parks(&path).then_some(path)
+    }
+
+    /// True when the body centre of the car at `pose` lies in the slot.
+    fn in_slot(&self, pose: Pose) -> bool {
+        let off = 0.5 * (self.front_m() - self.back_m());
+        let (s, c) = pose.heading.sin_cos();
+        let (x, y) = (pose.x + off * c, pose.y + off * s);
+        let (kerb, top) = (self.slot.kerb_y_m, self.slot.kerb_y_m + self.slot.depth_m);
+        x >= self.slot.x_min_m
+            && x <= self.slot.x_max_m
+            && y >= kerb.min(top)
+            && y <= kerb.max(top)
     }
 
     /// True when the path ends parked: heading along the slot and the
