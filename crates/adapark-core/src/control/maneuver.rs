@@ -63,14 +63,13 @@ pub const PULL_FORWARD_M: [f64; 6] = [1.0, 2.0, 3.0, 4.5, 6.0, 8.0];
 /// Radius of the arcs of the tight-slot manoeuvre, as a multiple of the
 /// smallest turning radius (a little above it leaves the tracker some
 /// steering in hand).
-pub const TIGHT_RADIUS_FACTOR: f64 = 1.05;
+pub const TIGHT_RADIUS_FACTOR: f64 = 1.15;
+/// Length given up at the end of a tight-slot move that a body cuts
+/// short, metres (the tracker stops a little late or off the plan).
+pub const TIGHT_SLACK_M: f64 = 0.1;
 /// Headings from the slot's at which the first move of the tight-slot
 /// manoeuvre counter-steers, degrees: from 6° in steps of 3°.
 const TIGHT_SWITCH_DEG: (f64, f64, usize) = (6.0, 3.0, 19);
-/// Straights at the switch heading of the tight-slot manoeuvre's first
-/// move, metres (the wheels turn from lock to lock on them; a longer one
-/// goes deeper).
-const TIGHT_STRAIGHTS_M: [f64; 3] = [MIDDLE_STRAIGHT_M, 1.0, 1.6];
 /// Most moves of the tight-slot manoeuvre after the first (the shuffles at
 /// full lock in the slot).
 pub const MAX_TIGHT_MOVES: usize = 8;
@@ -835,7 +834,12 @@ impl ManeuverPlanner {
     /// after a straight run on in the gear of travel ([`PULL_FORWARD_M`]),
     /// with the fewest gear changes (then the shortest); its moves against
     /// the gear of travel must pass `ok`.
-    fn tight_from(&self, start: Pose, clear: &Clearance, ok: &dyn Fn(&Path) -> bool) -> Option<Path> {
+    fn tight_from(
+        &self,
+        start: Pose,
+        clear: &Clearance,
+        ok: &dyn Fn(&Path) -> bool,
+    ) -> Option<Path> {
         let mut best: Option<Path> = None;
         let mut consider = |p: Path| {
             if ok(&p)
@@ -907,7 +911,12 @@ impl ManeuverPlanner {
             // dθ = gear κ ds: turn the heading error away.
             let curvature = -e.signum() * k * gear;
             let cap = e.abs() / k;
-            let run = Self::free_run(clear, pose, gear, curvature, cap, margin);
+            let free = Self::free_run(clear, pose, gear, curvature, cap, margin);
+            let run = if free >= cap {
+                cap
+            } else {
+                (free - TIGHT_SLACK_M).max(0.0)
+            };
             if run < MIN_TIGHT_MOVE_M {
                 stuck += 1;
                 if stuck == 2 {
@@ -990,10 +999,7 @@ impl ManeuverPlanner {
                 .filter(|w| w[0].gear != w[1].gear && w[1].length_m > 1e-3)
                 .count();
             let miss = (end.y - self.goal.center_y).abs() + 0.1 * (end.x - self.goal.axle_x).abs();
-            if best
-                .as_ref()
-                .is_none_or(|b| (changes, miss) < (b.0, b.1))
-            {
+            if best.as_ref().is_none_or(|b| (changes, miss) < (b.0, b.1)) {
                 best = Some((changes, miss, segments));
             }
         };
@@ -1016,10 +1022,20 @@ impl ManeuverPlanner {
                 continue;
             }
             let p1 = drive(start, g1 * l1, kappa1);
-            for straight in TIGHT_STRAIGHTS_M {
-                if Self::free_run(clear, p1, g1, 0.0, straight, margin) < straight {
-                    break;
-                }
+            // The straight after which the counter-steer, unhindered,
+            // lands on the goal line; or as much of it as is free.
+            let r = 1.0 / k;
+            let (sn, cs) = theta.sin_cos();
+            let want = (up * (p1.y - self.goal.center_y) - r * (1.0 - cs)) / sn;
+            let want = want.clamp(MIDDLE_STRAIGHT_M, 2.0 * self.r_min_m);
+            let free = Self::free_run(clear, p1, g1, 0.0, want, margin);
+            let mut straights = vec![];
+            if free >= want {
+                straights.push(want);
+            } else if free - TIGHT_SLACK_M >= MIDDLE_STRAIGHT_M {
+                straights.push(free - TIGHT_SLACK_M);
+            }
+            for straight in straights {
                 let p2 = drive(p1, g1 * straight, 0.0);
                 let Some((rest, end)) = self.settle(p2, g1, clear) else {
                     continue;
@@ -1053,10 +1069,7 @@ impl ManeuverPlanner {
         let (s, c) = pose.heading.sin_cos();
         let (x, y) = (pose.x + off * c, pose.y + off * s);
         let (kerb, top) = (self.slot.kerb_y_m, self.slot.kerb_y_m + self.slot.depth_m);
-        x >= self.slot.x_min_m
-            && x <= self.slot.x_max_m
-            && y >= kerb.min(top)
-            && y <= kerb.max(top)
+        x >= self.slot.x_min_m && x <= self.slot.x_max_m && y >= kerb.min(top) && y <= kerb.max(top)
     }
 
     /// True when the path ends parked: heading along the slot and the
