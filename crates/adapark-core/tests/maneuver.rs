@@ -23,6 +23,8 @@ struct Case {
     reverse: bool,
     /// A parked car's length behind the slot (0: none).
     behind: f64,
+    /// A parked car's length ahead of the slot (0: none).
+    ahead: f64,
 }
 
 fn case() -> impl Strategy<Value = Case> {
@@ -33,16 +35,20 @@ fn case() -> impl Strategy<Value = Case> {
         (2.6..12.0f64, 7.8..10.0f64, -0.3..0.3f64),
         any::<bool>(),
         prop_oneof![Just(0.0), 3.5..5.0f64],
+        prop_oneof![Just(0.0), 3.5..5.0f64],
     )
-        .prop_map(|(length, width, share, start, reverse, behind)| Case {
-            length,
-            width,
-            // From L + 1 m to 2 L.
-            slot_length: length + 1.0 + share * (length - 1.0),
-            start,
-            reverse,
-            behind,
-        })
+        .prop_map(
+            |(length, width, share, start, reverse, behind, ahead)| Case {
+                length,
+                width,
+                // From L + 1 m to 2 L.
+                slot_length: length + 1.0 + share * (length - 1.0),
+                start,
+                reverse,
+                behind,
+                ahead,
+            },
+        )
 }
 
 proptest! {
@@ -55,6 +61,10 @@ proptest! {
     #[test]
     fn a_plan_never_brings_the_footprint_into_a_body(c in case()) {
         let mut sc = embedded("empty").unwrap();
+        if c.ahead > 0.0 {
+            // Room on the road for the car ahead.
+            sc.slot.x_max_m -= 5.0;
+        }
         sc.slot.x_min_m = sc.slot.x_max_m - c.slot_length;
         if c.behind > 0.0 {
             sc.obstacles.push(Obstacle {
@@ -62,6 +72,19 @@ proptest! {
                 shape: ShapeSpec::Box {
                     center: [sc.slot.x_min_m - 0.5 * c.behind, sc.slot.kerb_y_m + 1.1],
                     size: [c.behind, 1.8],
+                    angle_rad: 0.0,
+                },
+                appear: Default::default(),
+                motion: None,
+            });
+        }
+        if c.ahead > 0.0 {
+            // A bounded slot: the road runs on past the car ahead.
+            sc.obstacles.push(Obstacle {
+                name: "parked car ahead".into(),
+                shape: ShapeSpec::Box {
+                    center: [sc.slot.x_max_m + 0.5 * c.ahead, sc.slot.kerb_y_m + 1.1],
+                    size: [c.ahead, 1.8],
                     angle_rad: 0.0,
                 },
                 appear: Default::default(),
@@ -97,9 +120,20 @@ proptest! {
                     prop_assert!(!touches(s.pose), "{:?} at {:?}", c, s.pose);
                 }
             }
-            // Every plan ends on the goal line along the slot.
+            // Every plan ends parked: along the slot, the footprint inside
+            // it (on the goal line but for the tight-slot manoeuvre).
             let end = path.end().unwrap();
-            prop_assert!((end.y - goal.center_y).abs() < 1e-3, "{:?} {:?}", c, end);
+            let e = (end.heading - goal.heading).sin().abs();
+            prop_assert!(e < 1e-3, "{:?} {:?}", c, end);
+            let cx = end.x + off * end.heading.cos();
+            let s = &sc.slot;
+            prop_assert!(cx - 0.5 * v.length_m >= s.x_min_m - 1e-9, "{:?} {:?}", c, end);
+            prop_assert!(cx + 0.5 * v.length_m <= s.x_max_m + 1e-9, "{:?} {:?}", c, end);
+            prop_assert!(end.y - 0.5 * v.width_m >= s.kerb_y_m - 1e-9, "{:?} {:?}", c, end);
+            prop_assert!(
+                end.y + 0.5 * v.width_m <= s.kerb_y_m + s.depth_m + 1e-9,
+                "{:?} {:?}", c, end
+            );
         }
     }
 
