@@ -23,6 +23,15 @@
 //! goal or too steep), the car first backs up along its heading
 //! ([`BACKUP_M`]) and plans from there.
 //!
+//! When nothing else is free, the manoeuvre of tiny spots
+//! ([`ManeuverPlanner::tight`], after Vorobieva et al. 2013): against the
+//! gear of travel at full lock ([`TIGHT_RADIUS_FACTOR`]) to a switch
+//! heading, a straight sized to land on the goal line, the counter-steer as
+//! far as is free; then moves at full lock either way in the slot, each as
+//! long as is free and capped where the car is parallel; then straight
+//! towards the goal's station. It may end parallel off the goal line, inside
+//! the slot.
+//!
 //! Moving obstacles are left out of the check: they are the avoidance
 //! controller's (the decision module hands over when one comes near).
 
