@@ -23,6 +23,10 @@
 //! goal or too steep), the car first backs up along its heading
 //! ([`BACKUP_M`]) and plans from there.
 //!
+//! Every candidate must also be executable: the caller's predicate (the
+//! parking controller's [`ModeGuard`](super::sensing::ModeGuard): the
+//! decision module leaves it in charge along the whole path).
+//!
 //! Moving obstacles are left out of the check: they are the avoidance
 //! controller's (the decision module hands over when one comes near).
 
@@ -470,38 +474,23 @@ impl ManeuverPlanner {
     }
 
     /// A collision-free manoeuvre from the rear-axle pose `start` to the
-    /// goal, or `None` when none of the candidates is free. A first move
-    /// against the gear of travel must keep the body centre within
-    /// `back_within_m` metres of the goal's (beyond the decision module's
-    /// goal threshold avoidance would turn it round); `center_offset_m` is
-    /// the body centre's distance ahead of the rear axle.
+    /// goal, or `None` when none of the candidates is free. Every candidate
+    /// must also pass `executable` (the parking controller asks that the
+    /// decision module leave it in charge along the whole path: beyond the
+    /// goal threshold avoidance would take over and turn it round).
     pub fn plan(
         &self,
         start: Pose,
         clear: &Clearance,
-        back_within_m: f64,
-        center_offset_m: f64,
+        executable: &impl Fn(&Path) -> bool,
     ) -> Option<Path> {
-        if let Some(p) = self.entry(start, clear) {
+        if let Some(p) = self.entry(start, clear, executable) {
             return Some(p);
         }
-        let within = |path: &Path| {
-            path.moves.first().is_none_or(|m| {
-                m.gear == self.travel_gear
-                    || m.samples.iter().all(|s| {
-                        let (sn, cs) = s.pose.heading.sin_cos();
-                        let c = [
-                            s.pose.x + center_offset_m * cs,
-                            s.pose.y + center_offset_m * sn,
-                        ];
-                        (c[0] - self.goal.center_x).hypot(c[1] - self.goal.center_y) < back_within_m
-                    })
-            })
-        };
         // Alongside the slot or past its start: into it against the gear of
         // travel (the classic reverse-in, going forward).
         if let Some(p) = self.finish(start, clear) {
-            if self.parks(&p) && within(&p) {
+            if self.parks(&p) && executable(&p) {
                 return Some(p);
             }
         }
@@ -514,11 +503,11 @@ impl ManeuverPlanner {
                     length_m: back,
                 }],
             );
-            if !within(&backup) || !clear.path_clear(&backup, self.margin_m()) {
+            if !clear.path_clear(&backup, self.margin_m()) || !executable(&backup) {
                 break;
             }
             let Some(from) = backup.end() else { continue };
-            if let Some(p) = self.entry(from, clear) {
+            if let Some(p) = self.entry(from, clear, executable) {
                 return Some(backup.chain(p));
             }
         }
@@ -560,7 +549,12 @@ impl ManeuverPlanner {
     }
 
     /// The entry from `start` in the gear of travel, and its finish.
-    fn entry(&self, start: Pose, clear: &Clearance) -> Option<Path> {
+    fn entry(
+        &self,
+        start: Pose,
+        clear: &Clearance,
+        executable: &impl Fn(&Path) -> bool,
+    ) -> Option<Path> {
         let g = self.travel_gear;
         let phi0 = Self::travel(start.heading, g);
         // A finish is costly to look for: at most FINISH_TRIES per entry.
@@ -571,7 +565,7 @@ impl ManeuverPlanner {
             let candidates = s_curves(start.x, start.y, phi0, line, Some(self.goal.axle_x), r);
             for s in candidates.iter().take(CHECKS_PER_RADIUS) {
                 let path = Path::from_segments(start, &Self::segments(s, g));
-                if !clear.path_clear(&path, self.margin_m()) {
+                if !clear.path_clear(&path, self.margin_m()) || !executable(&path) {
                     continue;
                 }
                 if (line - self.goal.center_y).abs() < 1e-9 {
@@ -583,7 +577,9 @@ impl ManeuverPlanner {
                 }
                 finishes += 1;
                 if let Some(finish) = self.finish(end, clear) {
-                    return Some(path.chain(finish));
+                    if executable(&finish) {
+                        return Some(path.chain(finish));
+                    }
                 }
                 // Another S of this radius ends in the same place.
                 break;

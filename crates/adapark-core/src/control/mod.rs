@@ -8,6 +8,7 @@ mod maneuver;
 mod parking;
 mod path;
 mod planner;
+mod sensing;
 
 pub use avoidance::{distance_variable, rule_consequent, AvoidanceController};
 pub use decision::{decide, Mode};
@@ -27,3 +28,4 @@ pub use path::{
 pub use planner::{
     Adaptation, Planner, PlannerConfig, PlannerOutput, PlannerVariant, UpdatePolicy, DEFAULT_ETA,
 };
+pub use sensing::{ModeGuard, SensorModel, GUARD_GOAL_MARGIN_M, GUARD_MARGIN_M, GUARD_STRIDE};

@@ -14,7 +14,9 @@
 //! only planning not at a hand-over).
 
 use super::maneuver::{Clearance, ManeuverPlanner};
-use super::path::{PathTracker, STEER_READY_RAD, TRACK_HEADING_GAIN};
+use super::path::{Path, PathTracker, STEER_READY_RAD, TRACK_HEADING_GAIN};
+use super::sensing::{ModeGuard, SensorModel, GUARD_MARGIN_M};
+use crate::sensors::SensorConfig;
 use crate::vehicle::{wrap_angle, Pose, VehicleSpec};
 use crate::world::{ParkingSlot, Scenario, World};
 
@@ -99,6 +101,13 @@ pub const ON_PLAN_RAD: f64 = 0.1;
 /// again, metres.
 pub const LOST_M: f64 = 0.5;
 
+/// Distance from the last plan's start within which a new plan counts as
+/// made again, metres.
+pub const REPEAT_M: f64 = 0.3;
+/// Most times the margin of the sensor prediction grows for plans made
+/// again from the same place.
+pub const MAX_REPEATS: u32 = 4;
+
 /// The planning parking controller.
 #[derive(Debug, Clone)]
 pub struct ParkingController {
@@ -124,6 +133,10 @@ pub struct ParkingController {
     slot: ParkingSlot,
     center_offset: f64,
     half_size: [f64; 2],
+    sensors: SensorModel,
+    thresholds: [f64; 3],
+    last_start: Option<Pose>,
+    repeats: u32,
 }
 
 impl ParkingController {
@@ -148,7 +161,17 @@ impl ParkingController {
             slot: scenario.slot,
             center_offset: vehicle.center_offset_m(),
             half_size: [0.5 * vehicle.length_m, 0.5 * vehicle.width_m],
+            sensors: SensorModel::new(&SensorConfig::default(), vehicle, reverse),
+            thresholds: [0.0; 3],
+            last_start: None,
+            repeats: 0,
         }
+    }
+
+    /// Plans with the episode's sensor model `config` (noise left out) to
+    /// predict what the decision module will do along a candidate.
+    pub fn set_sensor_model(&mut self, config: &SensorConfig) {
+        self.sensors = SensorModel::new(config, &self.vehicle, self.planner.travel_gear < 0.0);
     }
 
     /// The avoidance controller handed back with the rear axle at `pose`:
@@ -176,15 +199,63 @@ impl ParkingController {
         self.plans += 1;
         let clear = Clearance::new(world, &self.vehicle);
         self.static_bodies = clear.len();
-        let within = self.goal_threshold_m - BACK_MARGIN_M;
-        match self.planner.plan(pose, &clear, within, self.center_offset) {
+        let guard = ModeGuard {
+            model: &self.sensors,
+            world,
+            goal: [self.goal.center_x, self.goal.center_y],
+            goal_threshold_m: self.goal_threshold_m,
+            thresholds: self.thresholds,
+            // A plan made again from where the last one started was turned
+            // round by avoidance: ask more of the sensors.
+            margin_m: GUARD_MARGIN_M * f64::from(1 + 2 * self.repeats.min(MAX_REPEATS)),
+        };
+        let mut res = self
+            .planner
+            .plan(pose, &clear, &|p: &Path| guard.path_parks(p));
+        if res.is_none() && self.repeats == 0 {
+            // None that the decision module leaves alone: one that avoidance
+            // may interrupt on the way in, but with a first move against the
+            // gear of travel kept inside the goal threshold (avoidance would
+            // turn that round tick after tick).
+            let within = self.goal_threshold_m - BACK_MARGIN_M;
+            let (travel, goal) = (self.planner.travel_gear, guard.goal);
+            let sensors = &self.sensors;
+            res = self.planner.plan(pose, &clear, &|p: &Path| {
+                p.moves.first().is_none_or(|m| {
+                    m.gear == travel
+                        || m.samples.iter().all(|s| {
+                            let c = sensors.center(s.pose);
+                            (c[0] - goal[0]).hypot(c[1] - goal[1]) < within
+                        })
+                })
+            });
+        }
+        match res {
             Some(path) => {
                 self.tracker = Some(PathTracker::new(path));
                 self.stale = false;
+                let again = self.last_start.is_some_and(|p| {
+                    (p.x - pose.x).hypot(p.y - pose.y) <= REPEAT_M
+                        && wrap_angle(p.heading - pose.heading).abs() <= ON_PLAN_RAD
+                });
+                self.repeats = if again { self.repeats + 1 } else { 0 };
+                self.last_start = Some(pose);
             }
             None => {
                 self.stale = true;
                 self.wait = RETRY_TICKS;
+                // The plan kept is no use when the car has left it or a
+                // body stands across the rest of it.
+                let lost = self.tracker.as_ref().is_some_and(|t| {
+                    let off = t
+                        .remaining_samples()
+                        .map(|s| (s.pose.x - pose.x).hypot(s.pose.y - pose.y))
+                        .fold(f64::INFINITY, f64::min);
+                    off > LOST_M || !clear.samples_clear(t.remaining_samples(), 0.0)
+                });
+                if lost {
+                    self.tracker = None;
+                }
             }
         }
     }
@@ -229,6 +300,7 @@ impl ParkingController {
         steer_rad: f64,
         world: &World,
         goal_threshold_m: f64,
+        thresholds: [f64; 3],
     ) -> ParkingCommand {
         let (sn, cs) = pose.heading.sin_cos();
         let g = (pose.x + self.center_offset * cs - self.goal.center_x)
@@ -239,6 +311,7 @@ impl ParkingController {
         }
         self.exposed = exposed;
         self.goal_threshold_m = goal_threshold_m;
+        self.thresholds = thresholds;
         if self.stale {
             if self.wait == 0 {
                 self.plan(pose, world);

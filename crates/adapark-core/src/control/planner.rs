@@ -250,7 +250,7 @@ impl Planner {
         self.last_mode = mode;
         let park = self
             .parking
-            .command(pose, steer_rad, world, self.goal_threshold_m);
+            .command(pose, steer_rad, world, self.goal_threshold_m, thresholds);
         if self.config.variant == PlannerVariant::Adaptive
             && (self.config.update_policy == UpdatePolicy::EveryTick || mode == Mode::Avoiding)
         {

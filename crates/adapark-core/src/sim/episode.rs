@@ -170,7 +170,8 @@ impl Episode {
             y: scenario.start.y_m - off * heading.sin(),
             heading,
         };
-        let planner = Planner::new(config.planner.clone(), &scenario, &vehicle, config.reverse);
+        let mut planner = Planner::new(config.planner.clone(), &scenario, &vehicle, config.reverse);
+        planner.parking.set_sensor_model(&config.sensors);
         let sensors = UltrasonicArray::new(config.sensors.clone(), &vehicle);
         let footprint = Cuboid::new(Vector::new(0.5 * vehicle.length_m, 0.5 * vehicle.width_m));
         let max_obstacle_speed = scenario
