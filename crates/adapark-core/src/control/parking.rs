@@ -11,7 +11,15 @@
 //! ([`PathTracker`]), stopping at the end of each move and turning the
 //! wheels for the next one at a standstill. When no plan is free it drives
 //! on along its heading and tries again every [`RETRY_TICKS`] ticks (the
-//! only planning not at a hand-over).
+//! only planning not at a hand-over); a plan kept from before is tracked on
+//! only while the car is still on it and the rest of it is free.
+//!
+//! A plan is only of use where the decision module lets this controller
+//! drive: candidates are checked with [`ModeGuard`], which reads the
+//! episode's sensor model noise-free along them beyond the goal threshold.
+//! A plan made again from where the last one started (avoidance turned it
+//! round) asks a larger sensor margin, and the fallback that avoidance may
+//! interrupt is not used for it.
 
 use super::maneuver::{Clearance, ManeuverPlanner};
 use super::path::{Path, PathTracker, STEER_READY_RAD, TRACK_HEADING_GAIN};
@@ -289,11 +297,15 @@ impl ParkingController {
 
     /// The command for a car whose rear axle is at `pose` with the wheels at
     /// `steer_rad` (radians) among the bodies of `world`, with the decision
-    /// module's goal threshold `goal_threshold_m` (metres): beyond it
-    /// avoidance may take over, so a plan's first move against the gear of
-    /// travel must stay [`BACK_MARGIN_M`] inside it (else avoidance would
-    /// turn the car round tick after tick), and a failed plan is tried again
-    /// as soon as the car comes inside.
+    /// module's goal threshold `goal_threshold_m` (metres) and group
+    /// thresholds `thresholds` ([left, front, right], metres): beyond the
+    /// goal threshold avoidance takes over when the front or right group
+    /// reads below its threshold, so a plan must keep them clear there as
+    /// the sensors predict ([`ModeGuard`]; failing that, the plan may be
+    /// interrupted on the way in but a first move against the gear of travel
+    /// stays [`BACK_MARGIN_M`] inside the goal threshold, else avoidance
+    /// would turn the car round tick after tick), and a failed plan is tried
+    /// again as soon as the car comes inside.
     pub fn command(
         &mut self,
         pose: Pose,

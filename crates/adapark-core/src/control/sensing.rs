@@ -125,3 +125,51 @@ impl ModeGuard<'_> {
         path.moves.iter().all(|m| self.samples_park(&m.samples))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use super::*;
+    use crate::world::{embedded, Obstacle, ShapeSpec};
+
+    #[test]
+    fn a_body_ahead_stops_parking_only_beyond_the_goal_threshold() {
+        let mut sc = embedded("empty").unwrap();
+        let v = crate::vehicle::preset("i20").unwrap();
+        let y = sc.lane_y_m;
+        sc.obstacles.push(Obstacle {
+            name: "block".into(),
+            shape: ShapeSpec::Box {
+                center: [10.0, y],
+                size: [1.0, 1.0],
+                angle_rad: 0.0,
+            },
+            appear: Default::default(),
+            motion: None,
+        });
+        let mut world = World::new(Arc::new(sc));
+        world.update(0.0, 0.0);
+        let model = SensorModel::new(&SensorConfig::default(), &v, false);
+        // Rear axle so that the front bumper is 1 m short of the block.
+        let x = 9.5 - 1.0 - (v.length_m - v.rear_overhang_m);
+        let pose = Pose { x, y, heading: 0.0 };
+        let d = model.groups(&world, pose);
+        assert!((d[1] - 1.0).abs() < 0.05, "{d:?}");
+        let c = model.center(pose);
+        let mut guard = ModeGuard {
+            model: &model,
+            world: &world,
+            goal: [c[0] + 20.0, c[1]],
+            goal_threshold_m: 5.0,
+            thresholds: [1.5; 3],
+            margin_m: GUARD_MARGIN_M,
+        };
+        assert!(!guard.pose_parks(pose));
+        guard.thresholds = [0.9; 3];
+        assert!(guard.pose_parks(pose));
+        guard.thresholds = [1.5; 3];
+        guard.goal = [c[0] + 3.0, c[1]];
+        assert!(guard.pose_parks(pose), "inside the goal threshold");
+    }
+}
