@@ -12,7 +12,7 @@
 //! wheels for the next one at a standstill. When no plan is free it drives
 //! on along its heading and tries again every [`RETRY_TICKS`] ticks (the
 //! only planning not at a hand-over); a plan kept from before is tracked on
-//! only while the car is still on it and the rest of it is free.
+//! (see [`DROP_LOST_PLAN`]).
 //!
 //! A plan is only of use where the decision module lets this controller
 //! drive: candidates are checked with [`ModeGuard`], which reads the
@@ -109,6 +109,13 @@ pub const ON_PLAN_RAD: f64 = 0.1;
 /// again, metres.
 pub const LOST_M: f64 = 0.5;
 
+/// Whether a kept plan that is lost (the car off it by more than
+/// [`LOST_M`], or a body across the rest) is dropped when no new plan is
+/// found, the car then holding its heading and stopping at the goal's
+/// station. Off: measured in reverse (docs/rates.md), dropping it turns most
+/// collisions after a detour into timeouts (the car waits at the station
+/// with no plan), up to 44 % of episodes for the large cars.
+pub const DROP_LOST_PLAN: bool = false;
 /// Distance from the last plan's start within which a new plan counts as
 /// made again, metres.
 pub const REPEAT_M: f64 = 0.3;
@@ -261,7 +268,7 @@ impl ParkingController {
                         .fold(f64::INFINITY, f64::min);
                     off > LOST_M || !clear.samples_clear(t.remaining_samples(), 0.0)
                 });
-                if lost {
+                if DROP_LOST_PLAN && lost {
                     self.tracker = None;
                 }
             }
