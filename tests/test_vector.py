@@ -79,8 +79,12 @@ def test_step_returns_and_infos_follow_the_vector_contract():
             assert np.all(infos["outcome"][terminated] > 0)
             steps = infos["metrics"]["steps"][done]
             assert np.all(steps > 0)
+            assert infos["is_success"].dtype == np.bool_
+            assert np.array_equal(infos["_is_success"], done)
+            parked = infos["outcome"] == adapark.OUTCOME_NAMES.index("parked")
+            assert np.array_equal(infos["is_success"], parked & done)
         else:
-            assert "metrics" not in infos
+            assert "metrics" not in infos and "is_success" not in infos
     assert ended >= 6
 
 
@@ -126,6 +130,13 @@ def compare_with_sync(env_id, mode, n, steps, **kwargs):
             # Single envs report metrics when the core ended the episode, not on a
             # TimeLimit truncation; the native env reports them for every ended lane.
             assert np.array_equal(i1["final_info"]["_metrics"], done)
+            # Single envs say is_success at every end the core made; the native env at
+            # every end, the same where both do.
+            if "is_success" in i2["final_info"]:
+                both = i2["final_info"]["_is_success"]
+                assert np.array_equal(
+                    i1["final_info"]["is_success"][both], i2["final_info"]["is_success"][both]
+                )
             if "metrics" in i2["final_info"]:
                 core = i2["final_info"]["_metrics"]
                 np.testing.assert_array_equal(

@@ -32,6 +32,7 @@ from adapark.envs._base import (
 from adapark.envs._infos import grouped_info, lane_mask
 
 _TIMEOUT = OUTCOME_NAMES.index("timeout")
+_PARKED = OUTCOME_NAMES.index("parked")
 
 
 def _autoreset_mode(mode: Any) -> AutoresetMode:
@@ -61,9 +62,10 @@ class NativeVectorEnv(VectorEnv):
       2 collision, 3 timeout, also when ``max_episode_steps`` truncated the episode);
     - ``"episode_seed"`` (uint64, after a reset, masked to the lanes that started an episode): the
       core's seed of the new episode;
-    - ``"metrics"``: the core's episode metrics, only for the lanes whose episode ended at this
-      step (masked); under ``SAME_STEP`` autoreset they are in ``"final_info"``, next to
-      ``"final_obs"``.
+    - ``"metrics"`` and ``"is_success"`` (bool: parked): the core's episode metrics and whether
+      the episode parked, only for the lanes whose episode ended at this step (masked), as a
+      single env's ``info["is_success"]`` reaches a ``SyncVectorEnv``'s infos; under
+      ``SAME_STEP`` autoreset they are in ``"final_info"``, next to ``"final_obs"``.
 
     One vector env serves one thread at a time: a call (``reset``, ``step``, ``render``,
     ``set_vehicle``, ``set_planner``, ``close``) made while another thread is inside one raises
@@ -269,6 +271,9 @@ class NativeVectorEnv(VectorEnv):
                 [self._ended_metrics[i] for i in lane_list], lane_list, self.num_envs
             )
             infos["_metrics"] = lane_mask(lane_list, self.num_envs)
+            success = np.zeros(self.num_envs, dtype=np.bool_)
+            success[lanes] = infos["outcome"][lanes] == _PARKED
+            infos["is_success"], infos["_is_success"] = success, infos["_metrics"].copy()
         return infos
 
     # -- Gymnasium API -----------------------------------------------------------------------
