@@ -32,6 +32,10 @@
 //! towards the goal's station. It may end parallel off the goal line, inside
 //! the slot.
 //!
+//! Every candidate must also be executable: the caller's predicate (the
+//! parking controller's [`ModeGuard`](super::sensing::ModeGuard): the
+//! decision module leaves it in charge along the whole path).
+//!
 //! Moving obstacles are left out of the check: they are the avoidance
 //! controller's (the decision module hands over when one comes near).
 
@@ -751,52 +755,29 @@ impl ManeuverPlanner {
     }
 
     /// A collision-free manoeuvre from the rear-axle pose `start` to the
-    /// goal, or `None` when none of the candidates is free. A first move
-    /// against the gear of travel must keep the body centre within
-    /// `back_within_m` metres of the goal's (beyond the decision module's
-    /// goal threshold avoidance would turn it round); `center_offset_m` is
-    /// the body centre's distance ahead of the rear axle.
+    /// goal, or `None` when none of the candidates is free. Every candidate
+    /// must also pass `executable` (the parking controller asks that the
+    /// decision module leave it in charge along the whole path: beyond the
+    /// goal threshold avoidance would take over and turn it round).
     pub fn plan(
         &self,
         start: Pose,
         clear: &Clearance,
-        back_within_m: f64,
-        center_offset_m: f64,
+        executable: &impl Fn(&Path) -> bool,
     ) -> Option<Path> {
-        if let Some(p) = self.entry(start, clear) {
+        if let Some(p) = self.entry(start, clear, executable) {
             return Some(p);
         }
-        let near = |pose: Pose| {
-            let (sn, cs) = pose.heading.sin_cos();
-            let c = [pose.x + center_offset_m * cs, pose.y + center_offset_m * sn];
-            (c[0] - self.goal.center_x).hypot(c[1] - self.goal.center_y) < back_within_m
-        };
-        // The finish and the back-ups start with a move against the gear of
-        // travel from `start`: of no use unless it is near enough.
-        if !near(start) {
-            return None;
-        }
-        let within = |path: &Path| {
-            path.moves.first().is_none_or(|m| {
-                m.gear == self.travel_gear || m.samples.iter().all(|s| near(s.pose))
-            })
-        };
         // Alongside the slot or past its start: into it against the gear of
         // travel (the classic reverse-in, going forward).
         if let Some(p) = self.finish(start, clear) {
-            if self.parks(&p) && within(&p) {
+            if self.parks(&p) && executable(&p) {
                 return Some(p);
             }
         }
         // Past the slot's start with no room to descend: on in the gear of
         // travel, alongside what bounds the slot ahead, then the finish back
         // into it (the classic reverse-in between parked cars).
-        let against_near = |path: &Path| {
-            path.moves
-                .iter()
-                .filter(|m| m.gear != self.travel_gear)
-                .all(|m| m.samples.iter().all(|s| near(s.pose)))
-        };
         for ahead in PULL_FORWARD_M {
             let pull = Path::from_segments(
                 start,
@@ -812,7 +793,7 @@ impl ManeuverPlanner {
             let Some(from) = pull.end() else { continue };
             if let Some(p) = self.finish(from, clear) {
                 let p = pull.chain(p);
-                if self.parks(&p) && against_near(&p) {
+                if self.parks(&p) && executable(&p) {
                     return Some(p);
                 }
             }
@@ -826,17 +807,17 @@ impl ManeuverPlanner {
                     length_m: back,
                 }],
             );
-            if !within(&backup) || !clear.path_clear(&backup, self.margin_m()) {
+            if !clear.path_clear(&backup, self.margin_m()) || !executable(&backup) {
                 break;
             }
             let Some(from) = backup.end() else { continue };
-            if let Some(p) = self.entry(from, clear) {
+            if let Some(p) = self.entry(from, clear, executable) {
                 return Some(backup.chain(p));
             }
         }
         // A slot too short for S-moves: the multi-move manoeuvre of tight
         // spots, from here or after a pull forward.
-        self.tight_from(start, clear, &against_near)
+        self.tight_from(start, clear, executable)
     }
 
     /// The tight-slot manoeuvre ([`tight`](Self::tight)) from `start` or
@@ -1116,7 +1097,12 @@ impl ManeuverPlanner {
     }
 
     /// The entry from `start` in the gear of travel, and its finish.
-    fn entry(&self, start: Pose, clear: &Clearance) -> Option<Path> {
+    fn entry(
+        &self,
+        start: Pose,
+        clear: &Clearance,
+        executable: &impl Fn(&Path) -> bool,
+    ) -> Option<Path> {
         let g = self.travel_gear;
         let phi0 = Self::travel(start.heading, g);
         // A finish is costly to look for: at most FINISH_TRIES per entry.
@@ -1130,8 +1116,12 @@ impl ManeuverPlanner {
                 let Some(end) = clear.segments_clear(start, &segments, self.margin_m()) else {
                     continue;
                 };
+                let path = Path::from_segments(start, &segments);
+                if !executable(&path) {
+                    continue;
+                };
                 if (line - self.goal.center_y).abs() < 1e-9 {
-                    return Some(Path::from_segments(start, &segments));
+                    return Some(path);
                 }
                 let end = end?;
                 if finishes >= FINISH_TRIES {
@@ -1139,7 +1129,9 @@ impl ManeuverPlanner {
                 }
                 finishes += 1;
                 if let Some(finish) = self.finish(end, clear) {
-                    return Some(Path::from_segments(start, &segments).chain(finish));
+                    if executable(&finish) {
+                        return Some(path.chain(finish));
+                    }
                 }
                 // Another S of this radius ends in the same place.
                 break;

@@ -11,10 +11,20 @@
 //! ([`PathTracker`]), stopping at the end of each move and turning the
 //! wheels for the next one at a standstill. When no plan is free it drives
 //! on along its heading and tries again every [`RETRY_TICKS`] ticks (the
-//! only planning not at a hand-over).
+//! only planning not at a hand-over); a plan kept from before is tracked on
+//! (see [`DROP_LOST_PLAN`]).
+//!
+//! A plan is only of use where the decision module lets this controller
+//! drive: candidates are checked with [`ModeGuard`], which reads the
+//! episode's sensor model noise-free along them beyond the goal threshold.
+//! A plan made again from where the last one started (avoidance turned it
+//! round) asks a larger sensor margin, and the fallback that avoidance may
+//! interrupt is not used for it.
 
 use super::maneuver::{Clearance, ManeuverPlanner};
-use super::path::{PathTracker, STEER_READY_RAD, TRACK_HEADING_GAIN};
+use super::path::{Path, PathTracker, STEER_READY_RAD, TRACK_HEADING_GAIN};
+use super::sensing::{ModeGuard, SensorModel, GUARD_MARGIN_M};
+use crate::sensors::SensorConfig;
 use crate::vehicle::{wrap_angle, Pose, VehicleSpec};
 use crate::world::{ParkingSlot, Scenario, World};
 
@@ -99,6 +109,33 @@ pub const ON_PLAN_RAD: f64 = 0.1;
 /// again, metres.
 pub const LOST_M: f64 = 0.5;
 
+/// Whether a kept plan that is lost (the car off it by more than
+/// [`LOST_M`], or a body across the rest) is dropped when no new plan is
+/// found, the car then holding its heading and stopping at the goal's
+/// station. Off: measured in reverse (docs/rates.md), dropping it turns most
+/// collisions after a detour into timeouts (the car waits at the station
+/// with no plan), up to 44 % of episodes for the large cars.
+pub const DROP_LOST_PLAN: bool = false;
+/// Distance from the last plan's start within which a new plan counts as
+/// made again, metres.
+pub const REPEAT_M: f64 = 0.3;
+/// Most times the margin of the sensor prediction grows for plans made
+/// again from the same place.
+pub const MAX_REPEATS: u32 = 4;
+
+/// What a plan was asked: the rear-axle pose, the goal threshold less
+/// [`BACK_MARGIN_M`] (metres), the decision module's group thresholds
+/// (metres), the repeats so far and the static bodies (indices in the
+/// world).
+#[derive(Debug, Clone, PartialEq)]
+struct Question {
+    pose: Pose,
+    within: f64,
+    thresholds: [f64; 3],
+    repeats: u32,
+    bodies: Vec<usize>,
+}
+
 /// The planning parking controller.
 #[derive(Debug, Clone)]
 pub struct ParkingController {
@@ -124,10 +161,13 @@ pub struct ParkingController {
     slot: ParkingSlot,
     center_offset: f64,
     half_size: [f64; 2],
-    /// What the last plan that failed was asked: the pose, the margin
-    /// inside the goal threshold and the static bodies (indices in the
-    /// world). The same question has the same answer.
-    failed: Option<(Pose, f64, Vec<usize>)>,
+    /// What the last plan that failed was asked (the same question has the
+    /// same answer).
+    failed: Option<Question>,
+    sensors: SensorModel,
+    thresholds: [f64; 3],
+    last_start: Option<Pose>,
+    repeats: u32,
 }
 
 impl ParkingController {
@@ -153,7 +193,17 @@ impl ParkingController {
             center_offset: vehicle.center_offset_m(),
             half_size: [0.5 * vehicle.length_m, 0.5 * vehicle.width_m],
             failed: None,
+            sensors: SensorModel::new(&SensorConfig::default(), vehicle, reverse),
+            thresholds: [0.0; 3],
+            last_start: None,
+            repeats: 0,
         }
+    }
+
+    /// Plans with the episode's sensor model `config` (noise left out) to
+    /// predict what the decision module will do along a candidate.
+    pub fn set_sensor_model(&mut self, config: &SensorConfig) {
+        self.sensors = SensorModel::new(config, &self.vehicle, self.planner.travel_gear < 0.0);
     }
 
     /// The avoidance controller handed back with the rear axle at `pose`:
@@ -188,31 +238,78 @@ impl ParkingController {
             .map(|(i, _)| i)
             .collect();
         self.static_bodies = bodies.len();
-        let same = |p: &Pose, w: f64, b: &Vec<usize>| {
-            p.x.to_bits() == pose.x.to_bits()
-                && p.y.to_bits() == pose.y.to_bits()
-                && p.heading.to_bits() == pose.heading.to_bits()
-                && w.to_bits() == within.to_bits()
-                && *b == bodies
+        let question = Question {
+            pose,
+            within,
+            thresholds: self.thresholds,
+            repeats: self.repeats,
+            bodies,
         };
-        // A car standing where a plan failed, among the same bodies: the
-        // same search would fail again.
-        let path = if self.failed.as_ref().is_some_and(|(p, w, b)| same(p, *w, b)) {
+        // A car standing where a plan failed, among the same bodies and
+        // asked the same: the same search would fail again.
+        let clear = Clearance::new(world, &self.vehicle);
+        let res = if self.failed.as_ref() == Some(&question) {
             None
         } else {
-            let clear = Clearance::new(world, &self.vehicle);
-            self.planner.plan(pose, &clear, within, self.center_offset)
+            let guard = ModeGuard {
+                model: &self.sensors,
+                world,
+                goal: [self.goal.center_x, self.goal.center_y],
+                goal_threshold_m: self.goal_threshold_m,
+                thresholds: self.thresholds,
+                // A plan made again from where the last one started was
+                // turned round by avoidance: ask more of the sensors.
+                margin_m: GUARD_MARGIN_M * f64::from(1 + 2 * self.repeats.min(MAX_REPEATS)),
+            };
+            let mut res = self
+                .planner
+                .plan(pose, &clear, &|p: &Path| guard.path_parks(p));
+            if res.is_none() && self.repeats == 0 {
+                // None that the decision module leaves alone: one that
+                // avoidance may interrupt on the way in, but with every move
+                // against the gear of travel kept inside the goal threshold
+                // (avoidance would turn it round tick after tick).
+                let (travel, goal) = (self.planner.travel_gear, guard.goal);
+                let sensors = &self.sensors;
+                res = self.planner.plan(pose, &clear, &|p: &Path| {
+                    p.moves.iter().filter(|m| m.gear != travel).all(|m| {
+                        m.samples.iter().all(|s| {
+                            let c = sensors.center(s.pose);
+                            (c[0] - goal[0]).hypot(c[1] - goal[1]) < within
+                        })
+                    })
+                });
+            }
+            res
         };
-        match path {
+        match res {
             Some(path) => {
                 self.tracker = Some(PathTracker::new(path));
                 self.stale = false;
                 self.failed = None;
+                let again = self.last_start.is_some_and(|p| {
+                    (p.x - pose.x).hypot(p.y - pose.y) <= REPEAT_M
+                        && wrap_angle(p.heading - pose.heading).abs() <= ON_PLAN_RAD
+                });
+                self.repeats = if again { self.repeats + 1 } else { 0 };
+                self.last_start = Some(pose);
             }
             None => {
                 self.stale = true;
                 self.wait = RETRY_TICKS;
-                self.failed = Some((pose, within, bodies));
+                self.failed = Some(question);
+                // The plan kept is no use when the car has left it or a
+                // body stands across the rest of it.
+                let lost = self.tracker.as_ref().is_some_and(|t| {
+                    let off = t
+                        .remaining_samples()
+                        .map(|s| (s.pose.x - pose.x).hypot(s.pose.y - pose.y))
+                        .fold(f64::INFINITY, f64::min);
+                    off > LOST_M || !clear.samples_clear(t.remaining_samples(), 0.0)
+                });
+                if DROP_LOST_PLAN && lost {
+                    self.tracker = None;
+                }
             }
         }
     }
@@ -246,17 +343,22 @@ impl ParkingController {
 
     /// The command for a car whose rear axle is at `pose` with the wheels at
     /// `steer_rad` (radians) among the bodies of `world`, with the decision
-    /// module's goal threshold `goal_threshold_m` (metres): beyond it
-    /// avoidance may take over, so a plan's first move against the gear of
-    /// travel must stay [`BACK_MARGIN_M`] inside it (else avoidance would
-    /// turn the car round tick after tick), and a failed plan is tried again
-    /// as soon as the car comes inside.
+    /// module's goal threshold `goal_threshold_m` (metres) and group
+    /// thresholds `thresholds` ([left, front, right], metres): beyond the
+    /// goal threshold avoidance takes over when the front or right group
+    /// reads below its threshold, so a plan must keep them clear there as
+    /// the sensors predict ([`ModeGuard`]; failing that, the plan may be
+    /// interrupted on the way in but a first move against the gear of travel
+    /// stays [`BACK_MARGIN_M`] inside the goal threshold, else avoidance
+    /// would turn the car round tick after tick), and a failed plan is tried
+    /// again as soon as the car comes inside.
     pub fn command(
         &mut self,
         pose: Pose,
         steer_rad: f64,
         world: &World,
         goal_threshold_m: f64,
+        thresholds: [f64; 3],
     ) -> ParkingCommand {
         let (sn, cs) = pose.heading.sin_cos();
         let g = (pose.x + self.center_offset * cs - self.goal.center_x)
@@ -267,6 +369,7 @@ impl ParkingController {
         }
         self.exposed = exposed;
         self.goal_threshold_m = goal_threshold_m;
+        self.thresholds = thresholds;
         if self.stale {
             if self.wait == 0 {
                 self.plan(pose, world);
