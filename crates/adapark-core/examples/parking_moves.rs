@@ -9,7 +9,9 @@
 //!
 //! `GENERATOR` takes a `GeneratorConfig` JSON (its `obstacle_count` is
 //! forced to `[0, 0]` unless `OBSTACLES=1`); `DETAIL=1` prints the seeds of
-//! the failures on stderr.
+//! the failures on stderr. With bounded slots (`parked_cars_probability`
+//! above 0) each car gets scenarios sized for it and every row splits into
+//! tight slots (shorter than 1.4 L) and the rest (issue 13's two targets).
 
 use std::sync::Arc;
 
@@ -126,16 +128,44 @@ fn main() {
             VehicleSpec::from_length_width(l, w).expect("sizes in range")
         })
         .collect();
+    let bounded = generator.parked_cars_probability > 0.0;
     for reverse in [false, true] {
         let dir = if reverse { "reverse" } else { "forward" };
         for v in all_presets() {
+            if bounded {
+                // Scenarios sized for this car, split at 1.4 L.
+                let (mut tight, mut roomy) = (Vec::new(), Vec::new());
+                for s in 0..seeds {
+                    let sc = Arc::new(
+                        generator
+                            .generate_for(s, v.length_m)
+                            .expect("generated scenario"),
+                    );
+                    if sc.slot.length_m() < 1.4 * v.length_m {
+                        tight.push(sc);
+                    } else {
+                        roomy.push(sc);
+                    }
+                }
+                for (class, set) in [("tight < 1.4 L", &tight), (">= 1.4 L", &roomy)] {
+                    if set.is_empty() {
+                        continue;
+                    }
+                    let (t, failed) = run(set, &v, reverse);
+                    row(&format!("{} ({class})", v.name), dir, &t);
+                    if detail && !failed.is_empty() {
+                        eprintln!("{} {class} {dir}: {}", v.name, failed.join(","));
+                    }
+                }
+                continue;
+            }
             let (t, failed) = run(&scenarios, &v, reverse);
             row(&v.name, dir, &t);
             if detail && !failed.is_empty() {
                 eprintln!("{} {dir}: {}", v.name, failed.join(","));
             }
         }
-        if sizes > 0 {
+        if sizes > 0 && !bounded {
             let mut all = Tally {
                 runs: 0,
                 parked: 0,
