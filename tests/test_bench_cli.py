@@ -2,6 +2,7 @@
 
 import json
 
+import pytest
 from adapark import bench
 from adapark.cli import main
 
@@ -32,3 +33,46 @@ def test_cli_bench_json(tmp_path, capsys):
     report = json.loads(capsys.readouterr().out)
     assert {r["planner"] for r in report["rows"]} == {"static", "dimension-aware"}
     assert report["episodes"] == 2 * 2 * len(bench.presets()) * 5
+
+
+@pytest.mark.parametrize(
+    ("planner", "kind", "stem"),
+    [("learned-delta-k", "delta_k", "learned_delta_k"), ("rl-steer", "steer", "rl_steer")],
+)
+def test_shipped_delta_k_and_steer_models_round_trip_through_planners(
+    planner, kind, stem, tmp_path, capsys
+):
+    """The shipped ΔK and steer models are bench planners by name, described by their own
+    training record, and their rows repeat bit for bit."""
+    from adapark import policy
+
+    path = policy.shipped_model(planner)
+    if path is None:
+        pytest.skip(f"no {planner} model ships in this checkout")
+    args = [
+        "bench",
+        "--planners",
+        f"static,{planner}",
+        "--suites",
+        "held-out",
+        "--random-vehicles",
+        "2",
+        "--no-plots",
+        "--no-progress",
+        "--json",
+    ]
+    reports = []
+    for run in ("a", "b"):
+        assert main([*args, "--out", str(tmp_path / run)]) == 0
+        reports.append(json.loads(capsys.readouterr().out))
+    report = reports[0]
+    assert report["skipped"] == []
+    (learned,) = [p for p in report["planners"] if p["name"] == planner]
+    assert learned["kind"] == kind and learned["model"].endswith(f"{stem}.zip")
+    meta = json.loads(path.with_suffix(".json").read_text())
+    assert learned["trained"]["timesteps"] == meta["timesteps"] > 0
+    assert learned["trained"]["command"] == meta["command"]
+    rows = [r for r in report["rows"] if r["planner"] == planner]
+    assert rows and all(r["suite"] == "held-out" for r in rows)
+    assert report["episodes"] == 2 * 2 * 2  # planners × directions × random sizes
+    assert rows == [r for r in reports[1]["rows"] if r["planner"] == planner]

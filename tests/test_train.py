@@ -121,6 +121,51 @@ def test_train_save_load_and_bench_the_model(tmp_path, capsys):
     assert (bench_out / "training_curves.png").read_bytes()[:8] == PNG
 
 
+@pytest.mark.parametrize(
+    ("kind", "algo", "dim"), [("delta_k", "ppo", 3), ("steer", "sac", 2), ("steer", "ppo", 2)]
+)
+def test_delta_k_and_steer_models_save_load_and_bench(kind, algo, dim, tmp_path, capsys):
+    """The kinds of the learned-delta-k and rl-steer models: trained, loaded as the kind they
+    were trained on, and benched through ``--planners NAME=PATH.zip``."""
+    cfg = train.load_config(
+        None,
+        {
+            "name": "m",
+            "kind": kind,
+            "algo": algo,
+            "timesteps": 256,
+            "num_envs": 4,
+            "scenarios": ["random"],
+            "ticks_per_step": 4,
+            "eval_freq": 128,
+            "n_eval_episodes": 4,
+            "eval_envs": 4,
+            "checkpoint_freq": 0,
+            "out_dir": str(tmp_path),
+            "progress_bar": False,
+            "hyperparams": {"n_steps": 32, "batch_size": 64}
+            if algo == "ppo"
+            else {"learning_starts": 32, "batch_size": 32},
+        },
+    )
+    meta = train.train(cfg)
+    assert (meta["kind"], meta["algo"], meta["env_kwargs"]["action_mode"]) == (kind, algo, kind)
+    assert meta["curve"] and all(row["episodes"] == 4 for row in meta["curve"])
+    pol = policy.load_policy(tmp_path / "m.zip")
+    assert (pol.kind, pol.action_mode, pol.env_kwargs["ticks_per_step"]) == (kind, kind, 4)
+    obs = np.random.default_rng(0).uniform(0, 5, (8, 26)).astype(np.float32)
+    actions, _ = pol.predict(obs)
+    assert actions.shape == (8, dim)
+    assert np.all(actions >= pol.action_low) and np.all(actions <= pol.action_high)
+    args = ["bench", "--suites", "held-out", "--random-vehicles", "2", "--no-plots"]
+    args += ["--planners", f"static,mine={tmp_path / 'm.zip'}", "--out", str(tmp_path / "b")]
+    assert main([*args, "--no-progress", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    (described,) = [p for p in report["planners"] if p["name"] == "mine"]
+    assert described["kind"] == kind and described["trained"]["timesteps"] == meta["timesteps"]
+    assert {r["planner"] for r in report["rows"]} == {"static", "mine"}
+
+
 def tiny_initial_k(tmp_path, **fields):
     """A seconds-long InitialK-v0 run's config writing into ``tmp_path``."""
     return train.load_config(

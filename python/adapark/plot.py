@@ -259,6 +259,12 @@ def plot_training_curves(
                     t, [100 * v for v in lo], [100 * v for v in hi], color=colour, alpha=0.2
                 )
         rx.plot(t, [c["mean_return"] for c in curve], color=colour, label=name)
+    steps = [c["timesteps"] for _, curve in curves for c in curve if c["timesteps"] > 0]
+    if steps and max(steps) > 20 * min(steps):
+        # The models' budgets differ by two orders of magnitude (a bandit's 120 k steps, a
+        # per-tick policy's 24 M): on a linear axis the short curves are a vertical smear.
+        sx.set_xscale("log")
+        rx.set_xscale("log")
     sx.set_xlabel("environment steps")
     sx.set_ylabel("evaluation success (%)")
     rx.set_xlabel("environment steps")

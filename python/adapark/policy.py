@@ -9,7 +9,9 @@ A model saved by ``adapark train`` is three files side by side::
 :func:`load_policy` reads them into a :class:`LearnedPolicy`, whose ``predict`` takes raw
 observations of the env named in the JSON and returns actions in that env's action space, so a
 learned planner and the baselines of :mod:`adapark.baselines` go through one benchmark loop.
-The package ships one such model: :data:`SHIPPED_MODELS` (``learned-eta``).
+The package ships four such models, :data:`SHIPPED_MODELS`: ``learned-eta`` (η every 4 ticks),
+``learned-initial-k`` (Ki and η once per episode), ``learned-delta-k`` (ΔK every tick) and
+``rl-steer`` (steering and speed directly, no fuzzy planner: the pure-RL baseline).
 
 Needs stable-baselines3 (``pip install adapark[sb3]``).
 """
@@ -35,6 +37,8 @@ MODELS_DIR = Path(__file__).parent / "models"
 SHIPPED_MODELS: dict[str, str] = {
     "learned-eta": "learned_eta",
     "learned-initial-k": "learned_initial_k",
+    "learned-delta-k": "learned_delta_k",
+    "rl-steer": "rl_steer",
 }
 
 #: What a model's ``kind`` (from its JSON) means: env id and action mode. The kinds are the

@@ -11,8 +11,10 @@ Planners (any can also be a path to an SB3 zip saved by ``adapark train``):
   both tuned heuristics choose by success rate on tuning seeds of the randomised suite (never
   an evaluation seed; sizes between presets take the setting of the preset nearest in length),
   so that the heuristic gets its best chance;
-- ``learned-eta``, ``learned-initial-k``: the models shipped in ``adapark/models`` (or given);
-- ``rl-steer`` and others: a model given as ``NAME=PATH.zip``;
+- ``learned-eta``, ``learned-initial-k``, ``learned-delta-k``: the models shipped in
+  ``adapark/models`` that learn the fuzzy planner's adaptation (η, the initial Ki, ΔK);
+- ``rl-steer``: the shipped pure-RL baseline, a policy that steers the car itself (``steer``);
+- others: a model given as a path or ``NAME=PATH.zip``;
 - ``oracle``: not a planner but an upper bound: per episode, in hindsight, the best of the
   :data:`GRID` settings and the heuristic rows (:mod:`~adapark.bench.oracle`); the report
   gives its headroom over the best heuristic per suite and vehicle class.
