@@ -37,7 +37,7 @@ def test_cli_bench_json(tmp_path, capsys):
 
 @pytest.mark.parametrize(
     ("planner", "kind", "stem"),
-    [("learned-delta-k", "delta_k", "learned_delta_k"), ("rl-steer", "steer", "rl_steer")],
+    [("learned-delta-k", "delta_k", "learned_delta_k"), ("rl-steer", "steer", "rl_steer_ppo")],
 )
 def test_shipped_delta_k_and_steer_models_round_trip_through_planners(
     planner, kind, stem, tmp_path, capsys

@@ -38,7 +38,7 @@ SHIPPED_MODELS: dict[str, str] = {
     "learned-eta": "learned_eta",
     "learned-initial-k": "learned_initial_k",
     "learned-delta-k": "learned_delta_k",
-    "rl-steer": "rl_steer",
+    "rl-steer": "rl_steer_ppo",
 }
 
 #: What a model's ``kind`` (from its JSON) means: env id and action mode. The kinds are the
