@@ -112,6 +112,8 @@ PLANNER_COLOURS = (
     "#ff7f0e",
     "#2ca02c",
     "#9467bd",
+    "#e377c2",
+    "#bcbd22",
 )
 
 
@@ -191,7 +193,7 @@ def plot_success_by_size(
 ) -> None:
     """Success rate with 95 % intervals against vehicle length, one line per planner."""
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(9, 5), constrained_layout=True)
+    fig, ax = plt.subplots(figsize=(10.5, 5), constrained_layout=True)
     picked = [r for r in rows if r["suite"] == suite and r["vehicle"] in lengths]
     planners = list(dict.fromkeys(r["planner"] for r in picked))
     for i, p in enumerate(planners):
@@ -224,7 +226,8 @@ def plot_success_by_size(
     ax.set_ylabel("parked (%)")
     ax.set_ylim(0, 100)
     ax.set_title(f"success rate by vehicle size · suite {suite}")
-    ax.legend(fontsize=8)
+    # Beside the axes: with ten rows a legend inside covers points wherever it goes.
+    ax.legend(fontsize=8, loc="center left", bbox_to_anchor=(1.01, 0.5))
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
@@ -241,7 +244,9 @@ def plot_training_curves(
     for i, (name, curve) in enumerate(curves):
         if not curve:
             continue
-        colour = PLANNER_COLOURS[(i + 4) % len(PLANNER_COLOURS)]
+        # Offset by the default bench's heuristic rows, so that a shipped model keeps the
+        # colour it has in the other figures of the default bench.
+        colour = PLANNER_COLOURS[(i + 5) % len(PLANNER_COLOURS)]
         t = [c["timesteps"] for c in curve]
         if all("success_rate" in c for c in curve):
             rate = [100 * c["success_rate"] for c in curve]

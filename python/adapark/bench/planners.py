@@ -25,6 +25,8 @@ DEFAULT_PLANNERS = (
     "tuned-adaptive",
     "learned-eta",
     "learned-initial-k",
+    "learned-delta-k",
+    "rl-steer",
     "oracle",
 )
 #: Heuristics tuned on tuning seeds before the run (:mod:`adapark.bench.tuning`).
