@@ -121,21 +121,24 @@ def test_train_save_load_and_bench_the_model(tmp_path, capsys):
     assert (bench_out / "training_curves.png").read_bytes()[:8] == PNG
 
 
-def test_initial_k_training_run(tmp_path):
-    cfg = train.load_config(
+def tiny_initial_k(tmp_path, **fields):
+    """A seconds-long InitialK-v0 run's config writing into ``tmp_path``."""
+    return train.load_config(
         None,
         {
             "kind": "initial_k",
-            "timesteps": 96,
             "num_envs": 8,
-            "eval_freq": 0,
             "checkpoint_freq": 0,
-            "name": "ik",
             "out_dir": str(tmp_path),
             "progress_bar": False,
             "hyperparams": {"n_steps": 4, "batch_size": 32},
+            **fields,
         },
     )
+
+
+def test_initial_k_training_run(tmp_path):
+    cfg = tiny_initial_k(tmp_path, name="ik", timesteps=96, eval_freq=0)
     meta = train.train(cfg)
     assert meta["env_id"] == "adapark/InitialK-v0"
     pol = policy.load_policy(tmp_path / "ik.zip")
@@ -169,21 +172,8 @@ def test_shipped_configs_evaluate_on_at_least_500_episodes():
 
 
 def test_initial_k_success_run_logs_a_return_equal_to_its_success_rate(tmp_path):
-    cfg = train.load_config(
-        None,
-        {
-            "kind": "initial_k",
-            "timesteps": 64,
-            "num_envs": 8,
-            "eval_freq": 32,
-            "n_eval_episodes": 24,
-            "eval_envs": 8,
-            "checkpoint_freq": 0,
-            "name": "iks",
-            "out_dir": str(tmp_path),
-            "progress_bar": False,
-            "hyperparams": {"n_steps": 4, "batch_size": 32},
-        },
+    cfg = tiny_initial_k(
+        tmp_path, name="iks", timesteps=64, eval_freq=32, n_eval_episodes=24, eval_envs=8
     )
     meta = train.train(cfg)
     assert meta["curve"]

@@ -52,12 +52,6 @@ impl ScenarioSource {
         Ok(ScenarioSource::Fixed(Arc::new(parsed)))
     }
 
-    /// The scenario of an episode seeded by `seed` (a generated bounded slot
-    /// sized for a car of [`crate::world::REFERENCE_CAR_LENGTH_M`]).
-    pub fn get(&self, seed: u64) -> Result<Arc<Scenario>, BatchError> {
-        self.get_for(seed, crate::world::REFERENCE_CAR_LENGTH_M)
-    }
-
     /// The scenario of an episode seeded by `seed` for a car `car_length_m`
     /// metres long (which sizes a generated bounded slot).
     pub fn get_for(&self, seed: u64, car_length_m: f64) -> Result<Arc<Scenario>, BatchError> {
