@@ -8,6 +8,7 @@ mod maneuver;
 mod parking;
 mod path;
 mod planner;
+mod reactive;
 mod sensing;
 
 pub use avoidance::{distance_variable, rule_consequent, AvoidanceController};
@@ -18,8 +19,9 @@ pub use maneuver::{
     MIDDLE_STRAIGHT_M, MIN_PLAN_MARGIN_M, PLAN_MARGIN_M, RADIUS_FACTORS,
 };
 pub use parking::{
-    ParkingCommand, ParkingController, ParkingGoal, BACK_MARGIN_M, CREEP_SPEED_M_S, END_GAP_M,
-    KERB_GAP_M, LOST_M, MAX_CORRECTIONS, ON_PLAN_M, ON_PLAN_RAD, RETRY_TICKS, STOP_DISTANCE_M,
+    aligned_in_slot, ParkingCommand, ParkingController, ParkingGoal, ALIGN_MARGIN_M,
+    ALIGN_TOLERANCE_RAD, BACK_MARGIN_M, CREEP_SPEED_M_S, END_GAP_M, KERB_GAP_M, LOST_M,
+    MAX_CORRECTIONS, ON_PLAN_M, ON_PLAN_RAD, RETRY_TICKS, STOP_DISTANCE_M,
 };
 pub use path::{
     Move, Path, PathSample, PathTracker, Segment, TrackCommand, SAMPLE_STEP_M, STEER_READY_RAD,
@@ -28,4 +30,5 @@ pub use path::{
 pub use planner::{
     Adaptation, Planner, PlannerConfig, PlannerOutput, PlannerVariant, UpdatePolicy, DEFAULT_ETA,
 };
+pub use reactive::{landing_allowance, Leg, ReactiveParking, MAX_SHUFFLES};
 pub use sensing::{ModeGuard, SensorModel, GUARD_GOAL_MARGIN_M, GUARD_MARGIN_M, GUARD_STRIDE};

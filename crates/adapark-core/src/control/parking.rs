@@ -22,7 +22,8 @@
 //! interrupt is not used for it.
 
 use super::maneuver::{Clearance, ManeuverPlanner};
-use super::path::{Path, PathTracker, STEER_READY_RAD, TRACK_HEADING_GAIN};
+use super::path::{Path, PathTracker, STEER_READY_RAD};
+use super::reactive::ReactiveParking;
 use super::sensing::{ModeGuard, SensorModel, GUARD_MARGIN_M};
 use crate::sensors::SensorConfig;
 use crate::vehicle::{wrap_angle, Pose, VehicleSpec};
@@ -80,6 +81,37 @@ impl ParkingGoal {
     }
 }
 
+/// True when a car whose rear axle is at `pose` is parked as far as a
+/// controller can tell: heading within [`ALIGN_TOLERANCE_RAD`] of
+/// `goal_heading` (radians) either way round and every corner of the
+/// footprint (rear axle to body centre `center_offset` metres, half length
+/// and half width `half_size` metres) at least [`ALIGN_MARGIN_M`] inside the
+/// slot rectangle (so that the episode's own test, footprint inside the
+/// slot, also passes).
+pub fn aligned_in_slot(
+    pose: Pose,
+    goal_heading: f64,
+    slot: &ParkingSlot,
+    center_offset: f64,
+    half_size: [f64; 2],
+) -> bool {
+    let e = wrap_angle(pose.heading - goal_heading).abs();
+    if e.min(std::f64::consts::PI - e) > ALIGN_TOLERANCE_RAD {
+        return false;
+    }
+    let (s, c) = pose.heading.sin_cos();
+    let center = [pose.x + center_offset * c, pose.y + center_offset * s];
+    // Half extents of the footprint's bounding box along x and y.
+    let [hl, hw] = half_size;
+    let ex = hl * c.abs() + hw * s.abs();
+    let ey = hl * s.abs() + hw * c.abs();
+    let m = ALIGN_MARGIN_M;
+    center[0] - ex >= slot.x_min_m + m
+        && center[0] + ex <= slot.x_max_m - m
+        && center[1] - ey >= slot.kerb_y_m + m
+        && center[1] + ey <= slot.kerb_y_m + slot.depth_m - m
+}
+
 /// Output of the parking controller.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ParkingCommand {
@@ -115,7 +147,7 @@ pub const LOST_M: f64 = 0.5;
 /// station. Off: measured in reverse (docs/rates.md), dropping it turns most
 /// collisions after a detour into timeouts (the car waits at the station
 /// with no plan), up to 44 % of episodes for the large cars.
-pub const DROP_LOST_PLAN: bool = false;
+pub const DROP_LOST_PLAN: bool = true;
 /// Distance from the last plan's start within which a new plan counts as
 /// made again, metres.
 pub const REPEAT_M: f64 = 0.3;
@@ -168,6 +200,8 @@ pub struct ParkingController {
     thresholds: [f64; 3],
     last_start: Option<Pose>,
     repeats: u32,
+    /// Drives while no plan is held.
+    reactive: ReactiveParking,
 }
 
 impl ParkingController {
@@ -197,6 +231,7 @@ impl ParkingController {
             thresholds: [0.0; 3],
             last_start: None,
             repeats: 0,
+            reactive: ReactiveParking::new(scenario, vehicle, reverse),
         }
     }
 
@@ -211,6 +246,7 @@ impl ParkingController {
     /// (within [`ON_PLAN_M`] and [`ON_PLAN_RAD`] of it) in a move in the gear
     /// of travel.
     pub fn replan(&mut self, pose: Pose) {
+        self.reactive.replan(pose);
         let travel = self.planner.travel_gear;
         let on_plan = self.tracker.as_ref().is_some_and(|t| {
             // A move against the gear of travel was just turned round by
@@ -309,36 +345,22 @@ impl ParkingController {
                 });
                 if DROP_LOST_PLAN && lost {
                     self.tracker = None;
+                    self.reactive.replan(pose);
                 }
             }
         }
     }
 
     /// True when the car whose rear axle is at `pose` is parked as far as
-    /// the controller can tell: heading within `ALIGN_TOLERANCE_RAD` of
-    /// the slot's either way round and every corner of the footprint at
-    /// least `ALIGN_MARGIN_M` inside the slot rectangle (so that the
-    /// episode's own test, footprint inside the slot, also passes).
+    /// the controller can tell (see [`aligned_in_slot`]).
     pub fn aligned(&self, pose: Pose) -> bool {
-        let e = wrap_angle(pose.heading - self.goal.heading).abs();
-        if e.min(std::f64::consts::PI - e) > ALIGN_TOLERANCE_RAD {
-            return false;
-        }
-        let (s, c) = pose.heading.sin_cos();
-        let center = [
-            pose.x + self.center_offset * c,
-            pose.y + self.center_offset * s,
-        ];
-        // Half extents of the footprint's bounding box along x and y.
-        let [hl, hw] = self.half_size;
-        let ex = hl * c.abs() + hw * s.abs();
-        let ey = hl * s.abs() + hw * c.abs();
-        let slot = &self.slot;
-        let m = ALIGN_MARGIN_M;
-        center[0] - ex >= slot.x_min_m + m
-            && center[0] + ex <= slot.x_max_m - m
-            && center[1] - ey >= slot.kerb_y_m + m
-            && center[1] + ey <= slot.kerb_y_m + slot.depth_m - m
+        aligned_in_slot(
+            pose,
+            self.goal.heading,
+            &self.slot,
+            self.center_offset,
+            self.half_size,
+        )
     }
 
     /// The command for a car whose rear axle is at `pose` with the wheels at
@@ -399,7 +421,7 @@ impl ParkingController {
         let v = &self.vehicle;
         let cruise = v.cruise_speed_m_s;
         let Some(tracker) = self.tracker.as_mut() else {
-            return self.hold(pose);
+            return self.reactive.command(pose);
         };
         if let Some(cmd) = tracker.command(pose, cruise, steer_rad, v, self.lookahead_m) {
             if cmd.remaining_m <= STOP_DISTANCE_M {
@@ -457,34 +479,6 @@ impl ParkingController {
             speed_m_s: 0.0,
             target_bearing_rad: 0.0,
             done: true,
-        }
-    }
-
-    /// Without a plan: on along the heading of travel, stopping at the
-    /// goal's station.
-    fn hold(&self, pose: Pose) -> ParkingCommand {
-        let g = self.planner.travel_gear;
-        let travel = if g > 0.0 {
-            pose.heading
-        } else {
-            wrap_angle(pose.heading + std::f64::consts::PI)
-        };
-        let v = &self.vehicle;
-        let kappa = -TRACK_HEADING_GAIN * travel * g;
-        let steer = (kappa * v.wheelbase_m)
-            .atan()
-            .clamp(-v.max_steer_rad, v.max_steer_rad);
-        let remaining = self.goal.axle_x - pose.x;
-        let speed = if remaining <= STOP_DISTANCE_M {
-            0.0
-        } else {
-            (STOP_GAIN * remaining).clamp(CREEP_SPEED_M_S, v.cruise_speed_m_s)
-        };
-        ParkingCommand {
-            steer_rad: steer,
-            speed_m_s: g * speed,
-            target_bearing_rad: -travel,
-            done: false,
         }
     }
 }
