@@ -409,10 +409,11 @@ impl ParkingController {
             if n != self.static_bodies {
                 let clear = Clearance::new(world, &self.vehicle);
                 self.static_bodies = n;
+                let margin = self.planner.margin_m();
                 let free = self
                     .tracker
                     .as_ref()
-                    .is_none_or(|t| clear.samples_clear(t.remaining_samples(), 0.0));
+                    .is_none_or(|t| clear.samples_clear(t.remaining_samples(), margin));
                 if !free {
                     self.plan(pose, world);
                 }
