@@ -9,10 +9,12 @@
 //! the plan, and, if the car ends a plan not parked, for a correction (at
 //! most [`MAX_CORRECTIONS`]). Between those it only tracks the plan
 //! ([`PathTracker`]), stopping at the end of each move and turning the
-//! wheels for the next one at a standstill. When no plan is free it drives
-//! on along its heading and tries again every [`RETRY_TICKS`] ticks (the
-//! only planning not at a hand-over); a plan kept from before is tracked on
-//! (see [`DROP_LOST_PLAN`]).
+//! wheels for the next one at a standstill. When no plan is free, a plan
+//! kept from before is tracked on only while the car is still on it (within
+//! [`ON_PLAN_M`]) and its rest clears every body by the planner's margin;
+//! otherwise the reactive controller ([`ReactiveParking`], a reference line
+//! that can be taken up from anywhere) drives, and planning is tried again
+//! every [`RETRY_TICKS`] ticks (the only planning not at a hand-over).
 //!
 //! A plan is only of use where the decision module lets this controller
 //! drive: candidates are checked with [`ModeGuard`], which reads the
@@ -141,13 +143,6 @@ pub const ON_PLAN_RAD: f64 = 0.1;
 /// again, metres.
 pub const LOST_M: f64 = 0.5;
 
-/// Whether a kept plan that is lost (the car off it by more than
-/// [`LOST_M`], or a body across the rest) is dropped when no new plan is
-/// found, the car then holding its heading and stopping at the goal's
-/// station. Off: measured in reverse (docs/rates.md), dropping it turns most
-/// collisions after a detour into timeouts (the car waits at the station
-/// with no plan), up to 44 % of episodes for the large cars.
-pub const DROP_LOST_PLAN: bool = true;
 /// Distance from the last plan's start within which a new plan counts as
 /// made again, metres.
 pub const REPEAT_M: f64 = 0.3;
@@ -335,15 +330,19 @@ impl ParkingController {
                 self.wait = RETRY_TICKS;
                 self.failed = Some(question);
                 // The plan kept is no use when the car has left it or a
-                // body stands across the rest of it.
+                // body comes within the planner's margin of the rest of it
+                // (measured, docs/rates.md: tracking such plans on after a
+                // detour drove the large cars into the kerb or the
+                // obstacle; the reactive controller takes over instead).
                 let lost = self.tracker.as_ref().is_some_and(|t| {
                     let off = t
                         .remaining_samples()
                         .map(|s| (s.pose.x - pose.x).hypot(s.pose.y - pose.y))
                         .fold(f64::INFINITY, f64::min);
-                    off > LOST_M || !clear.samples_clear(t.remaining_samples(), 0.0)
+                    off > ON_PLAN_M
+                        || !clear.samples_clear(t.remaining_samples(), self.planner.margin_m())
                 });
-                if DROP_LOST_PLAN && lost {
+                if lost {
                     self.tracker = None;
                     self.reactive.replan(pose);
                 }
