@@ -457,7 +457,7 @@ impl ParkingController {
             return ParkingCommand {
                 steer_rad: cmd.steer_rad,
                 speed_m_s: cmd.gear * speed,
-                target_bearing_rad: cmd.bearing_rad,
+                target_bearing_rad: self.reactive.bearing(pose),
                 done: false,
             };
         }

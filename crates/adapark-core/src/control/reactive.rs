@@ -328,6 +328,19 @@ impl ReactiveParking {
         }
     }
 
+    /// Bearing of this controller's pursuit point in the frame of travel
+    /// for the rear axle at `pose`, radians (positive left), without
+    /// changing its state: the target-steer input the avoidance controller
+    /// is given while the planned manoeuvre is interrupted.
+    pub fn bearing(&self, pose: Pose) -> f64 {
+        let leg = if self.shuffles > 0 {
+            self.leg
+        } else {
+            self.main_leg()
+        };
+        self.track(pose, !self.reverse, 1.0, leg).1
+    }
+
     /// The S-shaped leg of a correction from `pose` to the rear-axle station
     /// `station_x`, in the given gear: a lateral shift towards the goal line
     /// as large as a bend of [`CORRECTION_RADIUS_FACTOR`] × R_min allows over
