@@ -73,6 +73,10 @@ pub const BACKUP_M: [f64; 4] = [1.5, 3.0, 5.0, 7.5];
 /// Straight runs on in the gear of travel tried before a finish back into
 /// the slot when no entry fits, metres.
 pub const PULL_FORWARD_M: [f64; 6] = [1.0, 2.0, 3.0, 4.5, 6.0, 8.0];
+/// Slot length, in car lengths, from which the tight-slot manoeuvre is not
+/// searched (the S-moves fit there, and a failed search of the tight one
+/// cost most of a tick's instructions on `paper-static`, docs/rates.md).
+pub const TIGHT_SLOT_LENGTHS: f64 = 1.6;
 /// Radius of the arcs of the tight-slot manoeuvre, as a multiple of the
 /// smallest turning radius (a little above it leaves the tracker some
 /// steering in hand).
@@ -817,6 +821,10 @@ impl ManeuverPlanner {
         }
         // A slot too short for S-moves: the multi-move manoeuvre of tight
         // spots, from here or after a pull forward.
+        let car = self.lead_m + self.trail_m;
+        if self.slot.x_max_m - self.slot.x_min_m >= TIGHT_SLOT_LENGTHS * car {
+            return None;
+        }
         self.tight_from(start, clear, executable)
     }
 

@@ -16,7 +16,7 @@ pub use decision::{decide, Mode};
 pub use factors::{k_bounds, r1, r2, AdaptiveFactors, R2Reading};
 pub use maneuver::{
     s_curves, Clearance, ManeuverPlanner, SCurve, BACKUP_M, FINAL_STRAIGHT_M, FINISH_STRAIGHT_M,
-    MIDDLE_STRAIGHT_M, MIN_PLAN_MARGIN_M, PLAN_MARGIN_M, RADIUS_FACTORS,
+    MIDDLE_STRAIGHT_M, MIN_PLAN_MARGIN_M, PLAN_MARGIN_M, RADIUS_FACTORS, TIGHT_SLOT_LENGTHS,
 };
 pub use parking::{
     aligned_in_slot, ParkingCommand, ParkingController, ParkingGoal, ALIGN_MARGIN_M,
