@@ -292,10 +292,16 @@ impl ParkingController {
                 // turned round by avoidance: ask more of the sensors.
                 margin_m: GUARD_MARGIN_M * f64::from(1 + 2 * self.repeats.min(MAX_REPEATS)),
             };
-            let mut res = self
-                .planner
-                .plan(pose, &clear, &|p: &Path| guard.path_parks(p));
-            if res.is_none() && self.repeats == 0 {
+            // Whether the guard refused a collision-free candidate: if it
+            // never did, the fallback's search (the same candidates, a
+            // looser predicate) would fail as this one did.
+            let refused = std::cell::Cell::new(false);
+            let mut res = self.planner.plan(pose, &clear, &|p: &Path| {
+                let ok = guard.path_parks(p);
+                refused.set(refused.get() || !ok);
+                ok
+            });
+            if res.is_none() && self.repeats == 0 && refused.get() {
                 // None that the decision module leaves alone: one that
                 // avoidance may interrupt on the way in, but with every move
                 // against the gear of travel kept inside the goal threshold
