@@ -471,6 +471,17 @@ fn arc_offsets(r: f64, a: f64, b: f64, (sa, ca): (f64, f64), (sb, cb): (f64, f64
     ((sb - sa) / c, (ca - cb) / c)
 }
 
+/// Middle-heading grids kept per thread by [`s_curves`].
+const GRID_CACHE: usize = 16;
+
+thread_local! {
+    /// The last [`GRID_CACHE`] middle-heading grids of [`s_curves`], keyed
+    /// by the bits of (φ0, r1, r2, side): the same inputs give the same
+    /// grid, so results are bit for bit those computed afresh.
+    static GRIDS: std::cell::RefCell<Vec<([u64; 4], std::rc::Rc<[Middle]>)>> =
+        const { std::cell::RefCell::new(Vec::new()) };
+}
+
 /// A middle heading μ of an S with what the search reads of it.
 #[derive(Clone, Copy)]
 struct Middle {
@@ -544,10 +555,25 @@ pub fn s_curves(
             offsets: (dx1 + dx2, dy1 + dy2),
         }
     };
-    let steps = (MU_MAX_RAD / MU_STEP_RAD) as usize;
-    let grid: Vec<Middle> = (1..=steps)
-        .map(|k| middle(sign * k as f64 * MU_STEP_RAD))
-        .collect();
+    // The grid depends only on the heading, the radii and the side: a
+    // plan asks it again for every start along a straight (pull-forwards,
+    // back-ups) and every retry, so the last few are kept per thread.
+    let key = [phi0.to_bits(), r1.to_bits(), r2.to_bits(), sign.to_bits()];
+    let grid: std::rc::Rc<[Middle]> = GRIDS.with(|cell| {
+        let mut grids = cell.borrow_mut();
+        if let Some(i) = grids.iter().position(|(k, _)| *k == key) {
+            return grids[i].1.clone();
+        }
+        let steps = (MU_MAX_RAD / MU_STEP_RAD) as usize;
+        let grid: std::rc::Rc<[Middle]> = (1..=steps)
+            .map(|k| middle(sign * k as f64 * MU_STEP_RAD))
+            .collect();
+        if grids.len() >= GRID_CACHE {
+            grids.remove(0);
+        }
+        grids.push((key, grid.clone()));
+        grid
+    });
     let (m0, f0) = match end_x {
         Some(_) => (MIDDLE_STRAIGHT_M, FINAL_STRAIGHT_M),
         None => (MIDDLE_STRAIGHT_M, FINISH_STRAIGHT_M),
@@ -566,7 +592,7 @@ pub fn s_curves(
         }
     };
     // With a longer middle straight.
-    for h in &grid {
+    for h in grid.iter() {
         let mu = h.mu;
         let (xa, ya) = h.offsets;
         let (sm, cm) = h.sc;
