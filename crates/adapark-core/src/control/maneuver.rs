@@ -471,6 +471,10 @@ fn arc_offsets(r: f64, a: f64, b: f64, (sa, ca): (f64, f64), (sb, cb): (f64, f64
     ((sb - sa) / c, (ca - cb) / c)
 }
 
+/// A middle-heading grid with the bits of (φ0, r1, r2, side) it was made
+/// for.
+type KeyedGrid = ([u64; 4], std::rc::Rc<[Middle]>);
+
 /// Middle-heading grids kept per thread by [`s_curves`].
 const GRID_CACHE: usize = 16;
 
@@ -478,7 +482,7 @@ thread_local! {
     /// The last [`GRID_CACHE`] middle-heading grids of [`s_curves`], keyed
     /// by the bits of (φ0, r1, r2, side): the same inputs give the same
     /// grid, so results are bit for bit those computed afresh.
-    static GRIDS: std::cell::RefCell<Vec<([u64; 4], std::rc::Rc<[Middle]>)>> =
+    static GRIDS: std::cell::RefCell<Vec<KeyedGrid>> =
         const { std::cell::RefCell::new(Vec::new()) };
 }
 
