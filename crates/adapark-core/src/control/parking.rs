@@ -546,4 +546,38 @@ mod tests {
             assert!(!c.aligned(at(0.0, 2.0 * ALIGN_TOLERANCE_RAD)), "{name}");
         }
     }
+
+    #[test]
+    fn without_a_free_plan_the_reactive_controller_drives() {
+        use crate::world::{Obstacle, ShapeSpec};
+        use std::sync::Arc;
+        // A block across the whole lane between the car and the slot: no
+        // manoeuvre is free, so the command is the reactive controller's.
+        let mut sc = crate::world::embedded("empty").unwrap();
+        sc.obstacles.push(Obstacle {
+            name: "block".into(),
+            shape: ShapeSpec::Box {
+                center: [8.0, 10.0],
+                size: [0.4, 10.0],
+                angle_rad: 0.0,
+            },
+            appear: Default::default(),
+            motion: None,
+        });
+        let v = crate::vehicle::preset("i20").unwrap();
+        let mut world = World::new(Arc::new(sc.clone()));
+        world.update(0.0, 0.0);
+        let start = Pose {
+            x: sc.start.x_m,
+            y: sc.start.y_m,
+            heading: 0.0,
+        };
+        let mut c = ParkingController::new(&sc, &v, false);
+        let mut reactive = ReactiveParking::new(&sc, &v, false);
+        let cmd = c.command(start, 0.0, &world, 6.0, [1.0; 3]);
+        assert!(c.tracker.is_none(), "no plan is free");
+        assert_eq!(c.plans, 1);
+        assert_eq!(cmd, reactive.command(start));
+        assert!(cmd.speed_m_s > 0.0);
+    }
 }
