@@ -197,11 +197,6 @@ pub struct ParkingController {
     repeats: u32,
     /// Drives while no plan is held.
     reactive: ReactiveParking,
-    /// Whether this controller's command is the one driving this tick (the
-    /// decision module chose parking).
-    in_charge: bool,
-    /// Whether the plan held was made while avoidance was driving.
-    made_aside: bool,
 }
 
 impl ParkingController {
@@ -232,8 +227,6 @@ impl ParkingController {
             last_start: None,
             repeats: 0,
             reactive: ReactiveParking::new(scenario, vehicle, reverse),
-            in_charge: true,
-            made_aside: false,
         }
     }
 
@@ -241,12 +234,6 @@ impl ParkingController {
     /// predict what the decision module will do along a candidate.
     pub fn set_sensor_model(&mut self, config: &SensorConfig) {
         self.sensors = SensorModel::new(config, &self.vehicle, self.planner.travel_gear < 0.0);
-    }
-
-    /// Tells the controller whether its command drives this tick (the
-    /// decision module chose parking) before [`command`](Self::command).
-    pub fn set_in_charge(&mut self, in_charge: bool) {
-        self.in_charge = in_charge;
     }
 
     /// The avoidance controller handed back with the rear axle at `pose`:
@@ -265,9 +252,7 @@ impl ParkingController {
                         && wrap_angle(s.pose.heading - pose.heading).abs() <= ON_PLAN_RAD
                 })
         });
-        // A plan made while avoidance drove started from a pose the car
-        // only passed through on a detour: make it again from here.
-        if self.stale || !on_plan || self.made_aside {
+        if self.stale || !on_plan {
             self.stale = true;
             self.wait = 0;
         }
@@ -338,7 +323,6 @@ impl ParkingController {
             Some(path) => {
                 self.tracker = Some(PathTracker::new(path));
                 self.stale = false;
-                self.made_aside = !self.in_charge;
                 self.failed = None;
                 let again = self.last_start.is_some_and(|p| {
                     (p.x - pose.x).hypot(p.y - pose.y) <= REPEAT_M

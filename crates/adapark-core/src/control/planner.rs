@@ -248,7 +248,6 @@ impl Planner {
             self.parking.replan(pose);
         }
         self.last_mode = mode;
-        self.parking.set_in_charge(mode == Mode::Parking);
         let park = self
             .parking
             .command(pose, steer_rad, world, self.goal_threshold_m, thresholds);
