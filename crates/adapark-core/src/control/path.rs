@@ -90,6 +90,7 @@ impl Path {
                 last.curvature = seg.curvature;
             }
             let steps = (seg.length_m / SAMPLE_STEP_M).ceil().max(1.0) as usize;
+            mv.samples.reserve(steps);
             let from = pose;
             for k in 1..=steps {
                 let d = (k as f64 * SAMPLE_STEP_M).min(seg.length_m);
