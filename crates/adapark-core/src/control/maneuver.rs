@@ -45,7 +45,7 @@ use parry2d_f64::shape::Cuboid;
 
 use super::parking::ParkingGoal;
 use super::path::{Path, PathSample, Segment, SAMPLE_STEP_M};
-use crate::vehicle::{drive, wrap_angle, Pose, VehicleSpec};
+use crate::vehicle::{drive, drive_with, wrap_angle, Pose, VehicleSpec};
 use crate::world::{Body, ConvexShape, ParkingSlot, World};
 
 /// Least clearance between the planned footprint and any body, metres
@@ -278,9 +278,10 @@ impl<'a> Clearance<'a> {
         (d >= margin_m).then_some(d)
     }
 
-    /// [`pose_clear`](Self::pose_clear), the bounding boxes first.
-    fn quick_clear(&self, pose: Pose, margin_m: f64) -> bool {
-        let (s, c) = pose.heading.sin_cos();
+    /// [`pose_clear`](Self::pose_clear), the bounding boxes first; `sc` the
+    /// sine and cosine of `pose.heading`.
+    fn quick_clear(&self, pose: Pose, sc: (f64, f64), margin_m: f64) -> bool {
+        let (s, c) = sc;
         let center = [
             pose.x + self.center_offset * c,
             pose.y + self.center_offset * s,
@@ -298,15 +299,17 @@ impl<'a> Clearance<'a> {
     /// again every body whose entry of `until` (the odometer up to which
     /// its last clearance vouches for it) is below `wanted`, and returns
     /// the least entry, or `None` when a body is nearer than `margin_m`.
+    /// `sc` is the sine and cosine of `pose.heading`.
     fn refresh(
         &self,
         pose: Pose,
+        sc: (f64, f64),
         margin_m: f64,
         odometer: f64,
         wanted: f64,
         until: &mut [f64],
     ) -> Option<f64> {
-        let (s, c) = pose.heading.sin_cos();
+        let (s, c) = sc;
         let center = [
             pose.x + self.center_offset * c,
             pose.y + self.center_offset * s,
@@ -348,30 +351,35 @@ impl<'a> Clearance<'a> {
         // A path that fails mostly goes on into the body it meets: the end
         // of each segment and every COARSE_SAMPLES-th sample first.
         let mut pose = start;
+        let mut sc = start.heading.sin_cos();
         for seg in segments.iter().filter(|s| s.length_m > 1e-3) {
             let len = seg.length_m;
             let steps = (len / SAMPLE_STEP_M).ceil().max(1.0) as usize;
-            let end = drive(pose, seg.gear * len, seg.curvature);
-            if !self.quick_clear(end, margin_m) {
+            let (end, end_sc) = drive_with(pose, sc, seg.gear * len, seg.curvature);
+            if !self.quick_clear(end, end_sc, margin_m) {
                 return None;
             }
             for j in (COARSE_SAMPLES..steps).step_by(COARSE_SAMPLES) {
                 let d = (j as f64 * SAMPLE_STEP_M).min(len);
-                if !self.quick_clear(drive(pose, seg.gear * d, seg.curvature), margin_m) {
+                let (p, psc) = drive_with(pose, sc, seg.gear * d, seg.curvature);
+                if !self.quick_clear(p, psc, margin_m) {
                     return None;
                 }
             }
             pose = end;
+            sc = end_sc;
         }
         let mut until = vec![f64::NEG_INFINITY; self.bodies.len()];
-        let mut horizon = self.refresh(start, margin_m, 0.0, 0.0, &mut until)?;
+        let start_sc = start.heading.sin_cos();
+        let mut horizon = self.refresh(start, start_sc, margin_m, 0.0, 0.0, &mut until)?;
         let mut odometer = 0.0;
         let mut pose = start;
+        let mut sc = start_sc;
         for seg in segments.iter().filter(|s| s.length_m > 1e-3) {
             let len = seg.length_m;
             let rate = 1.0 + seg.curvature.abs() * self.axle_reach;
             let steps = (len / SAMPLE_STEP_M).ceil().max(1.0) as usize;
-            let from = pose;
+            let (from, from_sc) = (pose, sc);
             // Index of the last sample checked in this segment (0: its
             // start).
             let mut k = 0usize;
@@ -385,16 +393,18 @@ impl<'a> Clearance<'a> {
                 // The first sample beyond it.
                 let j = (((covered / SAMPLE_STEP_M).floor() as usize) + 1).clamp(k + 1, steps);
                 let d = (j as f64 * SAMPLE_STEP_M).min(len);
-                let p = drive(from, seg.gear * d, seg.curvature);
+                let (p, psc) = drive_with(from, from_sc, seg.gear * d, seg.curvature);
                 let at = odometer + d * rate;
-                horizon = self.refresh(p, margin_m, at, at + SAMPLE_STEP_M * rate, &mut until)?;
+                horizon =
+                    self.refresh(p, psc, margin_m, at, at + SAMPLE_STEP_M * rate, &mut until)?;
                 k = j;
                 if j == steps {
-                    end = Some(p);
+                    end = Some((p, psc));
                 }
             }
             odometer += len * rate;
-            pose = end.unwrap_or_else(|| drive(from, seg.gear * len, seg.curvature));
+            (pose, sc) =
+                end.unwrap_or_else(|| drive_with(from, from_sc, seg.gear * len, seg.curvature));
         }
         Some(Some(pose))
     }
@@ -813,15 +823,16 @@ impl ManeuverPlanner {
         // travel, alongside what bounds the slot ahead, then the finish back
         // into it (the classic reverse-in between parked cars).
         for ahead in PULL_FORWARD_M {
-            let pull = Path::from_segments(
-                start,
-                &[Segment {
-                    gear: self.travel_gear,
-                    curvature: 0.0,
-                    length_m: ahead,
-                }],
-            );
-            if !clear.path_clear(&pull, self.margin_m()) {
+            let pull_segment = [Segment {
+                gear: self.travel_gear,
+                curvature: 0.0,
+                length_m: ahead,
+            }];
+            let pull = Path::from_segments(start, &pull_segment);
+            if clear
+                .segments_clear(start, &pull_segment, self.margin_m())
+                .is_none()
+            {
                 break;
             }
             let Some(from) = pull.end() else { continue };
@@ -833,15 +844,20 @@ impl ManeuverPlanner {
             }
         }
         for back in BACKUP_M {
-            let backup = Path::from_segments(
-                start,
-                &[Segment {
-                    gear: -self.travel_gear,
-                    curvature: 0.0,
-                    length_m: back,
-                }],
-            );
-            if !clear.path_clear(&backup, self.margin_m()) || !executable(&backup) {
+            let backup_segment = [Segment {
+                gear: -self.travel_gear,
+                curvature: 0.0,
+                length_m: back,
+            }];
+            // The same answer as `path_clear` on the path, cheaper.
+            if clear
+                .segments_clear(start, &backup_segment, self.margin_m())
+                .is_none()
+            {
+                break;
+            }
+            let backup = Path::from_segments(start, &backup_segment);
+            if !executable(&backup) {
                 break;
             }
             let Some(from) = backup.end() else { continue };
@@ -910,9 +926,11 @@ impl ManeuverPlanner {
     ) -> f64 {
         let steps = (cap_m / SAMPLE_STEP_M).ceil().max(0.0) as usize;
         let mut free = 0.0;
+        let sc = start.heading.sin_cos();
         for k in 1..=steps {
             let d = (k as f64 * SAMPLE_STEP_M).min(cap_m);
-            if !clear.quick_clear(drive(start, gear * d, curvature), margin_m) {
+            let (p, psc) = drive_with(start, sc, gear * d, curvature);
+            if !clear.quick_clear(p, psc, margin_m) {
                 break;
             }
             free = d;

@@ -8,7 +8,7 @@
 //! [`SAMPLE_STEP_M`] along it with the curvature driven there, so that the
 //! tracker and the collision check read the same poses.
 
-use crate::vehicle::{drive, wrap_angle, Pose, VehicleSpec};
+use crate::vehicle::{drive_with, wrap_angle, Pose, VehicleSpec};
 
 /// Spacing of the samples of a move along the rear axle's path, metres.
 pub const SAMPLE_STEP_M: f64 = 0.05;
@@ -92,9 +92,10 @@ impl Path {
             let steps = (seg.length_m / SAMPLE_STEP_M).ceil().max(1.0) as usize;
             mv.samples.reserve(steps);
             let from = pose;
+            let sc = from.heading.sin_cos();
             for k in 1..=steps {
                 let d = (k as f64 * SAMPLE_STEP_M).min(seg.length_m);
-                pose = drive(from, seg.gear * d, seg.curvature);
+                pose = drive_with(from, sc, seg.gear * d, seg.curvature).0;
                 mv.samples.push(PathSample {
                     pose,
                     curvature: seg.curvature,
