@@ -522,11 +522,82 @@ pub fn s_curves(
     end_x: Option<f64>,
     r: (f64, f64),
 ) -> Vec<SCurve> {
-    let mut out = Vec::new();
+    let mut sink = Sink::All(Vec::new());
+    s_curves_into(x0, y0, phi0, target_y, end_x, r, &mut sink);
+    match sink {
+        Sink::All(mut out) => {
+            out.sort_by(|a, b| a.cost.total_cmp(&b.cost));
+            out
+        }
+        Sink::Best(best) => best.into_iter().collect(),
+    }
+}
+
+/// The first of [`s_curves`] with no end station (`end_x` `None`), without
+/// making the rest: the same S bit for bit. The S-curves with the shortest
+/// middle straight between two grid headings are solved for only when
+/// their cost can still beat the best so far.
+pub fn best_s_curve(x0: f64, y0: f64, phi0: f64, target_y: f64, r: (f64, f64)) -> Option<SCurve> {
+    let mut sink = Sink::Best(None);
+    s_curves_into(x0, y0, phi0, target_y, None, r, &mut sink);
+    match sink {
+        Sink::All(out) => out.into_iter().min_by(|a, b| a.cost.total_cmp(&b.cost)),
+        Sink::Best(best) => best,
+    }
+}
+
+/// Rounding allowed for in the cost bound of [`Sink::wants`], metres.
+const COST_SLACK_M: f64 = 1e-9;
+
+/// Where [`s_curves_into`] puts the S-curves it finds.
+enum Sink {
+    /// Every one, unsorted.
+    All(Vec<SCurve>),
+    /// The first of least cost (what a stable sort by cost puts first).
+    Best(Option<SCurve>),
+}
+
+impl Sink {
+    fn push(&mut self, c: SCurve) {
+        match self {
+            Sink::All(out) => out.push(c),
+            Sink::Best(best) => {
+                if best
+                    .as_ref()
+                    .is_none_or(|b| c.cost.total_cmp(&b.cost) == std::cmp::Ordering::Less)
+                {
+                    *best = Some(c);
+                }
+            }
+        }
+    }
+
+    /// False when an S of cost at least `bound_m` (metres) cannot change
+    /// the answer.
+    fn wants(&self, bound_m: f64) -> bool {
+        match self {
+            Sink::All(_) => true,
+            Sink::Best(best) => best.as_ref().is_none_or(|b| {
+                bound_m.partial_cmp(&(b.cost + COST_SLACK_M)) != Some(std::cmp::Ordering::Greater)
+            }),
+        }
+    }
+}
+
+/// [`s_curves`] into `out`, unsorted.
+fn s_curves_into(
+    x0: f64,
+    y0: f64,
+    phi0: f64,
+    target_y: f64,
+    end_x: Option<f64>,
+    r: (f64, f64),
+    out: &mut Sink,
+) {
     let phi0 = wrap_angle(phi0);
     let (r1, r2) = r;
     if phi0.abs() > 1.2 || !(r1.is_finite() && r1 > 0.0 && r2.is_finite() && r2 > 0.0) {
-        return out;
+        return;
     }
     let dy = target_y - y0;
     let f_min = if end_x.is_some() {
@@ -534,7 +605,7 @@ pub fn s_curves(
     } else {
         FINISH_STRAIGHT_M
     };
-    let push = |out: &mut Vec<SCurve>, p: f64, mu: f64, m: f64, f: f64| {
+    let push = |out: &mut Sink, p: f64, mu: f64, m: f64, f: f64| {
         let (c1, l1) = arc(r1, phi0, mu);
         let (c2, l2) = arc(r2, mu, 0.0);
         let turn = r1 * (mu - phi0).abs() + r2 * mu.abs();
@@ -546,10 +617,10 @@ pub fn s_curves(
     if dy.abs() < 0.005 && phi0.abs() < 0.005 {
         if let Some(xe) = end_x {
             if xe >= x0 {
-                push(&mut out, xe - x0, 0.0, 0.0, 0.0);
+                push(out, xe - x0, 0.0, 0.0, 0.0);
             }
         }
-        return out;
+        return;
     }
     let sign = if dy.abs() >= 0.005 {
         dy.signum()
@@ -621,7 +692,7 @@ pub fn s_curves(
                 let p = (x * sm - y * cm) / det;
                 let m = (c0 * y - s0 * x) / det;
                 if p >= 0.0 && m > m0 {
-                    push(&mut out, p, mu, m, f0);
+                    push(out, p, mu, m, f0);
                 }
             }
             None => {
@@ -630,37 +701,52 @@ pub fn s_curves(
                 }
                 let m = (dy - ya) / sm;
                 if m > m0 {
-                    push(&mut out, 0.0, mu, m, f0);
+                    push(out, 0.0, mu, m, f0);
                 }
             }
         }
     }
+    // The least cost of an S with the shortest middle straight and the
+    // middle heading between `a` and `b` (the arcs' part is convex in it).
+    let arcs = |mu: f64| r1 * (mu - phi0).abs() + r2 * mu.abs();
+    let least = |a: f64, b: f64| {
+        let (lo, hi) = (a.min(b), a.max(b));
+        let mut g = arcs(a).min(arcs(b));
+        for k in [phi0, 0.0] {
+            if k > lo && k < hi {
+                g = g.min(arcs(k));
+            }
+        }
+        1.5 * g + 2.0 * m0 + f0 - COST_SLACK_M
+    };
     // With the shortest: where the residual changes sign between grid
-    // headings.
-    for h in sign_changes(&grid, middle, residual) {
+    // headings (with no end given the cost is the arcs' and the two
+    // straights' alone: a pair of headings whose every S costs more than
+    // the best so far is not solved for).
+    let worth = |a: f64, b: f64| end_x.is_some() || out.wants(least(a, b));
+    let roots = sign_changes(&grid, middle, residual, worth);
+    for h in roots {
         let (xa, _) = h.offsets;
         match end_x {
             Some(xe) => {
                 let p = (xe - x0 - xa - m0 * h.sc.1 - f0) / c0;
                 if p >= 0.0 {
-                    push(&mut out, p, h.mu, m0, f0);
+                    push(out, p, h.mu, m0, f0);
                 }
             }
-            None => push(&mut out, 0.0, h.mu, m0, f0),
+            None => push(out, 0.0, h.mu, m0, f0),
         }
     }
     // With the end given: also the S at once, then straight on to the end.
     if let Some(xe) = end_x {
         let early = |h: &Middle| h.offsets.1 + m0 * h.sc.0 - dy;
-        for h in sign_changes(&grid, middle, early) {
+        for h in sign_changes(&grid, middle, early, |_, _| true) {
             let f = xe - x0 - h.offsets.0 - m0 * h.sc.1;
             if f >= f0 {
-                push(&mut out, 0.0, h.mu, m0, f);
+                push(out, 0.0, h.mu, m0, f);
             }
         }
     }
-    out.sort_by(|a, b| a.cost.total_cmp(&b.cost));
-    out
 }
 
 /// Where the path driven from `start` through `segments` ends (as
@@ -676,18 +762,20 @@ fn end_of(start: Pose, segments: &[Segment]) -> Option<Pose> {
 
 /// The roots of `f` between consecutive headings of `grid` where its sign
 /// changes, to about 1e-12 of the grid step (bisection; `at` makes a
-/// heading between).
+/// heading between), for the pairs of headings (radians) that `worth`
+/// keeps.
 fn sign_changes(
     grid: &[Middle],
     at: impl Fn(f64) -> Middle,
     f: impl Fn(&Middle) -> f64,
+    worth: impl Fn(f64, f64) -> bool,
 ) -> Vec<Middle> {
     let mut roots = Vec::new();
     let values: Vec<f64> = grid.iter().map(&f).collect();
     for (w, v) in grid.windows(2).zip(values.windows(2)) {
         let (mut a, mut b) = (w[0].mu, w[1].mu);
         let (mut fa, fb) = (v[0], v[1]);
-        if fa.signum() == fb.signum() {
+        if fa.signum() == fb.signum() || !worth(a, b) {
             continue;
         }
         for _ in 0..40 {
@@ -1234,9 +1322,7 @@ impl ManeuverPlanner {
         let g = -self.travel_gear;
         // The frame of a move towards −x: the world turned by π.
         let phi0 = wrap_angle(Self::travel(end.heading, g) - std::f64::consts::PI);
-        let s = s_curves(-end.x, -end.y, phi0, -target_y, None, r)
-            .into_iter()
-            .next()?;
+        let s = best_s_curve(-end.x, -end.y, phi0, -target_y, r)?;
         let mut segments = Self::segments(&s, g);
         let b = end_of(end, &segments)?;
         let moves_back = segments.len();
@@ -1321,6 +1407,23 @@ mod tests {
         }
         let x = 8.0 * lo.sin() + MIDDLE_STRAIGHT_M * lo.cos() + FINISH_STRAIGHT_M;
         assert!((e.x - x).abs() < 1e-3, "{e:?} {x}");
+    }
+
+    #[test]
+    fn the_best_s_curve_is_the_first_of_them_all() {
+        for (phi0, dy, r) in [
+            (0.0, -0.8, (4.0, 4.0)),
+            (0.05, -0.3, (4.6, 4.6)),
+            (-0.04, -1.2, (4.0, 8.0)),
+            (0.0, 0.6, (5.6, 5.6)),
+            (0.01, 0.001, (4.0, 4.0)),
+        ] {
+            let all = s_curves(-3.0, 1.0, phi0, 1.0 + dy, None, r);
+            assert_eq!(
+                best_s_curve(-3.0, 1.0, phi0, 1.0 + dy, r),
+                all.first().cloned()
+            );
+        }
     }
 
     #[test]
