@@ -111,7 +111,7 @@ proptest! {
         let goal = ParkingGoal::new(&sc, &v, c.reverse);
         let planner = ManeuverPlanner::new(goal, sc.slot, &v, c.reverse);
         let clear = Clearance::new(&world, &v);
-        if let Some(path) = planner.plan(start, &clear, &|_| true) {
+        if let Some(path) = planner.plan(start, &clear, &|_: &Path| true) {
             for m in &path.moves {
                 for w in m.samples.windows(2) {
                     prop_assert!(w[1].s_m - w[0].s_m <= SAMPLE_STEP_M + 1e-9);

@@ -121,6 +121,26 @@ const MU_STEP_RAD: f64 = 2.0 * std::f64::consts::PI / 180.0;
 /// Steepest middle heading of an S, radians (80°).
 const MU_MAX_RAD: f64 = 80.0 * std::f64::consts::PI / 180.0;
 
+/// What a candidate must pass besides keeping clear of the bodies (see
+/// [`ManeuverPlanner::plan`]); any `Fn(&Path) -> bool` is one.
+pub trait Executable {
+    /// True when the car may drive `path`.
+    fn path_ok(&self, path: &Path) -> bool;
+
+    /// True when the car may drive the path from `start` through
+    /// `segments` (as [`Path::from_segments`] makes it): by default that
+    /// path made and asked.
+    fn segments_ok(&self, start: Pose, segments: &[Segment]) -> bool {
+        self.path_ok(&Path::from_segments(start, segments))
+    }
+}
+
+impl<F: Fn(&Path) -> bool> Executable for F {
+    fn path_ok(&self, path: &Path) -> bool {
+        self(path)
+    }
+}
+
 /// The static bodies of the world that a planned footprint must keep clear
 /// of, with the footprint.
 #[derive(Debug, Clone)]
@@ -895,7 +915,7 @@ impl ManeuverPlanner {
         &self,
         start: Pose,
         clear: &Clearance,
-        executable: &impl Fn(&Path) -> bool,
+        executable: &impl Executable,
     ) -> Option<Path> {
         if let Some(p) = self.entry(start, clear, executable) {
             return Some(p);
@@ -903,7 +923,7 @@ impl ManeuverPlanner {
         // Alongside the slot or past its start: into it against the gear of
         // travel (the classic reverse-in, going forward).
         if let Some(p) = self.finish(start, clear) {
-            if self.parks(&p) && executable(&p) {
+            if self.parks(&p) && executable.path_ok(&p) {
                 return Some(p);
             }
         }
@@ -926,7 +946,7 @@ impl ManeuverPlanner {
             let Some(from) = pull.end() else { continue };
             if let Some(p) = self.finish(from, clear) {
                 let p = pull.chain(p);
-                if self.parks(&p) && executable(&p) {
+                if self.parks(&p) && executable.path_ok(&p) {
                     return Some(p);
                 }
             }
@@ -945,7 +965,7 @@ impl ManeuverPlanner {
                 break;
             }
             let backup = Path::from_segments(start, &backup_segment);
-            if !executable(&backup) {
+            if !executable.path_ok(&backup) {
                 break;
             }
             let Some(from) = backup.end() else { continue };
@@ -966,15 +986,10 @@ impl ManeuverPlanner {
     /// after a straight run on in the gear of travel ([`PULL_FORWARD_M`]),
     /// with the fewest gear changes (then the shortest); its moves against
     /// the gear of travel must pass `ok`.
-    fn tight_from(
-        &self,
-        start: Pose,
-        clear: &Clearance,
-        ok: &dyn Fn(&Path) -> bool,
-    ) -> Option<Path> {
+    fn tight_from(&self, start: Pose, clear: &Clearance, ok: &dyn Executable) -> Option<Path> {
         let mut best: Option<Path> = None;
         let mut consider = |p: Path| {
-            if ok(&p)
+            if ok.path_ok(&p)
                 && best.as_ref().is_none_or(|b| {
                     (p.gear_changes(), p.length_m()) < (b.gear_changes(), b.length_m())
                 })
@@ -1241,12 +1256,7 @@ impl ManeuverPlanner {
     }
 
     /// The entry from `start` in the gear of travel, and its finish.
-    fn entry(
-        &self,
-        start: Pose,
-        clear: &Clearance,
-        executable: &impl Fn(&Path) -> bool,
-    ) -> Option<Path> {
+    fn entry(&self, start: Pose, clear: &Clearance, executable: &impl Executable) -> Option<Path> {
         let g = self.travel_gear;
         let phi0 = Self::travel(start.heading, g);
         // A finish is costly to look for: at most FINISH_TRIES per entry.
@@ -1260,10 +1270,12 @@ impl ManeuverPlanner {
                 let Some(end) = clear.segments_clear(start, &segments, self.margin_m()) else {
                     continue;
                 };
-                let path = Path::from_segments(start, &segments);
-                if !executable(&path) {
+                // Asked of the segments: most candidates are refused, and
+                // their samples need not all be made.
+                if !executable.segments_ok(start, &segments) {
                     continue;
                 };
+                let path = Path::from_segments(start, &segments);
                 if (line - self.goal.center_y).abs() < 1e-9 {
                     return Some(path);
                 }
@@ -1273,7 +1285,7 @@ impl ManeuverPlanner {
                 }
                 finishes += 1;
                 if let Some(finish) = self.finish(end, clear) {
-                    if executable(&finish) {
+                    if executable.path_ok(&finish) {
                         return Some(path.chain(finish));
                     }
                 }

@@ -23,8 +23,8 @@
 //! round) asks a larger sensor margin, and the fallback that avoidance may
 //! interrupt is not used for it.
 
-use super::maneuver::{Clearance, ManeuverPlanner};
-use super::path::{Path, PathTracker, STEER_READY_RAD};
+use super::maneuver::{Clearance, Executable, ManeuverPlanner};
+use super::path::{Path, PathTracker, Segment, STEER_READY_RAD};
 use super::reactive::ReactiveParking;
 use super::sensing::{ModeGuard, SensorModel, GUARD_MARGIN_M};
 use crate::sensors::SensorConfig;
@@ -163,6 +163,26 @@ struct Question {
     bodies: Vec<usize>,
 }
 
+/// The mode guard as the planner asks it, noting whether it ever refused.
+struct Guarded<'a> {
+    guard: &'a ModeGuard<'a>,
+    refused: &'a std::cell::Cell<bool>,
+}
+
+impl Executable for Guarded<'_> {
+    fn path_ok(&self, path: &Path) -> bool {
+        let ok = self.guard.path_parks(path);
+        self.refused.set(self.refused.get() || !ok);
+        ok
+    }
+
+    fn segments_ok(&self, start: Pose, segments: &[Segment]) -> bool {
+        let ok = self.guard.segments_park(start, segments);
+        self.refused.set(self.refused.get() || !ok);
+        ok
+    }
+}
+
 /// The planning parking controller.
 #[derive(Debug, Clone)]
 pub struct ParkingController {
@@ -296,11 +316,11 @@ impl ParkingController {
             // never did, the fallback's search (the same candidates, a
             // looser predicate) would fail as this one did.
             let refused = std::cell::Cell::new(false);
-            let mut res = self.planner.plan(pose, &clear, &|p: &Path| {
-                let ok = guard.path_parks(p);
-                refused.set(refused.get() || !ok);
-                ok
-            });
+            let checked = Guarded {
+                guard: &guard,
+                refused: &refused,
+            };
+            let mut res = self.planner.plan(pose, &clear, &checked);
             if res.is_none() && self.repeats == 0 && refused.get() {
                 // None that the decision module leaves alone: one that
                 // avoidance may interrupt on the way in, but with every move

@@ -106,6 +106,56 @@ impl Path {
         Path { moves }
     }
 
+    /// Visits the poses of the samples that [`from_segments`] makes from
+    /// `start` through `segments`, move by move and in order, bit for bit
+    /// the same, without making the path: those whose index `i` in a move
+    /// of `n` samples `wanted(i, n)` keeps. Stops, returning false, at the
+    /// first pose `visit` returns false for; true when none.
+    ///
+    /// [`from_segments`]: Self::from_segments
+    pub fn visit_samples(
+        start: Pose,
+        segments: &[Segment],
+        wanted: impl Fn(usize, usize) -> bool,
+        mut visit: impl FnMut(Pose) -> bool,
+    ) -> bool {
+        let steps = |seg: &Segment| (seg.length_m / SAMPLE_STEP_M).ceil().max(1.0) as usize;
+        let segs: Vec<&Segment> = segments.iter().filter(|s| s.length_m > 1e-3).collect();
+        let mut pose = start;
+        let mut first = 0;
+        while first < segs.len() {
+            // The segments of this move: the same gear.
+            let gear = segs[first].gear;
+            let last = first + segs[first..].iter().take_while(|s| s.gear == gear).count();
+            let n = 1 + segs[first..last].iter().map(|s| steps(s)).sum::<usize>();
+            if wanted(0, n) && !visit(pose) {
+                return false;
+            }
+            let mut i = 0;
+            for seg in &segs[first..last] {
+                let count = steps(seg);
+                let (from, sc) = (pose, pose.heading.sin_cos());
+                for k in 1..=count {
+                    i += 1;
+                    let want = wanted(i, n);
+                    if !want && k < count {
+                        continue;
+                    }
+                    let d = (k as f64 * SAMPLE_STEP_M).min(seg.length_m);
+                    let p = drive_with(from, sc, seg.gear * d, seg.curvature).0;
+                    if k == count {
+                        pose = p;
+                    }
+                    if want && !visit(p) {
+                        return false;
+                    }
+                }
+            }
+            first = last;
+        }
+        true
+    }
+
     /// The path of these moves one after the other.
     pub fn chain(mut self, next: Path) -> Path {
         for mv in next.moves {
@@ -356,6 +406,76 @@ mod tests {
         for w in m.samples.windows(2) {
             assert!(w[1].s_m - w[0].s_m <= SAMPLE_STEP_M + 1e-12);
         }
+    }
+
+    #[test]
+    fn visited_samples_are_those_of_the_path() {
+        let start = Pose {
+            x: -2.0,
+            y: 1.0,
+            heading: 3.0,
+        };
+        let seg = |gear, curvature, length_m| Segment {
+            gear,
+            curvature,
+            length_m,
+        };
+        let segs = [
+            seg(1.0, 0.0, 0.73),
+            seg(1.0, 0.3, 1.31),
+            seg(1.0, 0.0, 0.0),
+            seg(-1.0, -0.2, 0.96),
+            seg(-1.0, 0.0, 0.4),
+            seg(1.0, 0.25, 0.52),
+        ];
+        let path = Path::from_segments(start, &segs);
+        let mut all = vec![];
+        assert!(Path::visit_samples(
+            start,
+            &segs,
+            |_, _| true,
+            |p| {
+                all.push(p);
+                true
+            }
+        ));
+        let want: Vec<Pose> = path.samples().map(|s| s.pose).collect();
+        assert_eq!(all, want);
+        // Every third and the last of each move, and a stop.
+        let mut some = vec![];
+        Path::visit_samples(
+            start,
+            &segs,
+            |i, n| i % 3 == 0 || i + 1 == n,
+            |p| {
+                some.push(p);
+                true
+            },
+        );
+        let want: Vec<Pose> = path
+            .moves
+            .iter()
+            .flat_map(|m| {
+                let n = m.samples.len();
+                m.samples
+                    .iter()
+                    .enumerate()
+                    .filter(move |(i, _)| i % 3 == 0 || i + 1 == n)
+                    .map(|(_, s)| s.pose)
+            })
+            .collect();
+        assert_eq!(some, want);
+        let mut count = 0;
+        assert!(!Path::visit_samples(
+            start,
+            &segs,
+            |_, _| true,
+            |_| {
+                count += 1;
+                count < 5
+            }
+        ));
+        assert_eq!(count, 5);
     }
 
     #[test]

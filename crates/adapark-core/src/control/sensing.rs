@@ -13,7 +13,7 @@
 use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
 
-use super::path::{Path, PathSample};
+use super::path::{Path, PathSample, Segment};
 use crate::sensors::{group_distances, SensorConfig, UltrasonicArray, SENSOR_COUNT};
 use crate::vehicle::{Pose, VehicleSpec};
 use crate::world::World;
@@ -123,6 +123,18 @@ impl ModeGuard<'_> {
     /// True along every move of `path`.
     pub fn path_parks(&self, path: &Path) -> bool {
         path.moves.iter().all(|m| self.samples_park(&m.samples))
+    }
+
+    /// [`path_parks`](Self::path_parks) on the path from `start` through
+    /// `segments` (as [`Path::from_segments`] makes it), making only the
+    /// samples it reads.
+    pub fn segments_park(&self, start: Pose, segments: &[Segment]) -> bool {
+        Path::visit_samples(
+            start,
+            segments,
+            |i, n| i % GUARD_STRIDE == 0 || i + 1 == n,
+            |p| self.pose_parks(p),
+        )
     }
 }
 
