@@ -780,8 +780,12 @@ fn end_of(start: Pose, segments: &[Segment]) -> Option<Pose> {
     end
 }
 
+/// Halvings of a grid step in [`sign_changes`]: 2° / 2^20, below 3.4e-8
+/// radians (under a micrometre at the ends of an S).
+const BISECTIONS: usize = 20;
+
 /// The roots of `f` between consecutive headings of `grid` where its sign
-/// changes, to about 1e-12 of the grid step (bisection; `at` makes a
+/// changes, to 2^-[`BISECTIONS`] of the grid step (bisection; `at` makes a
 /// heading between), for the pairs of headings (radians) that `worth`
 /// keeps.
 fn sign_changes(
@@ -798,7 +802,7 @@ fn sign_changes(
         if fa.signum() == fb.signum() || !worth(a, b) {
             continue;
         }
-        for _ in 0..40 {
+        for _ in 0..BISECTIONS {
             let mid = 0.5 * (a + b);
             let fm = f(&at(mid));
             if fm.signum() == fa.signum() {
