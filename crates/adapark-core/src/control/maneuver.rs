@@ -45,7 +45,7 @@ use parry2d_f64::shape::Cuboid;
 
 use super::parking::ParkingGoal;
 use super::path::{Path, PathSample, Segment, SAMPLE_STEP_M};
-use crate::vehicle::{drive, wrap_angle, Pose, VehicleSpec};
+use crate::vehicle::{drive, drive_with, wrap_angle, Pose, VehicleSpec};
 use crate::world::{Body, ConvexShape, ParkingSlot, World};
 
 /// Least clearance between the planned footprint and any body, metres
@@ -120,6 +120,26 @@ const CHECKS_PER_RADIUS: usize = 8;
 const MU_STEP_RAD: f64 = 2.0 * std::f64::consts::PI / 180.0;
 /// Steepest middle heading of an S, radians (80°).
 const MU_MAX_RAD: f64 = 80.0 * std::f64::consts::PI / 180.0;
+
+/// What a candidate must pass besides keeping clear of the bodies (see
+/// [`ManeuverPlanner::plan`]); any `Fn(&Path) -> bool` is one.
+pub trait Executable {
+    /// True when the car may drive `path`.
+    fn path_ok(&self, path: &Path) -> bool;
+
+    /// True when the car may drive the path from `start` through
+    /// `segments` (as [`Path::from_segments`] makes it): by default that
+    /// path made and asked.
+    fn segments_ok(&self, start: Pose, segments: &[Segment]) -> bool {
+        self.path_ok(&Path::from_segments(start, segments))
+    }
+}
+
+impl<F: Fn(&Path) -> bool> Executable for F {
+    fn path_ok(&self, path: &Path) -> bool {
+        self(path)
+    }
+}
 
 /// The static bodies of the world that a planned footprint must keep clear
 /// of, with the footprint.
@@ -278,9 +298,10 @@ impl<'a> Clearance<'a> {
         (d >= margin_m).then_some(d)
     }
 
-    /// [`pose_clear`](Self::pose_clear), the bounding boxes first.
-    fn quick_clear(&self, pose: Pose, margin_m: f64) -> bool {
-        let (s, c) = pose.heading.sin_cos();
+    /// [`pose_clear`](Self::pose_clear), the bounding boxes first; `sc` the
+    /// sine and cosine of `pose.heading`.
+    fn quick_clear(&self, pose: Pose, sc: (f64, f64), margin_m: f64) -> bool {
+        let (s, c) = sc;
         let center = [
             pose.x + self.center_offset * c,
             pose.y + self.center_offset * s,
@@ -298,15 +319,17 @@ impl<'a> Clearance<'a> {
     /// again every body whose entry of `until` (the odometer up to which
     /// its last clearance vouches for it) is below `wanted`, and returns
     /// the least entry, or `None` when a body is nearer than `margin_m`.
+    /// `sc` is the sine and cosine of `pose.heading`.
     fn refresh(
         &self,
         pose: Pose,
+        sc: (f64, f64),
         margin_m: f64,
         odometer: f64,
         wanted: f64,
         until: &mut [f64],
     ) -> Option<f64> {
-        let (s, c) = pose.heading.sin_cos();
+        let (s, c) = sc;
         let center = [
             pose.x + self.center_offset * c,
             pose.y + self.center_offset * s,
@@ -348,30 +371,35 @@ impl<'a> Clearance<'a> {
         // A path that fails mostly goes on into the body it meets: the end
         // of each segment and every COARSE_SAMPLES-th sample first.
         let mut pose = start;
+        let mut sc = start.heading.sin_cos();
         for seg in segments.iter().filter(|s| s.length_m > 1e-3) {
             let len = seg.length_m;
             let steps = (len / SAMPLE_STEP_M).ceil().max(1.0) as usize;
-            let end = drive(pose, seg.gear * len, seg.curvature);
-            if !self.quick_clear(end, margin_m) {
+            let (end, end_sc) = drive_with(pose, sc, seg.gear * len, seg.curvature);
+            if !self.quick_clear(end, end_sc, margin_m) {
                 return None;
             }
             for j in (COARSE_SAMPLES..steps).step_by(COARSE_SAMPLES) {
                 let d = (j as f64 * SAMPLE_STEP_M).min(len);
-                if !self.quick_clear(drive(pose, seg.gear * d, seg.curvature), margin_m) {
+                let (p, psc) = drive_with(pose, sc, seg.gear * d, seg.curvature);
+                if !self.quick_clear(p, psc, margin_m) {
                     return None;
                 }
             }
             pose = end;
+            sc = end_sc;
         }
         let mut until = vec![f64::NEG_INFINITY; self.bodies.len()];
-        let mut horizon = self.refresh(start, margin_m, 0.0, 0.0, &mut until)?;
+        let start_sc = start.heading.sin_cos();
+        let mut horizon = self.refresh(start, start_sc, margin_m, 0.0, 0.0, &mut until)?;
         let mut odometer = 0.0;
         let mut pose = start;
+        let mut sc = start_sc;
         for seg in segments.iter().filter(|s| s.length_m > 1e-3) {
             let len = seg.length_m;
             let rate = 1.0 + seg.curvature.abs() * self.axle_reach;
             let steps = (len / SAMPLE_STEP_M).ceil().max(1.0) as usize;
-            let from = pose;
+            let (from, from_sc) = (pose, sc);
             // Index of the last sample checked in this segment (0: its
             // start).
             let mut k = 0usize;
@@ -385,16 +413,18 @@ impl<'a> Clearance<'a> {
                 // The first sample beyond it.
                 let j = (((covered / SAMPLE_STEP_M).floor() as usize) + 1).clamp(k + 1, steps);
                 let d = (j as f64 * SAMPLE_STEP_M).min(len);
-                let p = drive(from, seg.gear * d, seg.curvature);
+                let (p, psc) = drive_with(from, from_sc, seg.gear * d, seg.curvature);
                 let at = odometer + d * rate;
-                horizon = self.refresh(p, margin_m, at, at + SAMPLE_STEP_M * rate, &mut until)?;
+                horizon =
+                    self.refresh(p, psc, margin_m, at, at + SAMPLE_STEP_M * rate, &mut until)?;
                 k = j;
                 if j == steps {
-                    end = Some(p);
+                    end = Some((p, psc));
                 }
             }
             odometer += len * rate;
-            pose = end.unwrap_or_else(|| drive(from, seg.gear * len, seg.curvature));
+            (pose, sc) =
+                end.unwrap_or_else(|| drive_with(from, from_sc, seg.gear * len, seg.curvature));
         }
         Some(Some(pose))
     }
@@ -512,11 +542,82 @@ pub fn s_curves(
     end_x: Option<f64>,
     r: (f64, f64),
 ) -> Vec<SCurve> {
-    let mut out = Vec::new();
+    let mut sink = Sink::All(Vec::new());
+    s_curves_into(x0, y0, phi0, target_y, end_x, r, &mut sink);
+    match sink {
+        Sink::All(mut out) => {
+            out.sort_by(|a, b| a.cost.total_cmp(&b.cost));
+            out
+        }
+        Sink::Best(best) => best.into_iter().collect(),
+    }
+}
+
+/// The first of [`s_curves`] with no end station (`end_x` `None`), without
+/// making the rest: the same S bit for bit. The S-curves with the shortest
+/// middle straight between two grid headings are solved for only when
+/// their cost can still beat the best so far.
+pub fn best_s_curve(x0: f64, y0: f64, phi0: f64, target_y: f64, r: (f64, f64)) -> Option<SCurve> {
+    let mut sink = Sink::Best(None);
+    s_curves_into(x0, y0, phi0, target_y, None, r, &mut sink);
+    match sink {
+        Sink::All(out) => out.into_iter().min_by(|a, b| a.cost.total_cmp(&b.cost)),
+        Sink::Best(best) => best,
+    }
+}
+
+/// Rounding allowed for in the cost bound of [`Sink::wants`], metres.
+const COST_SLACK_M: f64 = 1e-9;
+
+/// Where [`s_curves_into`] puts the S-curves it finds.
+enum Sink {
+    /// Every one, unsorted.
+    All(Vec<SCurve>),
+    /// The first of least cost (what a stable sort by cost puts first).
+    Best(Option<SCurve>),
+}
+
+impl Sink {
+    fn push(&mut self, c: SCurve) {
+        match self {
+            Sink::All(out) => out.push(c),
+            Sink::Best(best) => {
+                if best
+                    .as_ref()
+                    .is_none_or(|b| c.cost.total_cmp(&b.cost) == std::cmp::Ordering::Less)
+                {
+                    *best = Some(c);
+                }
+            }
+        }
+    }
+
+    /// False when an S of cost at least `bound_m` (metres) cannot change
+    /// the answer.
+    fn wants(&self, bound_m: f64) -> bool {
+        match self {
+            Sink::All(_) => true,
+            Sink::Best(best) => best.as_ref().is_none_or(|b| {
+                bound_m.partial_cmp(&(b.cost + COST_SLACK_M)) != Some(std::cmp::Ordering::Greater)
+            }),
+        }
+    }
+}
+
+/// [`s_curves`] into `out`, unsorted.
+fn s_curves_into(
+    x0: f64,
+    y0: f64,
+    phi0: f64,
+    target_y: f64,
+    end_x: Option<f64>,
+    r: (f64, f64),
+    out: &mut Sink,
+) {
     let phi0 = wrap_angle(phi0);
     let (r1, r2) = r;
     if phi0.abs() > 1.2 || !(r1.is_finite() && r1 > 0.0 && r2.is_finite() && r2 > 0.0) {
-        return out;
+        return;
     }
     let dy = target_y - y0;
     let f_min = if end_x.is_some() {
@@ -524,7 +625,7 @@ pub fn s_curves(
     } else {
         FINISH_STRAIGHT_M
     };
-    let push = |out: &mut Vec<SCurve>, p: f64, mu: f64, m: f64, f: f64| {
+    let push = |out: &mut Sink, p: f64, mu: f64, m: f64, f: f64| {
         let (c1, l1) = arc(r1, phi0, mu);
         let (c2, l2) = arc(r2, mu, 0.0);
         let turn = r1 * (mu - phi0).abs() + r2 * mu.abs();
@@ -536,10 +637,10 @@ pub fn s_curves(
     if dy.abs() < 0.005 && phi0.abs() < 0.005 {
         if let Some(xe) = end_x {
             if xe >= x0 {
-                push(&mut out, xe - x0, 0.0, 0.0, 0.0);
+                push(out, xe - x0, 0.0, 0.0, 0.0);
             }
         }
-        return out;
+        return;
     }
     let sign = if dy.abs() >= 0.005 {
         dy.signum()
@@ -611,7 +712,7 @@ pub fn s_curves(
                 let p = (x * sm - y * cm) / det;
                 let m = (c0 * y - s0 * x) / det;
                 if p >= 0.0 && m > m0 {
-                    push(&mut out, p, mu, m, f0);
+                    push(out, p, mu, m, f0);
                 }
             }
             None => {
@@ -620,37 +721,52 @@ pub fn s_curves(
                 }
                 let m = (dy - ya) / sm;
                 if m > m0 {
-                    push(&mut out, 0.0, mu, m, f0);
+                    push(out, 0.0, mu, m, f0);
                 }
             }
         }
     }
+    // The least cost of an S with the shortest middle straight and the
+    // middle heading between `a` and `b` (the arcs' part is convex in it).
+    let arcs = |mu: f64| r1 * (mu - phi0).abs() + r2 * mu.abs();
+    let least = |a: f64, b: f64| {
+        let (lo, hi) = (a.min(b), a.max(b));
+        let mut g = arcs(a).min(arcs(b));
+        for k in [phi0, 0.0] {
+            if k > lo && k < hi {
+                g = g.min(arcs(k));
+            }
+        }
+        1.5 * g + 2.0 * m0 + f0 - COST_SLACK_M
+    };
     // With the shortest: where the residual changes sign between grid
-    // headings.
-    for h in sign_changes(&grid, middle, residual) {
+    // headings (with no end given the cost is the arcs' and the two
+    // straights' alone: a pair of headings whose every S costs more than
+    // the best so far is not solved for).
+    let worth = |a: f64, b: f64| end_x.is_some() || out.wants(least(a, b));
+    let roots = sign_changes(&grid, middle, residual, worth);
+    for h in roots {
         let (xa, _) = h.offsets;
         match end_x {
             Some(xe) => {
                 let p = (xe - x0 - xa - m0 * h.sc.1 - f0) / c0;
                 if p >= 0.0 {
-                    push(&mut out, p, h.mu, m0, f0);
+                    push(out, p, h.mu, m0, f0);
                 }
             }
-            None => push(&mut out, 0.0, h.mu, m0, f0),
+            None => push(out, 0.0, h.mu, m0, f0),
         }
     }
     // With the end given: also the S at once, then straight on to the end.
     if let Some(xe) = end_x {
         let early = |h: &Middle| h.offsets.1 + m0 * h.sc.0 - dy;
-        for h in sign_changes(&grid, middle, early) {
+        for h in sign_changes(&grid, middle, early, |_, _| true) {
             let f = xe - x0 - h.offsets.0 - m0 * h.sc.1;
             if f >= f0 {
-                push(&mut out, 0.0, h.mu, m0, f);
+                push(out, 0.0, h.mu, m0, f);
             }
         }
     }
-    out.sort_by(|a, b| a.cost.total_cmp(&b.cost));
-    out
 }
 
 /// Where the path driven from `start` through `segments` ends (as
@@ -664,23 +780,29 @@ fn end_of(start: Pose, segments: &[Segment]) -> Option<Pose> {
     end
 }
 
+/// Halvings of a grid step in [`sign_changes`]: 2° / 2^20, below 3.4e-8
+/// radians (under a micrometre at the ends of an S).
+const BISECTIONS: usize = 20;
+
 /// The roots of `f` between consecutive headings of `grid` where its sign
-/// changes, to about 1e-12 of the grid step (bisection; `at` makes a
-/// heading between).
+/// changes, to 2^-[`BISECTIONS`] of the grid step (bisection; `at` makes a
+/// heading between), for the pairs of headings (radians) that `worth`
+/// keeps.
 fn sign_changes(
     grid: &[Middle],
     at: impl Fn(f64) -> Middle,
     f: impl Fn(&Middle) -> f64,
+    worth: impl Fn(f64, f64) -> bool,
 ) -> Vec<Middle> {
     let mut roots = Vec::new();
     let values: Vec<f64> = grid.iter().map(&f).collect();
     for (w, v) in grid.windows(2).zip(values.windows(2)) {
         let (mut a, mut b) = (w[0].mu, w[1].mu);
         let (mut fa, fb) = (v[0], v[1]);
-        if fa.signum() == fb.signum() {
+        if fa.signum() == fb.signum() || !worth(a, b) {
             continue;
         }
-        for _ in 0..40 {
+        for _ in 0..BISECTIONS {
             let mid = 0.5 * (a + b);
             let fm = f(&at(mid));
             if fm.signum() == fa.signum() {
@@ -797,7 +919,7 @@ impl ManeuverPlanner {
         &self,
         start: Pose,
         clear: &Clearance,
-        executable: &impl Fn(&Path) -> bool,
+        executable: &impl Executable,
     ) -> Option<Path> {
         if let Some(p) = self.entry(start, clear, executable) {
             return Some(p);
@@ -805,7 +927,7 @@ impl ManeuverPlanner {
         // Alongside the slot or past its start: into it against the gear of
         // travel (the classic reverse-in, going forward).
         if let Some(p) = self.finish(start, clear) {
-            if self.parks(&p) && executable(&p) {
+            if self.parks(&p) && executable.path_ok(&p) {
                 return Some(p);
             }
         }
@@ -813,35 +935,41 @@ impl ManeuverPlanner {
         // travel, alongside what bounds the slot ahead, then the finish back
         // into it (the classic reverse-in between parked cars).
         for ahead in PULL_FORWARD_M {
-            let pull = Path::from_segments(
-                start,
-                &[Segment {
-                    gear: self.travel_gear,
-                    curvature: 0.0,
-                    length_m: ahead,
-                }],
-            );
-            if !clear.path_clear(&pull, self.margin_m()) {
+            let pull_segment = [Segment {
+                gear: self.travel_gear,
+                curvature: 0.0,
+                length_m: ahead,
+            }];
+            let pull = Path::from_segments(start, &pull_segment);
+            if clear
+                .segments_clear(start, &pull_segment, self.margin_m())
+                .is_none()
+            {
                 break;
             }
             let Some(from) = pull.end() else { continue };
             if let Some(p) = self.finish(from, clear) {
                 let p = pull.chain(p);
-                if self.parks(&p) && executable(&p) {
+                if self.parks(&p) && executable.path_ok(&p) {
                     return Some(p);
                 }
             }
         }
         for back in BACKUP_M {
-            let backup = Path::from_segments(
-                start,
-                &[Segment {
-                    gear: -self.travel_gear,
-                    curvature: 0.0,
-                    length_m: back,
-                }],
-            );
-            if !clear.path_clear(&backup, self.margin_m()) || !executable(&backup) {
+            let backup_segment = [Segment {
+                gear: -self.travel_gear,
+                curvature: 0.0,
+                length_m: back,
+            }];
+            // The same answer as `path_clear` on the path, cheaper.
+            if clear
+                .segments_clear(start, &backup_segment, self.margin_m())
+                .is_none()
+            {
+                break;
+            }
+            let backup = Path::from_segments(start, &backup_segment);
+            if !executable.path_ok(&backup) {
                 break;
             }
             let Some(from) = backup.end() else { continue };
@@ -862,15 +990,10 @@ impl ManeuverPlanner {
     /// after a straight run on in the gear of travel ([`PULL_FORWARD_M`]),
     /// with the fewest gear changes (then the shortest); its moves against
     /// the gear of travel must pass `ok`.
-    fn tight_from(
-        &self,
-        start: Pose,
-        clear: &Clearance,
-        ok: &dyn Fn(&Path) -> bool,
-    ) -> Option<Path> {
+    fn tight_from(&self, start: Pose, clear: &Clearance, ok: &dyn Executable) -> Option<Path> {
         let mut best: Option<Path> = None;
         let mut consider = |p: Path| {
-            if ok(&p)
+            if ok.path_ok(&p)
                 && best.as_ref().is_none_or(|b| {
                     (p.gear_changes(), p.length_m()) < (b.gear_changes(), b.length_m())
                 })
@@ -910,9 +1033,11 @@ impl ManeuverPlanner {
     ) -> f64 {
         let steps = (cap_m / SAMPLE_STEP_M).ceil().max(0.0) as usize;
         let mut free = 0.0;
+        let sc = start.heading.sin_cos();
         for k in 1..=steps {
             let d = (k as f64 * SAMPLE_STEP_M).min(cap_m);
-            if !clear.quick_clear(drive(start, gear * d, curvature), margin_m) {
+            let (p, psc) = drive_with(start, sc, gear * d, curvature);
+            if !clear.quick_clear(p, psc, margin_m) {
                 break;
             }
             free = d;
@@ -1135,12 +1260,7 @@ impl ManeuverPlanner {
     }
 
     /// The entry from `start` in the gear of travel, and its finish.
-    fn entry(
-        &self,
-        start: Pose,
-        clear: &Clearance,
-        executable: &impl Fn(&Path) -> bool,
-    ) -> Option<Path> {
+    fn entry(&self, start: Pose, clear: &Clearance, executable: &impl Executable) -> Option<Path> {
         let g = self.travel_gear;
         let phi0 = Self::travel(start.heading, g);
         // A finish is costly to look for: at most FINISH_TRIES per entry.
@@ -1154,10 +1274,12 @@ impl ManeuverPlanner {
                 let Some(end) = clear.segments_clear(start, &segments, self.margin_m()) else {
                     continue;
                 };
-                let path = Path::from_segments(start, &segments);
-                if !executable(&path) {
+                // Asked of the segments: most candidates are refused, and
+                // their samples need not all be made.
+                if !executable.segments_ok(start, &segments) {
                     continue;
                 };
+                let path = Path::from_segments(start, &segments);
                 if (line - self.goal.center_y).abs() < 1e-9 {
                     return Some(path);
                 }
@@ -1167,7 +1289,7 @@ impl ManeuverPlanner {
                 }
                 finishes += 1;
                 if let Some(finish) = self.finish(end, clear) {
-                    if executable(&finish) {
+                    if executable.path_ok(&finish) {
                         return Some(path.chain(finish));
                     }
                 }
@@ -1216,9 +1338,7 @@ impl ManeuverPlanner {
         let g = -self.travel_gear;
         // The frame of a move towards −x: the world turned by π.
         let phi0 = wrap_angle(Self::travel(end.heading, g) - std::f64::consts::PI);
-        let s = s_curves(-end.x, -end.y, phi0, -target_y, None, r)
-            .into_iter()
-            .next()?;
+        let s = best_s_curve(-end.x, -end.y, phi0, -target_y, r)?;
         let mut segments = Self::segments(&s, g);
         let b = end_of(end, &segments)?;
         let moves_back = segments.len();
@@ -1303,6 +1423,23 @@ mod tests {
         }
         let x = 8.0 * lo.sin() + MIDDLE_STRAIGHT_M * lo.cos() + FINISH_STRAIGHT_M;
         assert!((e.x - x).abs() < 1e-3, "{e:?} {x}");
+    }
+
+    #[test]
+    fn the_best_s_curve_is_the_first_of_them_all() {
+        for (phi0, dy, r) in [
+            (0.0, -0.8, (4.0, 4.0)),
+            (0.05, -0.3, (4.6, 4.6)),
+            (-0.04, -1.2, (4.0, 8.0)),
+            (0.0, 0.6, (5.6, 5.6)),
+            (0.01, 0.001, (4.0, 4.0)),
+        ] {
+            let all = s_curves(-3.0, 1.0, phi0, 1.0 + dy, None, r);
+            assert_eq!(
+                best_s_curve(-3.0, 1.0, phi0, 1.0 + dy, r),
+                all.first().cloned()
+            );
+        }
     }
 
     #[test]
