@@ -159,7 +159,8 @@ def plot_trajectories(
 
 
 def plot_k_traces(world: dict[str, Any], runs: list[dict[str, Any]], path: str | Path) -> None:
-    """K1..K3 over time of several planners on one episode (like Figs. 6b, 7b, 9b)."""
+    """K1..K3 over time of several planners on one episode (like Figs. 6b, 7b, 9b); a run whose
+    ``adapts`` is false (a policy steering the car itself) is left out."""
     plt = _plt()
     fig, axes = plt.subplots(1, 3, figsize=(14, 4), sharey=True, constrained_layout=True)
     lo, hi = world["k_bounds"]
@@ -169,7 +170,9 @@ def plot_k_traces(world: dict[str, Any], runs: list[dict[str, Any]], path: str |
         for i, run in enumerate(runs):
             trace = run["trace"]
             k = trace["k"]
-            if len(k):
+            # Runs without a fuzzy planner (``adapts`` false) keep their colour index but draw
+            # nothing: their K is not a factor of anything.
+            if len(k) and run.get("adapts", True):
                 ax.plot(
                     trace["time_s"],
                     k[:, j],

@@ -54,6 +54,8 @@ def write_plots(
                     "outcome": outcomes[0],
                     "metrics": metrics[0],
                     "trace": batch.trace(0),
+                    # A policy that steers the car itself runs no fuzzy planner: no K to draw.
+                    "adapts": not (p.learned and p.policy.action_mode == "steer"),
                 }
             )
         world = _adapark.simulate(
