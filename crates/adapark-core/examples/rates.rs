@@ -12,7 +12,7 @@
 use std::sync::Arc;
 
 use adapark_core::batch::Batch;
-use adapark_core::control::{PlannerConfig, PlannerVariant};
+use adapark_core::control::{ParkingMode, PlannerConfig, PlannerVariant};
 use adapark_core::sim::{Episode, EpisodeConfig, Outcome};
 use adapark_core::vehicle::all_presets;
 use adapark_core::world::GeneratorConfig;
@@ -33,6 +33,11 @@ fn main() {
     let base: PlannerConfig = match std::env::var("PLANNER") {
         Ok(text) => serde_json::from_str(&text).expect("PLANNER is a PlannerConfig JSON"),
         Err(_) => PlannerConfig::default(),
+    };
+    // PARKING (`reactive` or `planned`) replaces PLANNER's parking controller.
+    let parking = match std::env::var("PARKING") {
+        Ok(_) => ParkingMode::from_env().expect("PARKING"),
+        Err(_) => base.parking,
     };
     let first: u64 = std::env::var("FIRST_SEED")
         .map(|t| t.parse().expect("FIRST_SEED is an unsigned integer"))
@@ -74,6 +79,7 @@ fn main() {
                 reverse,
                 planner: PlannerConfig {
                     variant,
+                    parking,
                     ..base.clone()
                 },
                 ..Default::default()
@@ -112,10 +118,38 @@ fn main() {
                     })
                     .count();
                 let stalled = batch.lanes.iter().filter(|l| l.metrics.stalled).count();
+                // Collisions by cause: a moving obstacle, a static one, the
+                // kerb (a wall touched with a corner at the kerb), another
+                // wall.
+                let mut causes = [0usize; 4];
+                for l in batch
+                    .lanes
+                    .iter()
+                    .filter(|l| l.outcome == Outcome::Collision)
+                {
+                    let sc = &l.world.scenario;
+                    let what = l.metrics.collided_with.as_deref().unwrap_or("");
+                    let obstacle = what
+                        .strip_prefix("obstacles[")
+                        .and_then(|r| r.split(']').next())
+                        .and_then(|k| k.parse::<usize>().ok());
+                    let cause = match obstacle {
+                        Some(k) if sc.obstacles.get(k).is_some_and(|o| o.motion.is_some()) => 0,
+                        Some(_) => 1,
+                        None if l.corners().iter().any(|c| c[1] < sc.slot.kerb_y_m + 0.1) => 2,
+                        None => 3,
+                    };
+                    causes[cause] += 1;
+                }
                 eprintln!(
-                    "{} {variant:?} collision [{}] ({walls} with a wall) timeout [{}] ({stalled} stalled)",
+                    "{} {variant:?} collision [{}] ({walls} with a wall; moving obstacle {}, \
+                     obstacle {}, kerb {}, other wall {}) timeout [{}] ({stalled} stalled)",
                     v.name,
                     seeds(Outcome::Collision),
+                    causes[0],
+                    causes[1],
+                    causes[2],
+                    causes[3],
                     seeds(Outcome::Timeout)
                 );
             }

@@ -3,14 +3,14 @@
 //! `valgrind --tool=callgrind --toggle-collect='*Episode*tick*'`, whose
 //! instruction count divided by the ticks printed is the cost of a tick.
 //!
-//! `cargo run --release -p adapark-core --example tick_loop -- [SCENARIO] [VEHICLE] [TICKS]`
-//! (defaults: paper-static, range-rover, 20000; the configuration of the
-//! criterion `tick` benchmark)
+//! `cargo run --release -p adapark-core --example tick_loop -- [SCENARIO] [VEHICLE] [TICKS] [reverse]`
+//! (defaults: paper-static, range-rover, 20000, forward; the configuration
+//! of the criterion `tick` benchmark)
 
 use std::hint::black_box;
 use std::sync::Arc;
 
-use adapark_core::control::Adaptation;
+use adapark_core::control::{Adaptation, ParkingMode, PlannerConfig};
 use adapark_core::sim::{Control, Episode, EpisodeConfig, Outcome};
 use adapark_core::vehicle::preset;
 use adapark_core::world::embedded;
@@ -20,10 +20,18 @@ fn main() {
     let scenario = args.get(1).map(String::as_str).unwrap_or("paper-static");
     let vehicle = args.get(2).map(String::as_str).unwrap_or("range-rover");
     let ticks: u64 = args.get(3).and_then(|a| a.parse().ok()).unwrap_or(20_000);
+    let reverse = args.get(4).is_some_and(|a| a == "reverse");
     let fresh = Episode::new(
         Arc::new(embedded(scenario).expect("embedded scenario")),
         preset(vehicle).expect("vehicle preset"),
-        EpisodeConfig::default(),
+        EpisodeConfig {
+            reverse,
+            planner: PlannerConfig {
+                parking: ParkingMode::from_env().expect("PARKING"),
+                ..PlannerConfig::default()
+            },
+            ..EpisodeConfig::default()
+        },
         0,
     )
     .expect("episode starts");
@@ -37,5 +45,6 @@ fn main() {
         }
         black_box(ep.tick(black_box(control)).expect("tick"));
     }
-    println!("{ticks} ticks over {episodes} episodes of {scenario} / {vehicle}");
+    let direction = if reverse { "reverse" } else { "forward" };
+    println!("{ticks} ticks over {episodes} episodes of {scenario} / {vehicle} / {direction}");
 }

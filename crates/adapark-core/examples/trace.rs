@@ -1,11 +1,12 @@
 //! Prints the trace of one episode.
 //!
 //! `cargo run --release -p adapark-core --example trace -- SCENARIO VEHICLE VARIANT [forward|reverse] [ETA]`
-//! (SCENARIO: an embedded name, a JSON path, or `random-SEED` for a generated one)
+//! (SCENARIO: an embedded name, a JSON path, or `random-SEED` for a generated one;
+//! `GENERATOR` a GeneratorConfig JSON for the generated ones)
 
 use std::sync::Arc;
 
-use adapark_core::control::{PlannerConfig, PlannerVariant};
+use adapark_core::control::{ParkingMode, PlannerConfig, PlannerVariant};
 use adapark_core::sim::{Episode, EpisodeConfig};
 use adapark_core::vehicle::preset;
 use adapark_core::world::{load, GeneratorConfig};
@@ -14,13 +15,19 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let name = args.get(1).map(String::as_str).unwrap_or("paper-static");
     // `random-SEED` is the generated scenario of that seed.
+    let vehicle = preset(args.get(2).map(String::as_str).unwrap_or("i20")).expect("vehicle");
+    // GENERATOR: a GeneratorConfig JSON for `random-SEED` (default: the
+    // defaults); a bounded slot is sized for this vehicle.
+    let generator: GeneratorConfig = match std::env::var("GENERATOR") {
+        Ok(text) => serde_json::from_str(&text).expect("GENERATOR is a GeneratorConfig JSON"),
+        Err(_) => GeneratorConfig::default(),
+    };
     let scenario = Arc::new(match name.strip_prefix("random-").map(str::parse::<u64>) {
-        Some(Ok(seed)) => GeneratorConfig::default()
-            .generate(seed)
+        Some(Ok(seed)) => generator
+            .generate_for(seed, vehicle.length_m)
             .expect("generated scenario"),
         _ => load(name).expect("scenario"),
     });
-    let vehicle = preset(args.get(2).map(String::as_str).unwrap_or("i20")).expect("vehicle");
     let variant = match args.get(3).map(String::as_str).unwrap_or("adaptive") {
         "static" => PlannerVariant::Static,
         "dimension-aware" => PlannerVariant::DimensionAware,
@@ -35,6 +42,7 @@ fn main() {
                 Some(eta) => [eta; 3],
                 None => PlannerConfig::default().eta,
             },
+            parking: ParkingMode::from_env().expect("PARKING"),
             ..PlannerConfig::variant(variant)
         },
         ..Default::default()
@@ -51,11 +59,11 @@ fn main() {
         }
     }
     println!(
-        "{} {:?} goal ({:.2},{:.2}) step_x {:.2}",
+        "{} {:?} goal ({:.2},{:.2}) plans {}",
         ep.outcome.as_str(),
         ep.metrics,
-        ep.planner.parking.goal.center_x,
-        ep.planner.parking.goal.center_y,
-        ep.planner.parking.step_x
+        ep.planner.parking.goal().center_x,
+        ep.planner.parking.goal().center_y,
+        ep.planner.parking.plans()
     );
 }

@@ -1,26 +1,35 @@
-//! The parking controller (φ1): parallel parking into the slot, forward or
-//! reverse.
+//! The parking controller (φ1): a planned parallel-parking manoeuvre into
+//! the slot, forward or reverse, tracked move by move.
 //!
 //! The authors' parking controller comes from their earlier hybrid system
-//! and is not printed. Ours is geometric and reactive, so that it can take
-//! over again wherever obstacle avoidance leaves the car: pure pursuit of a
-//! reference line for the rear axle (the reference point of the kinematic
-//! model) that runs along the lane, descends to the goal line on a
-//! half-cosine between `step_x` and `end_x` whose largest curvature is that
-//! of a circle of 1.5 × the car's smallest turning radius, and then runs
-//! straight to the goal. Speed is the cruise speed, tapering to a creep on
-//! the last metres, and the car stops at the goal.
+//! and is not printed. Ours plans an arc-and-line manoeuvre for this car
+//! (length, width, wheelbase, overhangs, steering limit) with
+//! [`ManeuverPlanner`] when it takes charge: at the start, whenever the
+//! avoidance controller hands back, when a body appears across the rest of
+//! the plan, and, if the car ends a plan not parked, for a correction (at
+//! most [`MAX_CORRECTIONS`]). Between those it only tracks the plan
+//! ([`PathTracker`]), stopping at the end of each move and turning the
+//! wheels for the next one at a standstill. When no plan is free, a plan
+//! kept from before is tracked on only while the car is still on it (within
+//! [`ON_PLAN_M`]) and its rest clears every body by the planner's margin;
+//! otherwise the reactive controller ([`ReactiveParking`], a reference line
+//! that can be taken up from anywhere) drives, and planning is tried again
+//! every [`RETRY_TICKS`] ticks (the only planning not at a hand-over).
 //!
-//! Going forward with little room between the parked car and the kerb, the
-//! descent lands on a line above the goal line ([`landing_allowance`]) so
-//! that the turned body's leading corner clears the kerb. A car that reaches
-//! the goal's station not parked (heading beyond [`ALIGN_TOLERANCE_RAD`] or
-//! a corner of the footprint less than [`ALIGN_MARGIN_M`] inside the slot:
-//! the episode's own test, with a margin) backs up along an S-shaped leg
-//! towards the goal line and tries again, at most [`MAX_SHUFFLES`] times.
+//! A plan is only of use where the decision module lets this controller
+//! drive: candidates are checked with [`ModeGuard`], which reads the
+//! episode's sensor model noise-free along them beyond the goal threshold.
+//! A plan made again from where the last one started (avoidance turned it
+//! round) asks a larger sensor margin, and the fallback that avoidance may
+//! interrupt is not used for it.
 
+use super::maneuver::{Clearance, Executable, ManeuverPlanner};
+use super::path::{Path, PathTracker, Segment, STEER_READY_RAD};
+use super::reactive::ReactiveParking;
+use super::sensing::{ModeGuard, SensorModel, GUARD_MARGIN_M};
+use crate::sensors::SensorConfig;
 use crate::vehicle::{wrap_angle, Pose, VehicleSpec};
-use crate::world::{ParkingSlot, Scenario};
+use crate::world::{ParkingSlot, Scenario, World};
 
 /// Lateral gap left between the kerb and the parked car, metres (less when
 /// the slot is too shallow).
@@ -31,35 +40,15 @@ pub const END_GAP_M: f64 = 0.4;
 pub const CREEP_SPEED_M_S: f64 = 0.25;
 /// Pursuit distance as a multiple of the smallest turning radius.
 pub const LOOKAHEAD_FACTOR: f64 = 0.3;
-/// Radius of the descent's sharpest bend as a multiple of the smallest
-/// turning radius.
-pub const DESCENT_RADIUS_FACTOR: f64 = 1.5;
-/// Cross-track gain of the forward (Stanley) tracking, metres per second
-/// per metre.
-pub const STANLEY_GAIN: f64 = 1.5;
-/// Forward settling run in wheelbases (see `settle`).
-pub const SETTLE_WHEELBASES: f64 = 1.0;
-/// Most back-and-forth corrections at the goal.
-pub const MAX_SHUFFLES: u32 = 12;
-/// Longest correction run back along the goal line, metres.
-pub const SHUFFLE_M: f64 = 4.0;
-/// Largest angle at which the tracked axle approaches the reference line,
-/// radians (about 17°, so the leading corner stays clear of the kerb).
-pub const MAX_APPROACH_RAD: f64 = 0.3;
 /// Heading tolerance of the controller's own alignment test, radians.
 pub const ALIGN_TOLERANCE_RAD: f64 = 0.05;
 /// Least margin between the footprint and the slot's sides in the
 /// controller's own alignment test, metres: a pose passes only when every
 /// corner of the body lies at least this far inside the slot rectangle.
 pub const ALIGN_MARGIN_M: f64 = 0.02;
-/// Radius of the bends of a correction leg as a multiple of the smallest
-/// turning radius.
-pub const CORRECTION_RADIUS_FACTOR: f64 = 1.1;
 /// Deceleration gain towards a stop: speed = gain × remaining distance,
 /// per second.
 pub const STOP_GAIN: f64 = 1.5;
-/// Straight run on the goal line before the goal, metres.
-pub const SETTLE_M: f64 = 0.5;
 /// Distance to the goal below which the controller stops, metres.
 pub const STOP_DISTANCE_M: f64 = 0.05;
 
@@ -94,6 +83,37 @@ impl ParkingGoal {
     }
 }
 
+/// True when a car whose rear axle is at `pose` is parked as far as a
+/// controller can tell: heading within [`ALIGN_TOLERANCE_RAD`] of
+/// `goal_heading` (radians) either way round and every corner of the
+/// footprint (rear axle to body centre `center_offset` metres, half length
+/// and half width `half_size` metres) at least [`ALIGN_MARGIN_M`] inside the
+/// slot rectangle (so that the episode's own test, footprint inside the
+/// slot, also passes).
+pub fn aligned_in_slot(
+    pose: Pose,
+    goal_heading: f64,
+    slot: &ParkingSlot,
+    center_offset: f64,
+    half_size: [f64; 2],
+) -> bool {
+    let e = wrap_angle(pose.heading - goal_heading).abs();
+    if e.min(std::f64::consts::PI - e) > ALIGN_TOLERANCE_RAD {
+        return false;
+    }
+    let (s, c) = pose.heading.sin_cos();
+    let center = [pose.x + center_offset * c, pose.y + center_offset * s];
+    // Half extents of the footprint's bounding box along x and y.
+    let [hl, hw] = half_size;
+    let ex = hl * c.abs() + hw * s.abs();
+    let ey = hl * s.abs() + hw * c.abs();
+    let m = ALIGN_MARGIN_M;
+    center[0] - ex >= slot.x_min_m + m
+        && center[0] + ex <= slot.x_max_m - m
+        && center[1] - ey >= slot.kerb_y_m + m
+        && center[1] + ey <= slot.kerb_y_m + slot.depth_m - m
+}
+
 /// Output of the parking controller.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ParkingCommand {
@@ -104,373 +124,388 @@ pub struct ParkingCommand {
     /// Bearing of the pursuit point in the frame of travel, radians
     /// (positive left): the target-steer input of the avoidance controller.
     pub target_bearing_rad: f64,
-    /// The car has reached the goal's position along the route and stopped.
+    /// The car has driven the whole plan and stopped.
     pub done: bool,
 }
 
-/// A half-cosine reference from (x0, y0) to (x1, y1) for the tracked axle,
-/// flat before and after; x1 may be below x0 (driving towards −x).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Leg {
-    /// Start x, metres.
-    pub x0: f64,
-    /// End x, metres.
-    pub x1: f64,
-    /// y before the start, metres.
-    pub y0: f64,
-    /// y after the end, metres.
-    pub y1: f64,
+/// Most correction plans after a plan ends with the car not parked.
+pub const MAX_CORRECTIONS: u32 = 3;
+/// Ticks between attempts while no free plan exists.
+pub const RETRY_TICKS: u32 = 20;
+/// How far inside the decision module's goal threshold a move against the
+/// gear of travel keeps the body centre, metres.
+pub const BACK_MARGIN_M: f64 = 0.3;
+/// Distance from the plan within which a hand-back keeps it, metres.
+pub const ON_PLAN_M: f64 = 0.15;
+/// Heading error from the plan within which a hand-back keeps it, radians.
+pub const ON_PLAN_RAD: f64 = 0.1;
+/// Cross-track error beyond which the plan counts as lost and is made
+/// again, metres.
+pub const LOST_M: f64 = 0.5;
+
+/// Distance from the last plan's start within which a new plan counts as
+/// made again, metres.
+pub const REPEAT_M: f64 = 0.3;
+/// Most times the margin of the sensor prediction grows for plans made
+/// again from the same place.
+pub const MAX_REPEATS: u32 = 4;
+
+/// What a plan was asked: the rear-axle pose, the goal threshold less
+/// [`BACK_MARGIN_M`] (metres), the decision module's group thresholds
+/// (metres), the repeats so far and the static bodies (indices in the
+/// world).
+#[derive(Debug, Clone, PartialEq)]
+struct Question {
+    pose: Pose,
+    within: f64,
+    thresholds: [f64; 3],
+    repeats: u32,
+    bodies: Vec<usize>,
 }
 
-impl Leg {
-    #[inline]
-    fn u(&self, x: f64) -> f64 {
-        let span = self.x1 - self.x0;
-        if span.abs() < 1e-9 {
-            return 1.0;
-        }
-        ((x - self.x0) / span).clamp(0.0, 1.0)
+/// The mode guard as the planner asks it, noting whether it ever refused.
+struct Guarded<'a> {
+    guard: &'a ModeGuard<'a>,
+    refused: &'a std::cell::Cell<bool>,
+}
+
+impl Executable for Guarded<'_> {
+    fn path_ok(&self, path: &Path) -> bool {
+        let ok = self.guard.path_parks(path);
+        self.refused.set(self.refused.get() || !ok);
+        ok
     }
 
-    /// y of the reference at `x`, metres.
-    #[inline]
-    pub fn y(&self, x: f64) -> f64 {
-        let blend = 0.5 * (1.0 - (std::f64::consts::PI * self.u(x)).cos());
-        self.y0 + blend * (self.y1 - self.y0)
-    }
-
-    /// Slope dy/dx of the reference at `x`.
-    #[inline]
-    pub fn slope(&self, x: f64) -> f64 {
-        let span = self.x1 - self.x0;
-        let u = self.u(x);
-        if span.abs() < 1e-9 || u <= 0.0 || u >= 1.0 {
-            return 0.0;
-        }
-        0.5 * std::f64::consts::PI / span * (std::f64::consts::PI * u).sin() * (self.y1 - self.y0)
+    fn segments_ok(&self, start: Pose, segments: &[Segment]) -> bool {
+        let ok = self.guard.segments_park(start, segments);
+        self.refused.set(self.refused.get() || !ok);
+        ok
     }
 }
 
-/// Pure-pursuit parking controller.
+/// The planning parking controller.
 #[derive(Debug, Clone)]
 pub struct ParkingController {
     /// The goal.
     pub goal: ParkingGoal,
-    /// y of the lane line for the rear axle, metres.
-    pub lane_y: f64,
-    /// x where the reference line leaves the lane, metres.
-    pub step_x: f64,
-    /// x where the reference line reaches the goal line, metres.
-    pub end_x: f64,
-    /// Pursuit distance, metres.
+    /// The manoeuvre planner of this car and slot.
+    pub planner: ManeuverPlanner,
+    /// The plan being tracked, if any.
+    pub tracker: Option<PathTracker>,
+    /// Plans asked for so far (successful or not).
+    pub plans: u32,
+    /// Pursuit distance of the bearing given to the avoidance controller,
+    /// metres.
     pub lookahead_m: f64,
-    /// y where the main descent ends, metres: the goal line, or going
-    /// forward with little room at the kerb a line above it (see
-    /// `landing_allowance`); the corrections at the goal finish the rest.
-    pub landing_y: f64,
-    r_min: f64,
-    lead_offset: f64,
-    shuffles: u32,
-    backing: bool,
-    back_station: f64,
-    leg: Leg,
-    reverse: bool,
-    wheelbase: f64,
-    max_steer: f64,
-    cruise: f64,
+    vehicle: VehicleSpec,
+    corrections: u32,
+    stopped: bool,
+    exposed: bool,
+    goal_threshold_m: f64,
+    wait: u32,
+    stale: bool,
+    static_bodies: usize,
     slot: ParkingSlot,
     center_offset: f64,
     half_size: [f64; 2],
+    /// What the last plan that failed was asked (the same question has the
+    /// same answer).
+    failed: Option<Question>,
+    sensors: SensorModel,
+    thresholds: [f64; 3],
+    last_start: Option<Pose>,
+    repeats: u32,
+    /// Drives while no plan is held.
+    reactive: ReactiveParking,
 }
 
 impl ParkingController {
-    /// The controller for `vehicle` in `scenario`.
+    /// The controller for `vehicle` in `scenario`; it plans at its first
+    /// command.
     pub fn new(scenario: &Scenario, vehicle: &VehicleSpec, reverse: bool) -> Self {
         let goal = ParkingGoal::new(scenario, vehicle, reverse);
-        let r_min = vehicle.min_turn_radius_m();
-        let lookahead_m = LOOKAHEAD_FACTOR * r_min;
-        let lateral = (scenario.lane_y_m - goal.center_y).abs();
-        // A half-cosine of height A over length T has largest curvature
-        // A·π²/(2T²); make that 1/(1.5 R_min).
-        let descent = std::f64::consts::PI * (lateral * DESCENT_RADIUS_FACTOR * r_min / 2.0).sqrt();
-        let lead_offset = if reverse { 0.0 } else { vehicle.wheelbase_m };
-        let end_x = goal.axle_x + lead_offset - settle(reverse, vehicle.wheelbase_m);
-        let step_x = end_x - descent;
-        let landing_y = goal.center_y
-            + (scenario.lane_y_m - goal.center_y).signum()
-                * landing_allowance(scenario, vehicle, &goal, reverse, lateral, descent);
-        // Backing up during a correction stops with the trailing bumper
-        // 0.3 m inside the slot's start.
-        let trailing = if reverse {
-            vehicle.length_m - vehicle.rear_overhang_m
-        } else {
-            vehicle.rear_overhang_m
-        };
-        let back_station = (goal.axle_x - SHUFFLE_M)
-            .max(scenario.slot.x_min_m + 0.3 + trailing)
-            .min(goal.axle_x - 0.5);
         ParkingController {
             goal,
-            lane_y: scenario.lane_y_m,
-            step_x,
-            end_x,
-            lookahead_m,
-            landing_y,
-            r_min,
-            lead_offset,
-            shuffles: 0,
-            backing: false,
-            back_station,
-            leg: Leg {
-                x0: 0.0,
-                x1: 0.0,
-                y0: goal.center_y,
-                y1: goal.center_y,
-            },
-            reverse,
-            wheelbase: vehicle.wheelbase_m,
-            max_steer: vehicle.max_steer_rad,
-            cruise: vehicle.cruise_speed_m_s,
+            planner: ManeuverPlanner::new(goal, scenario.slot, vehicle, reverse),
+            tracker: None,
+            plans: 0,
+            lookahead_m: LOOKAHEAD_FACTOR * vehicle.min_turn_radius_m(),
+            vehicle: vehicle.clone(),
+            corrections: 0,
+            stopped: true,
+            exposed: false,
+            goal_threshold_m: f64::INFINITY,
+            wait: 0,
+            stale: true,
+            static_bodies: usize::MAX,
             slot: scenario.slot,
             center_offset: vehicle.center_offset_m(),
             half_size: [0.5 * vehicle.length_m, 0.5 * vehicle.width_m],
+            failed: None,
+            sensors: SensorModel::new(&SensorConfig::default(), vehicle, reverse),
+            thresholds: [0.0; 3],
+            last_start: None,
+            repeats: 0,
+            reactive: ReactiveParking::new(scenario, vehicle, reverse),
         }
     }
 
-    /// Replans the descent from the rear axle at `pose`: the reference line
-    /// now leaves from the current position (used when the parking
-    /// controller takes over again after obstacle avoidance). Keeps the
-    /// planned shape when the car is still before the original descent.
+    /// Plans with the episode's sensor model `config` (noise left out) to
+    /// predict what the decision module will do along a candidate.
+    pub fn set_sensor_model(&mut self, config: &SensorConfig) {
+        self.sensors = SensorModel::new(config, &self.vehicle, self.planner.travel_gear < 0.0);
+    }
+
+    /// The avoidance controller handed back with the rear axle at `pose`:
+    /// a new plan at the next command, unless the car is still on the plan
+    /// (within [`ON_PLAN_M`] and [`ON_PLAN_RAD`] of it) in a move in the gear
+    /// of travel.
     pub fn replan(&mut self, pose: Pose) {
-        let lead = self.lead(pose);
-        if lead[0] <= self.step_x && (lead[1] - self.lane_y).abs() < 0.05 {
-            return;
-        }
-        self.lane_y = lead[1];
-        let lateral = (lead[1] - self.landing_y).abs();
-        let descent =
-            std::f64::consts::PI * (lateral * DESCENT_RADIUS_FACTOR * self.r_min / 2.0).sqrt();
-        // Keep the bend no sharper than planned: when there is not room
-        // enough, the descent runs past the goal's station and the
-        // corrections at the goal finish it.
-        let planned_end =
-            self.goal.axle_x + self.lead_offset - settle(self.reverse, self.wheelbase);
-        self.step_x = lead[0].max(planned_end - descent);
-        self.end_x = self.step_x + descent.max(0.1);
-    }
-
-    /// The tracked point: the front axle going forward, the rear axle in
-    /// reverse (the leading axle), metres.
-    #[inline]
-    pub fn lead(&self, pose: Pose) -> [f64; 2] {
-        let (s, c) = pose.heading.sin_cos();
-        [pose.x + self.lead_offset * c, pose.y + self.lead_offset * s]
-    }
-
-    /// The main reference: along the lane, down to the goal line.
-    #[inline]
-    pub fn main_leg(&self) -> Leg {
-        Leg {
-            x0: self.step_x,
-            x1: self.end_x,
-            y0: self.lane_y,
-            y1: self.landing_y,
+        self.reactive.replan(pose);
+        let travel = self.planner.travel_gear;
+        let on_plan = self.tracker.as_ref().is_some_and(|t| {
+            // A move against the gear of travel was just turned round by
+            // avoidance: never keep it.
+            t.current().is_some_and(|m| m.gear == travel)
+                && t.remaining_samples().take(1).all(|s| {
+                    (s.pose.x - pose.x).hypot(s.pose.y - pose.y) <= ON_PLAN_M
+                        && wrap_angle(s.pose.heading - pose.heading).abs() <= ON_PLAN_RAD
+                })
+        });
+        if self.stale || !on_plan {
+            self.stale = true;
+            self.wait = 0;
         }
     }
 
-    /// y of the reference line at `x`, metres.
-    #[inline]
-    pub fn reference_y(&self, x: f64) -> f64 {
-        self.main_leg().y(x)
-    }
-
-    /// Steering that tracks the line `y = reference(x)` (slope `slope(x)`)
-    /// while moving along `dir` (+1: +x, −1: −x) in the given gear. Forward
-    /// gear: Stanley control of the front axle; reverse gear: pure pursuit
-    /// of the rear axle, the sign of the steering flipped. Returns the
-    /// steering (radians) and the bearing of the pursuit point in the frame
-    /// of travel (radians, positive left).
-    fn track(&self, pose: Pose, forward_gear: bool, dir: f64, leg: Leg) -> (f64, f64) {
-        let offset = if forward_gear { self.wheelbase } else { 0.0 };
-        let (s, c) = pose.heading.sin_cos();
-        let lead = [pose.x + offset * c, pose.y + offset * s];
-        let travel_heading = if forward_gear {
-            pose.heading
-        } else {
-            wrap_angle(pose.heading + std::f64::consts::PI)
+    fn plan(&mut self, pose: Pose, world: &World) {
+        self.plans += 1;
+        let within = self.goal_threshold_m - BACK_MARGIN_M;
+        let bodies: Vec<usize> = world
+            .bodies
+            .iter()
+            .enumerate()
+            .filter(|(_, b)| b.active && !b.moving)
+            .map(|(i, _)| i)
+            .collect();
+        self.static_bodies = bodies.len();
+        let question = Question {
+            pose,
+            within,
+            thresholds: self.thresholds,
+            repeats: self.repeats,
+            bodies,
         };
-        let y_at = |x: f64| leg.y(x);
-        // Far from the line, look further ahead so that the approach angle
-        // stays near MAX_APPROACH_RAD.
-        let cross = (lead[1] - y_at(lead[0])).abs();
-        let look = self.lookahead_m.max(cross / MAX_APPROACH_RAD.tan());
-        let px = lead[0] + dir * look;
-        let py = y_at(px);
-        let bearing = wrap_angle((py - lead[1]).atan2(px - lead[0]) - travel_heading);
-        let steer = if forward_gear {
-            let slope = leg.slope(lead[0]);
-            let path_heading = (slope * dir).atan2(dir);
-            let left_offset = dir * (lead[1] - y_at(lead[0]));
-            let approach = (STANLEY_GAIN * left_offset / (self.cruise + 0.5))
-                .atan()
-                .clamp(-MAX_APPROACH_RAD, MAX_APPROACH_RAD);
-            wrap_angle(path_heading - pose.heading) - approach
+        // A car standing where a plan failed, among the same bodies and
+        // asked the same: the same search would fail again.
+        let clear = Clearance::new(world, &self.vehicle);
+        let res = if self.failed.as_ref() == Some(&question) {
+            None
         } else {
-            let dist = ((px - lead[0]).powi(2) + (py - lead[1]).powi(2))
-                .sqrt()
-                .max(1e-6);
-            -(2.0 * bearing.sin() / dist * self.wheelbase).atan()
+            let guard = ModeGuard {
+                model: &self.sensors,
+                world,
+                goal: [self.goal.center_x, self.goal.center_y],
+                goal_threshold_m: self.goal_threshold_m,
+                thresholds: self.thresholds,
+                // A plan made again from where the last one started was
+                // turned round by avoidance: ask more of the sensors.
+                margin_m: GUARD_MARGIN_M * f64::from(1 + 2 * self.repeats.min(MAX_REPEATS)),
+            };
+            // Whether the guard refused a collision-free candidate: if it
+            // never did, the fallback's search (the same candidates, a
+            // looser predicate) would fail as this one did.
+            let refused = std::cell::Cell::new(false);
+            let checked = Guarded {
+                guard: &guard,
+                refused: &refused,
+            };
+            let mut res = self.planner.plan(pose, &clear, &checked);
+            if res.is_none() && self.repeats == 0 && refused.get() {
+                // None that the decision module leaves alone: one that
+                // avoidance may interrupt on the way in, but with every move
+                // against the gear of travel kept inside the goal threshold
+                // (avoidance would turn it round tick after tick).
+                let (travel, goal) = (self.planner.travel_gear, guard.goal);
+                let sensors = &self.sensors;
+                res = self.planner.plan(pose, &clear, &|p: &Path| {
+                    p.moves.iter().filter(|m| m.gear != travel).all(|m| {
+                        m.samples.iter().all(|s| {
+                            let c = sensors.center(s.pose);
+                            (c[0] - goal[0]).hypot(c[1] - goal[1]) < within
+                        })
+                    })
+                });
+            }
+            res
         };
-        (steer.clamp(-self.max_steer, self.max_steer), bearing)
+        match res {
+            Some(path) => {
+                self.tracker = Some(PathTracker::new(path));
+                self.stale = false;
+                self.failed = None;
+                let again = self.last_start.is_some_and(|p| {
+                    (p.x - pose.x).hypot(p.y - pose.y) <= REPEAT_M
+                        && wrap_angle(p.heading - pose.heading).abs() <= ON_PLAN_RAD
+                });
+                self.repeats = if again { self.repeats + 1 } else { 0 };
+                self.last_start = Some(pose);
+            }
+            None => {
+                self.stale = true;
+                self.wait = RETRY_TICKS;
+                self.failed = Some(question);
+                // The plan kept is no use when the car has left it or a
+                // body comes within the planner's margin of the rest of it
+                // (measured, docs/rates.md: tracking such plans on after a
+                // detour drove the large cars into the kerb or the
+                // obstacle; the reactive controller takes over instead).
+                let lost = self.tracker.as_ref().is_some_and(|t| {
+                    let off = t
+                        .remaining_samples()
+                        .map(|s| (s.pose.x - pose.x).hypot(s.pose.y - pose.y))
+                        .fold(f64::INFINITY, f64::min);
+                    off > ON_PLAN_M
+                        || !clear.samples_clear(t.remaining_samples(), self.planner.margin_m())
+                });
+                if lost {
+                    self.tracker = None;
+                    self.reactive.replan(pose);
+                }
+            }
+        }
     }
 
     /// True when the car whose rear axle is at `pose` is parked as far as
-    /// the controller can tell: heading within `ALIGN_TOLERANCE_RAD` of
-    /// the slot's either way round and every corner of the footprint at
-    /// least `ALIGN_MARGIN_M` inside the slot rectangle (so that the
-    /// episode's own test, footprint inside the slot, also passes).
+    /// the controller can tell (see [`aligned_in_slot`]).
     pub fn aligned(&self, pose: Pose) -> bool {
-        let e = wrap_angle(pose.heading - self.goal.heading).abs();
-        if e.min(std::f64::consts::PI - e) > ALIGN_TOLERANCE_RAD {
-            return false;
-        }
-        let (s, c) = pose.heading.sin_cos();
-        let center = [
-            pose.x + self.center_offset * c,
-            pose.y + self.center_offset * s,
-        ];
-        // Half extents of the footprint's bounding box along x and y.
-        let [hl, hw] = self.half_size;
-        let ex = hl * c.abs() + hw * s.abs();
-        let ey = hl * s.abs() + hw * c.abs();
-        let slot = &self.slot;
-        let m = ALIGN_MARGIN_M;
-        center[0] - ex >= slot.x_min_m + m
-            && center[0] + ex <= slot.x_max_m - m
-            && center[1] - ey >= slot.kerb_y_m + m
-            && center[1] + ey <= slot.kerb_y_m + slot.depth_m - m
+        aligned_in_slot(
+            pose,
+            self.goal.heading,
+            &self.slot,
+            self.center_offset,
+            self.half_size,
+        )
     }
 
-    /// The command for a car whose rear axle is at `pose`. Updates the
-    /// shuffle state: a car that reaches the goal's station misaligned backs
-    /// up along the goal line and tries again, up to `MAX_SHUFFLES` times.
-    pub fn command(&mut self, pose: Pose) -> ParkingCommand {
-        let travel_forward = !self.reverse;
-        let remaining = self.goal.axle_x - pose.x;
-        if !self.backing
-            && remaining <= STOP_DISTANCE_M
-            && !self.aligned(pose)
-            && self.shuffles < MAX_SHUFFLES
-        {
-            self.backing = true;
-            self.shuffles += 1;
-            self.leg = self.correction_leg(pose, !travel_forward, self.back_station);
+    /// The command for a car whose rear axle is at `pose` with the wheels at
+    /// `steer_rad` (radians) among the bodies of `world`, with the decision
+    /// module's goal threshold `goal_threshold_m` (metres) and group
+    /// thresholds `thresholds` ([left, front, right], metres): beyond the
+    /// goal threshold avoidance takes over when the front or right group
+    /// reads below its threshold, so a plan must keep them clear there as
+    /// the sensors predict ([`ModeGuard`]; failing that, the plan may be
+    /// interrupted on the way in but a first move against the gear of travel
+    /// stays [`BACK_MARGIN_M`] inside the goal threshold, else avoidance
+    /// would turn the car round tick after tick), and a failed plan is tried
+    /// again as soon as the car comes inside.
+    pub fn command(
+        &mut self,
+        pose: Pose,
+        steer_rad: f64,
+        world: &World,
+        goal_threshold_m: f64,
+        thresholds: [f64; 3],
+    ) -> ParkingCommand {
+        let (sn, cs) = pose.heading.sin_cos();
+        let g = (pose.x + self.center_offset * cs - self.goal.center_x)
+            .hypot(pose.y + self.center_offset * sn - self.goal.center_y);
+        let exposed = g > goal_threshold_m - BACK_MARGIN_M;
+        if self.exposed && !exposed && self.stale {
+            self.wait = 0;
         }
-        if self.backing {
-            let back_remaining = pose.x - self.back_station;
-            if back_remaining <= STOP_DISTANCE_M {
-                self.backing = false;
-                self.leg = self.correction_leg(pose, travel_forward, self.goal.axle_x);
+        self.exposed = exposed;
+        self.goal_threshold_m = goal_threshold_m;
+        self.thresholds = thresholds;
+        if self.stale {
+            if self.wait == 0 {
+                self.plan(pose, world);
             } else {
-                let (steer, bearing) = self.track(pose, !travel_forward, -1.0, self.leg);
-                let speed = (STOP_GAIN * back_remaining).clamp(CREEP_SPEED_M_S, self.cruise);
+                self.wait -= 1;
+            }
+        } else {
+            // A body that appeared (or went) since the plan: is the rest
+            // of the plan still free?
+            let n = world
+                .bodies
+                .iter()
+                .filter(|b| b.active && !b.moving)
+                .count();
+            if n != self.static_bodies {
+                let clear = Clearance::new(world, &self.vehicle);
+                self.static_bodies = n;
+                let margin = self.planner.margin_m();
+                let free = self
+                    .tracker
+                    .as_ref()
+                    .is_none_or(|t| clear.samples_clear(t.remaining_samples(), margin));
+                if !free {
+                    self.plan(pose, world);
+                }
+            }
+        }
+        let v = &self.vehicle;
+        let cruise = v.cruise_speed_m_s;
+        let Some(tracker) = self.tracker.as_mut() else {
+            return self.reactive.command(pose);
+        };
+        if let Some(cmd) = tracker.command(pose, cruise, steer_rad, v, self.lookahead_m) {
+            if cmd.remaining_m <= STOP_DISTANCE_M {
+                tracker.next_move();
+                self.stopped = true;
+                // Stop here; the next tick starts the next move.
+                let steer = tracker
+                    .command(pose, 0.0, steer_rad, v, self.lookahead_m)
+                    .map_or(steer_rad, |c| c.steer_rad);
                 return ParkingCommand {
                     steer_rad: steer,
-                    speed_m_s: if travel_forward { -speed } else { speed },
-                    target_bearing_rad: bearing,
+                    speed_m_s: 0.0,
+                    target_bearing_rad: cmd.bearing_rad,
+                    done: false,
+                };
+            }
+            if cmd.cross_track_m > LOST_M && !self.stale {
+                self.stale = true;
+                self.wait = 0;
+            }
+            // After a stop the wheels turn for the next move first.
+            let ready = !self.stopped || (cmd.steer_rad - steer_rad).abs() <= STEER_READY_RAD;
+            if ready {
+                self.stopped = false;
+            }
+            let speed = if ready || tracker.started() {
+                (STOP_GAIN * cmd.remaining_m)
+                    .min(cmd.speed_limit_m_s)
+                    .clamp(CREEP_SPEED_M_S, cruise)
+            } else {
+                0.0
+            };
+            return ParkingCommand {
+                steer_rad: cmd.steer_rad,
+                speed_m_s: cmd.gear * speed,
+                target_bearing_rad: self.reactive.bearing(pose),
+                done: false,
+            };
+        }
+        // The whole plan driven.
+        if !self.aligned(pose) && self.corrections < MAX_CORRECTIONS {
+            self.corrections += 1;
+            self.plan(pose, world);
+            if !self.stale {
+                return ParkingCommand {
+                    steer_rad,
+                    speed_m_s: 0.0,
+                    target_bearing_rad: 0.0,
                     done: false,
                 };
             }
         }
-        let remaining = self.goal.axle_x - pose.x;
-        let leg = if self.shuffles > 0 {
-            self.leg
-        } else {
-            self.main_leg()
-        };
-        let (steer, bearing) = self.track(pose, travel_forward, 1.0, leg);
-        let done = remaining <= STOP_DISTANCE_M;
-        let speed = if done {
-            0.0
-        } else {
-            (STOP_GAIN * remaining).clamp(CREEP_SPEED_M_S, self.cruise)
-        };
         ParkingCommand {
-            steer_rad: steer,
-            speed_m_s: if travel_forward { speed } else { -speed },
-            target_bearing_rad: bearing,
-            done,
+            steer_rad,
+            speed_m_s: 0.0,
+            target_bearing_rad: 0.0,
+            done: true,
         }
-    }
-
-    /// The S-shaped leg of a correction from `pose` to the rear-axle station
-    /// `station_x`, in the given gear: a lateral shift towards the goal line
-    /// as large as a bend of [`CORRECTION_RADIUS_FACTOR`] × R_min allows over
-    /// the leg, for the axle that gear tracks.
-    fn correction_leg(&self, pose: Pose, forward_gear: bool, station_x: f64) -> Leg {
-        let offset = if forward_gear { self.wheelbase } else { 0.0 };
-        let (s, c) = pose.heading.sin_cos();
-        let lead = [pose.x + offset * c, pose.y + offset * s];
-        let end_x = station_x + offset * self.goal.heading.cos();
-        let half = 0.5 * (end_x - lead[0]).abs();
-        let radius = CORRECTION_RADIUS_FACTOR * self.r_min;
-        // Two arcs of this radius over 2·half shift by 2R(1 − cos θ),
-        // sin θ = half / R.
-        let max_shift = if half >= radius {
-            2.0 * radius
-        } else {
-            2.0 * radius * (1.0 - (1.0 - (half / radius).powi(2)).sqrt())
-        };
-        let shift = (self.goal.center_y - lead[1]).clamp(-max_shift, max_shift);
-        Leg {
-            x0: lead[0],
-            x1: end_x,
-            y0: lead[1],
-            y1: lead[1] + shift,
-        }
-    }
-}
-
-/// How far above the goal line (towards the lane, metres) the forward
-/// descent of `lateral` metres over `descent` metres should end so that the
-/// leading corner nearest the kerb stays [`ALIGN_MARGIN_M`] clear of it
-/// while the body is still turned: 0 in reverse, where the rear axle leads
-/// and the heading follows the reference's own slope.
-///
-/// Tracking the front axle, the body's heading lags the reference's slope
-/// by about a wheelbase, so when the front axle lands on the line the
-/// heading is about the slope there, `h ≈ π²·A·wb / (2T²)` for the
-/// half-cosine of height A over T; the front corner then sits
-/// `f·sin h − (W/2)(1 − cos h)` below an aligned car's (f the front
-/// overhang). The allowance is that drop, with a quarter more for the
-/// tracking error, less the room between the parked car and the kerb.
-pub fn landing_allowance(
-    scenario: &Scenario,
-    vehicle: &VehicleSpec,
-    goal: &ParkingGoal,
-    reverse: bool,
-    lateral: f64,
-    descent: f64,
-) -> f64 {
-    if reverse || descent <= 0.0 {
-        return 0.0;
-    }
-    let wb = vehicle.wheelbase_m;
-    let h = (std::f64::consts::PI.powi(2) * lateral * wb / (2.0 * descent * descent)).min(0.5);
-    let hw = 0.5 * vehicle.width_m;
-    let drop = vehicle.front_overhang_m() * h.sin() - hw * (1.0 - h.cos());
-    let room = goal.center_y - hw - scenario.slot.kerb_y_m - ALIGN_MARGIN_M;
-    (1.25 * drop - room).clamp(0.0, lateral)
-}
-
-/// Straight run on the goal line before the goal, metres: [`SETTLE_M`] in
-/// reverse; going forward the front axle leads, and the rear needs about
-/// `SETTLE_WHEELBASES` wheelbases to line up behind it.
-fn settle(reverse: bool, wheelbase_m: f64) -> f64 {
-    if reverse {
-        SETTLE_M
-    } else {
-        SETTLE_M.max(SETTLE_WHEELBASES * wheelbase_m)
     }
 }
 
@@ -517,45 +552,36 @@ mod tests {
     }
 
     #[test]
-    fn the_forward_descent_lands_higher_the_smaller_the_kerb_gap() {
-        let sc = crate::world::embedded("empty").unwrap();
-        let i20 = crate::vehicle::preset("i20").unwrap();
-        let rr = crate::vehicle::preset("range-rover").unwrap();
-        let c = ParkingController::new(&sc, &i20, false);
-        let small = c.landing_y - c.goal.center_y;
-        assert!((0.0..0.05).contains(&small), "0.3 m at the kerb: {small}");
-        let c = ParkingController::new(&sc, &rr, false);
-        let large = c.landing_y - c.goal.center_y;
-        assert!(large > 0.1 && c.landing_y < sc.lane_y_m, "0.14 m: {large}");
-        let c = ParkingController::new(&sc, &rr, true);
-        assert_eq!(c.landing_y, c.goal.center_y, "reversing, the rear leads");
-    }
-
-    #[test]
-    fn steers_towards_the_reference_and_stops_at_the_goal() {
-        let sc = crate::world::embedded("empty").unwrap();
+    fn without_a_free_plan_the_reactive_controller_drives() {
+        use crate::world::{Obstacle, ShapeSpec};
+        use std::sync::Arc;
+        // A block across the whole lane between the car and the slot: no
+        // manoeuvre is free, so the command is the reactive controller's.
+        let mut sc = crate::world::embedded("empty").unwrap();
+        sc.obstacles.push(Obstacle {
+            name: "block".into(),
+            shape: ShapeSpec::Box {
+                center: [8.0, 10.0],
+                size: [0.4, 10.0],
+                angle_rad: 0.0,
+            },
+            appear: Default::default(),
+            motion: None,
+        });
         let v = crate::vehicle::preset("i20").unwrap();
+        let mut world = World::new(Arc::new(sc.clone()));
+        world.update(0.0, 0.0);
+        let start = Pose {
+            x: sc.start.x_m,
+            y: sc.start.y_m,
+            heading: 0.0,
+        };
         let mut c = ParkingController::new(&sc, &v, false);
-        let above = c.command(Pose {
-            x: c.step_x,
-            y: sc.lane_y_m,
-            heading: 0.0,
-        });
-        assert!(above.steer_rad < 0.0 && above.speed_m_s > 0.0);
-        let at_goal = c.command(Pose {
-            x: c.goal.axle_x,
-            y: c.goal.center_y,
-            heading: 0.0,
-        });
-        assert!(at_goal.done && at_goal.speed_m_s == 0.0);
-        let mut rc = ParkingController::new(&sc, &v, true);
-        let cmd = rc.command(Pose {
-            x: rc.step_x,
-            y: sc.lane_y_m,
-            heading: std::f64::consts::PI,
-        });
-        assert!(cmd.speed_m_s < 0.0);
-        // Reversing, the route's right is reached by steering left.
-        assert!(cmd.steer_rad > 0.0, "{}", cmd.steer_rad);
+        let mut reactive = ReactiveParking::new(&sc, &v, false);
+        let cmd = c.command(start, 0.0, &world, 6.0, [1.0; 3]);
+        assert!(c.tracker.is_none(), "no plan is free");
+        assert_eq!(c.plans, 1);
+        assert_eq!(cmd, reactive.command(start));
+        assert!(cmd.speed_m_s > 0.0);
     }
 }

@@ -5,10 +5,12 @@
 use serde::{Deserialize, Serialize};
 
 use super::{
-    decide, r1, r2, AdaptiveFactors, AvoidanceController, Mode, ParkingController, R2Reading,
+    decide, r1, r2, AdaptiveFactors, AvoidanceController, Mode, ParkingCommand, ParkingController,
+    ParkingGoal, R2Reading, ReactiveParking,
 };
+use crate::sensors::SensorConfig;
 use crate::vehicle::{preset, Pose, VehicleSpec};
-use crate::world::Scenario;
+use crate::world::{Scenario, World};
 
 /// Which planner of the paper's experiments.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -38,6 +40,50 @@ pub enum UpdatePolicy {
     WhenAvoiding,
 }
 
+/// Which parking controller (φ1) drives in parking mode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ParkingMode {
+    /// The reactive reference-line controller ([`ReactiveParking`]): pure
+    /// pursuit of a line that descends into the slot, with S-shaped
+    /// back-ups when the car ends not parked. Every published figure so far
+    /// is measured with it.
+    #[default]
+    Reactive,
+    /// The planned manoeuvre ([`ParkingController`]): an arc-and-line plan
+    /// for this car, checked against the bodies, made at hand-over and
+    /// tracked move by move, with the reactive controller as its fallback
+    /// (issue 13; docs/rates.md). It costs more instructions a tick on
+    /// `paper-static` (docs/speed.md).
+    Planned,
+}
+
+impl ParkingMode {
+    /// The mode the environment variable `PARKING` names (`reactive` or
+    /// `planned`), the default when it is unset: how the examples are told.
+    pub fn from_env() -> Result<Self, String> {
+        match std::env::var("PARKING") {
+            Err(_) => Ok(ParkingMode::default()),
+            Ok(v) => v.parse(),
+        }
+    }
+}
+
+impl std::str::FromStr for ParkingMode {
+    type Err = String;
+
+    /// `reactive` or `planned`.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "reactive" => Ok(ParkingMode::Reactive),
+            "planned" => Ok(ParkingMode::Planned),
+            _ => Err(format!(
+                "parking must be \"reactive\" or \"planned\", got {s:?}"
+            )),
+        }
+    }
+}
+
 /// Configuration of the planner. Every field has a default; the paper gives
 /// d1s = d3s = 0.5 m and d2s = 1 m, and neither η nor the initial Ki.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -61,6 +107,8 @@ pub struct PlannerConfig {
     /// Avoidance starts when d2 or d3 falls below this multiple of Ri·Ki
     /// (1.25: where the reading stops being fully Far).
     pub avoid_threshold_factor: f64,
+    /// The parking controller.
+    pub parking: ParkingMode,
 }
 
 /// η of the paper's adaptive planner as this project calibrated it (the
@@ -78,6 +126,7 @@ impl Default for PlannerConfig {
             update_policy: UpdatePolicy::EveryTick,
             goal_threshold_m: None,
             avoid_threshold_factor: 1.25,
+            parking: ParkingMode::Reactive,
         }
     }
 }
@@ -162,6 +211,90 @@ pub struct PlannerOutput {
     pub target_bearing_rad: f64,
 }
 
+/// The parking controller of a planner, as [`PlannerConfig::parking`]
+/// chose it.
+#[derive(Debug, Clone)]
+pub enum Parking {
+    /// The reactive controller.
+    Reactive(ReactiveParking),
+    /// The planned manoeuvre.
+    Planned(Box<ParkingController>),
+}
+
+impl Parking {
+    /// The controller `mode` names for `vehicle` in `scenario`.
+    pub fn new(
+        mode: ParkingMode,
+        scenario: &Scenario,
+        vehicle: &VehicleSpec,
+        reverse: bool,
+    ) -> Self {
+        match mode {
+            ParkingMode::Reactive => {
+                Parking::Reactive(ReactiveParking::new(scenario, vehicle, reverse))
+            }
+            ParkingMode::Planned => {
+                Parking::Planned(Box::new(ParkingController::new(scenario, vehicle, reverse)))
+            }
+        }
+    }
+
+    /// The goal in the slot.
+    #[inline]
+    pub fn goal(&self) -> &ParkingGoal {
+        match self {
+            Parking::Reactive(c) => &c.goal,
+            Parking::Planned(c) => &c.goal,
+        }
+    }
+
+    /// The planned manoeuvre predicts the decision module with the
+    /// episode's sensor model `config` (noise left out); the reactive
+    /// controller reads no sensors.
+    pub fn set_sensor_model(&mut self, config: &SensorConfig) {
+        if let Parking::Planned(c) = self {
+            c.set_sensor_model(config);
+        }
+    }
+
+    /// Plans asked for so far (none by the reactive controller).
+    pub fn plans(&self) -> u32 {
+        match self {
+            Parking::Reactive(_) => 0,
+            Parking::Planned(c) => c.plans,
+        }
+    }
+
+    /// The avoidance controller handed back with the rear axle at `pose`.
+    #[inline]
+    pub fn replan(&mut self, pose: Pose) {
+        match self {
+            Parking::Reactive(c) => c.replan(pose),
+            Parking::Planned(c) => c.replan(pose),
+        }
+    }
+
+    /// The command for a car whose rear axle is at `pose` with the wheels
+    /// at `steer_rad` (radians) among the bodies of `world`, with the
+    /// decision module's goal threshold (metres) and group thresholds
+    /// ([left, front, right], metres); the reactive controller reads the
+    /// pose alone.
+    #[inline]
+    pub fn command(
+        &mut self,
+        pose: Pose,
+        steer_rad: f64,
+        world: &World,
+        goal_threshold_m: f64,
+        thresholds: [f64; 3],
+    ) -> ParkingCommand {
+        match self {
+            Parking::Reactive(c) => c.command(pose),
+            Parking::Planned(c) => c.command(pose, steer_rad, world, goal_threshold_m, thresholds),
+        }
+    }
+}
+
 /// The planner of one episode.
 #[derive(Debug, Clone)]
 pub struct Planner {
@@ -173,7 +306,7 @@ pub struct Planner {
     /// metres.
     pub radii: [f64; 3],
     /// Parking controller.
-    pub parking: ParkingController,
+    pub parking: Parking,
     avoidance: AvoidanceController,
     goal_threshold_m: f64,
     last_mode: Mode,
@@ -203,7 +336,7 @@ impl Planner {
         let factors = AdaptiveFactors::new(vehicle.length_m, vehicle.width_m, initial);
         let goal_threshold_m = config.goal_threshold_m.unwrap_or(vehicle.length_m + 2.0);
         Planner {
-            parking: ParkingController::new(scenario, vehicle, reverse),
+            parking: Parking::new(config.parking, scenario, vehicle, reverse),
             avoidance: AvoidanceController::new(),
             factors,
             radii,
@@ -226,12 +359,16 @@ impl Planner {
         [0, 1, 2].map(|i| self.radii[i] * self.factors.k[i])
     }
 
-    /// One control tick for the rear axle at `pose`, group distances `d`
-    /// (metres, frame of travel) and body-centre distance to the goal
-    /// `goal_distance_m`.
+    /// One control tick for the rear axle at `pose` with the wheels at
+    /// `steer_rad` (radians), group distances `d` (metres, frame of travel),
+    /// body-centre distance to the goal `goal_distance_m`, among the bodies
+    /// of `world` (the parking controller plans against them when it takes
+    /// charge).
     pub fn tick(
         &mut self,
         pose: Pose,
+        steer_rad: f64,
+        world: &World,
         d: [f64; 3],
         goal_distance_m: f64,
         adaptation: Adaptation,
@@ -244,7 +381,9 @@ impl Planner {
             self.parking.replan(pose);
         }
         self.last_mode = mode;
-        let park = self.parking.command(pose);
+        let park = self
+            .parking
+            .command(pose, steer_rad, world, self.goal_threshold_m, thresholds);
         if self.config.variant == PlannerVariant::Adaptive
             && (self.config.update_policy == UpdatePolicy::EveryTick || mode == Mode::Avoiding)
         {

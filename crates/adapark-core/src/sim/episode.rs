@@ -140,6 +140,8 @@ pub struct Episode {
     corner_radius: f64,
     trig: HeadingTrig,
     reading_order: ReadingOrder,
+    /// Sign of the last non-zero speed (0 before the car first moves).
+    gear: f64,
 }
 
 impl Episode {
@@ -168,7 +170,8 @@ impl Episode {
             y: scenario.start.y_m - off * heading.sin(),
             heading,
         };
-        let planner = Planner::new(config.planner.clone(), &scenario, &vehicle, config.reverse);
+        let mut planner = Planner::new(config.planner.clone(), &scenario, &vehicle, config.reverse);
+        planner.parking.set_sensor_model(&config.sensors);
         let sensors = UltrasonicArray::new(config.sensors.clone(), &vehicle);
         let footprint = Cuboid::new(Vector::new(0.5 * vehicle.length_m, 0.5 * vehicle.width_m));
         let max_obstacle_speed = scenario
@@ -204,6 +207,7 @@ impl Episode {
             corner_radius,
             trig: HeadingTrig::of(pose.heading),
             reading_order: ReadingOrder::default(),
+            gear: 0.0,
             config,
         };
         if let Some(i) = ep.colliding_body() {
@@ -281,14 +285,14 @@ impl Episode {
     #[inline]
     pub fn goal_distance(&self) -> f64 {
         let c = self.center();
-        let g = &self.planner.parking.goal;
+        let g = self.planner.parking.goal();
         (c[0] - g.center_x).hypot(c[1] - g.center_y)
     }
 
     /// Heading error to the goal heading, radians in (−π, π].
     #[inline]
     pub fn heading_error(&self) -> f64 {
-        wrap_angle(self.pose.heading - self.planner.parking.goal.heading)
+        wrap_angle(self.pose.heading - self.planner.parking.goal().heading)
     }
 
     /// The four corners of the footprint, metres.
@@ -596,9 +600,14 @@ impl Episode {
                         )));
                     }
                 }
-                let out = self
-                    .planner
-                    .tick(self.pose, self.groups, before, adaptation);
+                let out = self.planner.tick(
+                    self.pose,
+                    self.steer_rad,
+                    &self.world,
+                    self.groups,
+                    before,
+                    adaptation,
+                );
                 self.mode = out.mode;
                 (out.steer_rad, out.speed_m_s, out.done)
             }
@@ -623,6 +632,13 @@ impl Episode {
             self.steer_rad + (steer_cmd - self.steer_rad).clamp(-max_change, max_change);
         self.metrics.steering_effort_rad += (new_steer - self.steer_rad).abs();
         self.steer_rad = new_steer;
+        if speed != 0.0 {
+            let sign = speed.signum();
+            if self.gear != 0.0 && sign != self.gear {
+                self.metrics.gear_changes += 1;
+            }
+            self.gear = sign;
+        }
         self.speed_m_s = speed;
 
         // Signed, as `advance` computes it.
@@ -691,6 +707,7 @@ impl Episode {
             };
             if stopped && self.parked_pose() {
                 self.outcome = Outcome::Parked;
+                self.metrics.time_to_park_s = Some(self.time_s);
                 terms.success = w.success;
             } else if done {
                 // The planner stopped at the goal's station but not in a
@@ -704,7 +721,7 @@ impl Episode {
         self.metrics.final_k = self.planner.factors.k;
         if self.outcome != Outcome::Running {
             let c = self.center();
-            let g = &self.planner.parking.goal;
+            let g = self.planner.parking.goal();
             self.metrics.final_position_error_m = (c[0] - g.center_x).hypot(c[1] - g.center_y);
             self.metrics.final_heading_error_rad = self.heading_error().abs();
         }

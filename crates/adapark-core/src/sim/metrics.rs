@@ -29,6 +29,12 @@ pub struct Metrics {
     pub stalled: bool,
     /// What the car hit, on a collision.
     pub collided_with: Option<String>,
+    /// Direction changes: ticks whose speed's sign differs from the last
+    /// non-zero speed's (each stop between a forward and a reverse move).
+    pub gear_changes: u32,
+    /// Time from the start to the parked stop, seconds (`None` unless
+    /// parked).
+    pub time_to_park_s: Option<f64>,
 }
 
 /// One tick of the trace (for plots of the path and of the factors).

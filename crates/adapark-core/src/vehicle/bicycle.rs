@@ -23,30 +23,67 @@ pub struct Pose {
 /// straight line when the curvature is below 1e-9 1/m.
 #[inline]
 pub fn advance(pose: Pose, speed_m_s: f64, steer_rad: f64, wheelbase_m: f64, dt_s: f64) -> Pose {
-    let distance = speed_m_s * dt_s;
-    let curvature = steer_rad.tan() / wheelbase_m;
-    let (s0, c0) = pose.heading.sin_cos();
+    drive(pose, speed_m_s * dt_s, steer_rad.tan() / wheelbase_m)
+}
+
+/// The rear-axle pose after driving `signed_m` metres (negative in reverse)
+/// on an arc of signed `curvature` (1/metres, positive left; a straight
+/// below 1e-9) from `pose`: the arc of [`advance`].
+#[inline]
+pub fn drive(pose: Pose, signed_m: f64, curvature: f64) -> Pose {
+    drive_with(pose, pose.heading.sin_cos(), signed_m, curvature).0
+}
+
+/// [`drive`] given the sine and cosine of `pose.heading` (`sc0`, as
+/// `f64::sin_cos` gives them), also returning the sine and cosine of the
+/// end pose's heading: bit for bit what `sin_cos` would give for it, so a
+/// caller driving many distances from one pose, or checking the end pose,
+/// computes each only once.
+#[inline]
+pub fn drive_with(
+    pose: Pose,
+    sc0: (f64, f64),
+    signed_m: f64,
+    curvature: f64,
+) -> (Pose, (f64, f64)) {
+    let (s0, c0) = sc0;
     if curvature.abs() < 1e-9 {
-        return Pose {
-            x: pose.x + distance * c0,
-            y: pose.y + distance * s0,
-            heading: pose.heading,
-        };
+        return (
+            Pose {
+                x: pose.x + signed_m * c0,
+                y: pose.y + signed_m * s0,
+                heading: pose.heading,
+            },
+            sc0,
+        );
     }
-    let turn = distance * curvature;
-    let heading = pose.heading + turn;
+    let heading = pose.heading + signed_m * curvature;
     let (s1, c1) = heading.sin_cos();
-    Pose {
-        x: pose.x + (s1 - s0) / curvature,
-        y: pose.y + (c0 - c1) / curvature,
-        heading: wrap_angle(heading),
-    }
+    let wrapped = wrap_angle(heading);
+    // The wrapped heading is the same number unless it was out of range.
+    let sc1 = if wrapped.to_bits() == heading.to_bits() {
+        (s1, c1)
+    } else {
+        wrapped.sin_cos()
+    };
+    (
+        Pose {
+            x: pose.x + (s1 - s0) / curvature,
+            y: pose.y + (c0 - c1) / curvature,
+            heading: wrapped,
+        },
+        sc1,
+    )
 }
 
 /// Wraps an angle into (−π, π], radians.
 #[inline]
 pub fn wrap_angle(angle: f64) -> f64 {
     use std::f64::consts::PI;
+    // In range already: `%` would give the angle back unchanged.
+    if angle > -PI && angle <= PI {
+        return angle;
+    }
     let mut a = angle % (2.0 * PI);
     if a > PI {
         a -= 2.0 * PI;

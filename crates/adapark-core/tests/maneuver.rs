@@ -1,0 +1,180 @@
+//! The planned manoeuvres: a plan never brings the footprint into a body
+//! (checked by parry on every sample, independently of the planner's own
+//! pruned check), over random slots, cars, start poses and parked cars.
+
+use std::sync::Arc;
+
+use adapark_core::control::{
+    Clearance, ManeuverPlanner, ParkingGoal, Path, Segment, SAMPLE_STEP_M,
+};
+use adapark_core::vehicle::{Pose, VehicleSpec};
+use adapark_core::world::{embedded, Obstacle, ShapeSpec, World};
+use parry2d_f64::math::{Pose as PPose, Vector};
+use parry2d_f64::query;
+use parry2d_f64::shape::Cuboid;
+use proptest::prelude::*;
+
+#[derive(Debug, Clone)]
+struct Case {
+    length: f64,
+    width: f64,
+    slot_length: f64,
+    start: (f64, f64, f64),
+    reverse: bool,
+    /// A parked car's length behind the slot (0: none).
+    behind: f64,
+    /// A parked car's length ahead of the slot (0: none).
+    ahead: f64,
+}
+
+fn case() -> impl Strategy<Value = Case> {
+    (
+        3.4..6.2f64,
+        1.55..2.3f64,
+        0.0..1.0f64,
+        (2.6..12.0f64, 7.8..10.0f64, -0.3..0.3f64),
+        any::<bool>(),
+        prop_oneof![Just(0.0), 3.5..5.0f64],
+        prop_oneof![Just(0.0), 3.5..5.0f64],
+    )
+        .prop_map(
+            |(length, width, share, start, reverse, behind, ahead)| Case {
+                length,
+                width,
+                // From L + 1 m to 2 L.
+                slot_length: length + 1.0 + share * (length - 1.0),
+                start,
+                reverse,
+                behind,
+                ahead,
+            },
+        )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 200,
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+
+    #[test]
+    fn a_plan_never_brings_the_footprint_into_a_body(c in case()) {
+        let mut sc = embedded("empty").unwrap();
+        if c.ahead > 0.0 {
+            // Room on the road for the car ahead.
+            sc.slot.x_max_m -= 5.0;
+        }
+        sc.slot.x_min_m = sc.slot.x_max_m - c.slot_length;
+        if c.behind > 0.0 {
+            sc.obstacles.push(Obstacle {
+                name: "parked car behind".into(),
+                shape: ShapeSpec::Box {
+                    center: [sc.slot.x_min_m - 0.5 * c.behind, sc.slot.kerb_y_m + 1.1],
+                    size: [c.behind, 1.8],
+                    angle_rad: 0.0,
+                },
+                appear: Default::default(),
+                motion: None,
+            });
+        }
+        if c.ahead > 0.0 {
+            // A bounded slot: the road runs on past the car ahead.
+            sc.obstacles.push(Obstacle {
+                name: "parked car ahead".into(),
+                shape: ShapeSpec::Box {
+                    center: [sc.slot.x_max_m + 0.5 * c.ahead, sc.slot.kerb_y_m + 1.1],
+                    size: [c.ahead, 1.8],
+                    angle_rad: 0.0,
+                },
+                appear: Default::default(),
+                motion: None,
+            });
+        }
+        let v = VehicleSpec::from_length_width(c.length, c.width).unwrap();
+        let mut world = World::new(Arc::new(sc.clone()));
+        world.update(0.0, 0.0);
+        let heading = c.start.2 + if c.reverse { std::f64::consts::PI } else { 0.0 };
+        let start = Pose { x: c.start.0, y: c.start.1, heading };
+        let footprint = Cuboid::new(Vector::new(0.5 * v.length_m, 0.5 * v.width_m));
+        let off = v.center_offset_m();
+        let touches = |p: Pose| {
+            let c = [p.x + off * p.heading.cos(), p.y + off * p.heading.sin()];
+            let fp = PPose::new(Vector::new(c[0], c[1]), p.heading);
+            world.bodies.iter().filter(|b| b.active).any(|b| {
+                query::intersection_test(&fp, &footprint, &b.pose(), b.parry.as_ref())
+                    .map(|r| r.intersecting)
+                    .unwrap_or(false)
+            })
+        };
+        prop_assume!(!touches(start));
+        let goal = ParkingGoal::new(&sc, &v, c.reverse);
+        let planner = ManeuverPlanner::new(goal, sc.slot, &v, c.reverse);
+        let clear = Clearance::new(&world, &v);
+        if let Some(path) = planner.plan(start, &clear, &|_: &Path| true) {
+            for m in &path.moves {
+                for w in m.samples.windows(2) {
+                    prop_assert!(w[1].s_m - w[0].s_m <= SAMPLE_STEP_M + 1e-9);
+                }
+                for s in &m.samples {
+                    prop_assert!(!touches(s.pose), "{:?} at {:?}", c, s.pose);
+                }
+            }
+            // Every plan ends parked: along the slot, the footprint inside
+            // it (on the goal line but for the tight-slot manoeuvre).
+            let end = path.end().unwrap();
+            let e = (end.heading - goal.heading).sin().abs();
+            prop_assert!(e < 1e-3, "{:?} {:?}", c, end);
+            let cx = end.x + off * end.heading.cos();
+            let s = &sc.slot;
+            prop_assert!(cx - 0.5 * v.length_m >= s.x_min_m - 1e-9, "{:?} {:?}", c, end);
+            prop_assert!(cx + 0.5 * v.length_m <= s.x_max_m + 1e-9, "{:?} {:?}", c, end);
+            prop_assert!(end.y - 0.5 * v.width_m >= s.kerb_y_m - 1e-9, "{:?} {:?}", c, end);
+            prop_assert!(
+                end.y + 0.5 * v.width_m <= s.kerb_y_m + s.depth_m + 1e-9,
+                "{:?} {:?}", c, end
+            );
+        }
+    }
+
+    /// The pruned check of segments gives the answer of the check of every
+    /// sample of the path they make, and its end.
+    #[test]
+    fn segments_clear_agrees_with_the_path_check(
+        start in (0.5..19.0f64, 5.2..11.8f64, -3.2..3.2f64),
+        pieces in proptest::collection::vec(
+            (prop_oneof![Just(1.0), Just(-1.0)], prop_oneof![Just(0.0), -0.25..0.25f64], 0.0..6.0f64),
+            0..6,
+        ),
+        margin in prop_oneof![Just(0.0), Just(0.015), 0.0..0.3f64],
+        parked in any::<bool>(),
+        scenario in prop_oneof![Just("empty"), Just("paper-static"), Just("paper-narrow")],
+    ) {
+        let mut sc = embedded(scenario).unwrap();
+        if parked {
+            sc.obstacles.push(Obstacle {
+                name: "parked car".into(),
+                shape: ShapeSpec::Box {
+                    center: [sc.slot.x_min_m - 2.0, sc.slot.kerb_y_m + 1.1],
+                    size: [4.0, 1.8],
+                    angle_rad: 0.0,
+                },
+                appear: Default::default(),
+                motion: None,
+            });
+        }
+        let mut world = World::new(Arc::new(sc));
+        // Late enough for obstacles that appear on a timer.
+        world.update(100.0, 0.0);
+        let v = VehicleSpec::from_length_width(4.5, 1.8).unwrap();
+        let clear = Clearance::new(&world, &v);
+        let pose = Pose { x: start.0, y: start.1, heading: start.2 };
+        let segments: Vec<Segment> = pieces
+            .iter()
+            .map(|&(gear, curvature, length_m)| Segment { gear, curvature, length_m })
+            .collect();
+        let path = Path::from_segments(pose, &segments);
+        let expected = clear.path_clear(&path, margin).then(|| path.end());
+        prop_assert_eq!(clear.segments_clear(pose, &segments, margin), expected);
+    }
+}
