@@ -213,6 +213,11 @@ pub struct PlannerOutput {
 
 /// The parking controller of a planner, as [`PlannerConfig::parking`]
 /// chose it.
+///
+/// The default, reactive controller stays inline (no indirection in the
+/// tick of every published figure); the planned one, several times its
+/// size, is boxed.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum Parking {
     /// The reactive controller.
