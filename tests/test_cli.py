@@ -108,3 +108,18 @@ def test_paper_narrow_adaptive_takes_the_range_rover_through(capsys):
         capsys, "--scenario", "paper-narrow", "--vehicle", "range-rover", "--planner", "adaptive"
     )
     assert out["outcome"] == "parked", out
+
+
+def test_simulate_with_the_planned_manoeuvre_parks_forward_in_few_moves(capsys):
+    """``--parking planned``: paper Figs. 6-7 in the paper's direction (forward), the Range
+    Rover around the road works and into the slot in at most four gear changes; the reactive
+    default needs more (the summary says which controller drove)."""
+    args = ["--scenario", "paper-static", "--vehicle", "range-rover", "--planner", "adaptive"]
+    planned = run_json(capsys, *args, "--parking", "planned")
+    assert planned["parking"] == "planned"
+    assert planned["outcome"] == "parked", planned
+    assert planned["gear_changes"] <= 4 and planned["time_to_park_s"] > 0, planned
+    reactive = run_json(capsys, *args)
+    assert reactive["parking"] == "reactive"
+    assert reactive["gear_changes"] > planned["gear_changes"], (reactive, planned)
+    assert reactive["steps"] > planned["steps"], (reactive, planned)

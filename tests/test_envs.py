@@ -279,3 +279,35 @@ def test_paper_outcomes_through_gymnasium():
 
     assert outcome("static", 0.0) == "collision"
     assert outcome("adaptive", adapark.DEFAULT_ETA) == "parked"
+
+
+def test_the_planned_manoeuvre_through_the_config_and_a_bad_mode_named():
+    """``config={"planner": {"parking": "planned"}}`` swaps the parking controller; the metrics
+    carry ``gear_changes`` and ``time_to_park_s``; a mode that does not exist is an error that
+    names it."""
+
+    def run(parking):
+        env = gym.make(
+            "adapark/Parking-v0",
+            scenario="empty",
+            vehicle="pickup",
+            planner="adaptive",
+            config={"planner": {"parking": parking}},
+        )
+        env.reset(seed=0)
+        done = False
+        while not done:
+            _, _, terminated, truncated, info = env.step(
+                np.full(3, adapark.DEFAULT_ETA, dtype=np.float32)
+            )
+            done = terminated or truncated
+        env.close()
+        return info
+
+    planned, reactive = run("planned"), run("reactive")
+    assert planned["outcome"] == reactive["outcome"] == "parked"
+    assert planned["metrics"]["gear_changes"] <= 2
+    assert planned["metrics"]["time_to_park_s"] <= 30.0
+    assert reactive["metrics"]["gear_changes"] >= 0
+    with pytest.raises(adapark.InvalidConfigError, match="plan"):
+        run("plan")

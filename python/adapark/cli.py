@@ -37,6 +37,7 @@ def simulate_summary(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str
     )
     if args.eta is not None:
         config["planner"]["eta"] = [args.eta] * 3
+    config["planner"]["parking"] = args.parking
     scenario = _config.resolve_scenario(args.scenario)
     result = _adapark.simulate(
         scenario.scenario,
@@ -58,10 +59,13 @@ def simulate_summary(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str
         "avoiding_ticks": m["avoiding_ticks"],
         "stalled": m["stalled"],
         "collided_with": m["collided_with"],
+        "gear_changes": m["gear_changes"],
+        "time_to_park_s": m["time_to_park_s"],
         "time_s": m["steps"] * config["dt_s"],
         "scenario": result["scenario"]["name"],
         "vehicle": {"name": v["name"], "length_m": v["length_m"], "width_m": v["width_m"]},
         "planner": args.planner,
+        "parking": args.parking,
         "eta": config["planner"]["eta"],
         "reverse": args.reverse,
         "seed": args.seed,
@@ -186,6 +190,12 @@ def parser() -> argparse.ArgumentParser:
         help="preset name or L,W in metres (other dimensions from the nearest preset)",
     )
     s.add_argument("--planner", choices=_config.PLANNER_VARIANTS, default="adaptive")
+    s.add_argument(
+        "--parking",
+        choices=_config.PARKING_MODES,
+        default="reactive",
+        help="parking controller: reactive (default) or the planned manoeuvre",
+    )
     s.add_argument("--eta", type=float, default=None, help="η of eq. (12), m² (all groups)")
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("--reverse", action="store_true", help="reverse parking")

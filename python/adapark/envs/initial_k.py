@@ -64,7 +64,8 @@ class InitialKEnv(NativeEnv):
 
     Every episode is one step: terminated when it ended parked or in a collision, truncated on
     a timeout. ``info`` holds ``reward_terms``, ``outcome``, ``is_success`` (parked) and the
-    core's ``metrics``.
+    core's ``metrics`` (with ``gear_changes`` and ``time_to_park_s``, as in
+    ``adapark/Parking-v0``).
 
     ## Arguments
 

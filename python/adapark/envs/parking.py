@@ -123,7 +123,9 @@ class ParkingEnv(NativeEnv):
 
     ``info`` holds ``reward_terms`` and ``outcome`` (``"running"``, ``"parked"``, ``"collision"``,
     ``"timeout"``) at every step, and the core's ``metrics`` and ``is_success`` (parked) at the
-    end.
+    end: among the metrics ``gear_changes`` (direction changes of the car, each stop between a
+    forward and a reverse move) and ``time_to_park_s`` (seconds from the start to the parked
+    stop, ``None`` unless parked).
 
     ## Arguments
 
@@ -149,7 +151,9 @@ class ParkingEnv(NativeEnv):
     - ``eta_max``: upper bound of the ``"eta"`` actions, m².
     - ``reward``: ``"shaped"`` (default), ``"success"`` or a dict of weights (see Rewards).
     - ``config``: overrides of the core's episode configuration (``dt_s``, ``max_ticks``,
-      ``sensors``, ``planner``, ``reward``...).
+      ``sensors``, ``planner``, ``reward``...); ``config={"planner": {"parking": "planned"}}``
+      swaps the reactive parking controller (the default) for the planned manoeuvre (issue 13,
+      ``docs/planned-parking.md``).
     - ``render_mode``: ``None``, ``"rgb_array"`` (a top-down uint8 frame drawn in Rust) or
       ``"human"`` (that frame in a matplotlib window).
 
