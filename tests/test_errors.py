@@ -155,6 +155,20 @@ def test_bad_settings(kwargs):
         make(**kwargs)
 
 
+@pytest.mark.parametrize(
+    ("config", "field"),
+    [
+        ({"planner": {"parking": "plan"}}, "planner.parking"),
+        ({"planner": {"update_policy": "sometimes"}}, "planner.update_policy"),
+        ({"sensors": {"max_range_m": "far"}}, "sensors.max_range_m"),
+        ({"reward": {"success": [1]}}, "reward.success"),
+    ],
+)
+def test_bad_config_values_name_the_field(config, field):
+    with pytest.raises(InvalidConfigError, match=rf"episode configuration: {field}[: ]"):
+        make(config=config)
+
+
 def test_bad_generator_is_a_scenario_error():
     with pytest.raises(InvalidScenarioError, match="slot_length_m"):
         make(scenario={"slot_length_m": [9.0, 2.0]})

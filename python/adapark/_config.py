@@ -217,9 +217,12 @@ def observation_bounds(
     config: Mapping[str, Any], world_size_m: tuple[float, float], max_aspect: float
 ) -> tuple[np.ndarray, np.ndarray]:
     """Lower and upper bounds of the 26 observations (see ``OBS_NAMES``)."""
-    low, high = _adapark.observation_bounds(
-        float(config["sensors"]["max_range_m"]), world_size_m, max_aspect
-    )
+    max_range = config["sensors"]["max_range_m"]
+    if isinstance(max_range, bool) or not isinstance(max_range, int | float):
+        raise InvalidConfigError(
+            f"episode configuration: sensors.max_range_m must be a number, got {max_range!r}"
+        )
+    low, high = _adapark.observation_bounds(float(max_range), world_size_m, max_aspect)
     return np.asarray(low, dtype=np.float32), np.asarray(high, dtype=np.float32)
 
 

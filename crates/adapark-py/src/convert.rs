@@ -81,10 +81,24 @@ pub fn frame_array<'py>(
     Ok(PyArray1::from_vec(py, canvas.pixels).reshape([height, width, 3])?)
 }
 
+/// `T` from JSON text; an error names the field it is about (its path,
+/// such as `planner.parking`) before serde's message.
+pub fn from_json<T: serde::de::DeserializeOwned>(text: &str) -> std::result::Result<T, String> {
+    let de = &mut serde_json::Deserializer::from_str(text);
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        if path == "." {
+            e.into_inner().to_string()
+        } else {
+            format!("{path}: {}", e.into_inner())
+        }
+    })
+}
+
 /// Parses an episode configuration from JSON text (missing fields take
 /// their defaults) and validates it.
 pub fn episode_config(text: &str) -> Result<EpisodeConfig> {
-    let config: EpisodeConfig = serde_json::from_str(text)
+    let config: EpisodeConfig = from_json(text)
         .map_err(|e| Error::new(ErrorKind::Config, format!("episode configuration: {e}")))?;
     config
         .validate()

@@ -7,7 +7,7 @@ use pyo3::types::{PyDict, PyList};
 
 use adapark_core::batch::ScenarioSource;
 
-use crate::convert::{episode_config, frame_array, to_py, trace_dict, VehicleArg};
+use crate::convert::{episode_config, frame_array, from_json, to_py, trace_dict, VehicleArg};
 use crate::errors::{Error, ErrorKind, Result};
 
 /// Runs one episode to its end under the planner and returns everything
@@ -80,7 +80,7 @@ pub fn scenario_json(name_or_path: &str) -> Result<String> {
 }
 
 fn generator(generator_json: &str) -> Result<GeneratorConfig> {
-    let g: GeneratorConfig = serde_json::from_str(generator_json)
+    let g: GeneratorConfig = from_json(generator_json)
         .map_err(|e| Error::new(ErrorKind::Config, format!("generator configuration: {e}")))?;
     g.validate()?;
     Ok(g)
