@@ -75,7 +75,7 @@ pub const BACKUP_M: [f64; 4] = [1.5, 3.0, 5.0, 7.5];
 pub const PULL_FORWARD_M: [f64; 6] = [1.0, 2.0, 3.0, 4.5, 6.0, 8.0];
 /// Slot length, in car lengths, from which the tight-slot manoeuvre is not
 /// searched (the S-moves fit there, and a failed search of the tight one
-/// cost most of a tick's instructions on `paper-static`, docs/rates.md).
+/// cost most of a tick's instructions on `paper-static`, docs/planned-parking.md).
 pub const TIGHT_SLOT_LENGTHS: f64 = 1.6;
 /// Radius of the arcs of the tight-slot manoeuvre, as a multiple of the
 /// smallest turning radius (a little above it leaves the tracker some

@@ -357,7 +357,7 @@ impl ParkingController {
                 self.failed = Some(question);
                 // The plan kept is no use when the car has left it or a
                 // body comes within the planner's margin of the rest of it
-                // (measured, docs/rates.md: tracking such plans on after a
+                // (measured, docs/planned-parking.md: tracking such plans on after a
                 // detour drove the large cars into the kerb or the
                 // obstacle; the reactive controller takes over instead).
                 let lost = self.tracker.as_ref().is_some_and(|t| {

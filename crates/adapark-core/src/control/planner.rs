@@ -53,8 +53,8 @@ pub enum ParkingMode {
     /// The planned manoeuvre ([`ParkingController`]): an arc-and-line plan
     /// for this car, checked against the bodies, made at hand-over and
     /// tracked move by move, with the reactive controller as its fallback
-    /// (issue 13; docs/rates.md). It costs more instructions a tick on
-    /// `paper-static` (docs/speed.md).
+    /// (issue 13). It costs 1.6-5.6 × the reactive controller's
+    /// instructions a tick on `paper-static` (docs/planned-parking.md).
     Planned,
 }
 
