@@ -4,8 +4,9 @@
     python examples/evaluate.py --model runs/example/ppo_eta.zip # and a model you trained
     python examples/evaluate.py --episodes 2                     # fewer episodes per case
 
-Every planner has the same ``predict(obs)`` interface and names the env keywords it needs
-(``env_kwargs``), so one loop serves baselines and trained models. The cases are the paper's
+Every planner has the same ``predict(obs, state)`` interface and names the env keywords it
+needs (``env_kwargs``), so one loop serves baselines and trained models (the state is None but
+for a model trained with ``frame_stack``: its last observations). The cases are the paper's
 scenarios with the two cars of the paper; add your own to ``CASES``. ``adapark bench`` is the
 full benchmark (thousands of episodes, confidence intervals, plots).
 
@@ -37,8 +38,9 @@ def run_episode(policy, scenario, vehicle, reverse, seed):
     env = gym.make("adapark/Parking-v0", **kwargs)
     obs, info = env.reset(seed=seed)
     done = False
+    state = None  # a frame-stacked model's last observations (None: the episode starts)
     while not done:
-        action, _ = policy.predict(obs, deterministic=True)
+        action, state = policy.predict(obs, state=state, deterministic=True)
         obs, _reward, terminated, truncated, info = env.step(action)
         done = terminated or truncated
     env.close()

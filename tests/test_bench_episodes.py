@@ -62,3 +62,24 @@ def test_episode_rows_flatten_each_episode():
         assert (r["direction"], r["planner"], r["outcome"]) == ("reverse", "paper", o)
         assert r["steps"] == m["steps"] > 0
         assert all(isinstance(r[f], float) for f in episodes.METRIC_FIELDS)
+
+
+def test_stacked_policy_state_goes_through_the_blocks_lane_by_lane(stacked_delta_k_model):
+    """A frame-stacked policy's state over more lanes than a block: each lane's stack is the
+    whole batch's (stacking is per lane), and each block acts as that block alone."""
+    from adapark.policy import load_policy
+
+    pol = load_policy(stacked_delta_k_model)
+    n = 2 * episodes.PREDICT_BLOCK + 44
+    rng = np.random.default_rng(1)
+    first, second = rng.uniform(0, 5, (2, n, 26)).astype(np.float32)
+    start = rng.random(n) < 0.2
+    _, state = episodes.predict_blocks(pol, first)
+    actions, state2 = episodes.predict_blocks(pol, second, state, start)
+    whole = pol.stack(pol.normalize(second), pol.stack(pol.normalize(first)), start)
+    np.testing.assert_array_equal(state2, whole)
+    b = slice(episodes.PREDICT_BLOCK, 2 * episodes.PREDICT_BLOCK)
+    alone, _ = pol.predict(second[b], state=state[b], episode_start=start[b])
+    np.testing.assert_array_equal(actions[b], alone)
+    # Unstacked policies are called as before: predict(obs), no state.
+    assert episodes.predict_blocks(ConstantEta(), first)[1] is None

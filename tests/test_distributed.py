@@ -286,7 +286,7 @@ def test_rllib_runners_step_the_native_batch(no_ray_running: None) -> None:
     env.close()
 
 
-def test_rllib_refuses_sac_and_unknown_hyperparameters() -> None:
+def test_rllib_refuses_sac_unknown_hyperparameters_and_frame_stack() -> None:
     pytest.importorskip("ray.rllib")
     from adapark.distributed.rllib import ppo_config
     from adapark.train.config import TrainConfig
@@ -295,6 +295,8 @@ def test_rllib_refuses_sac_and_unknown_hyperparameters() -> None:
         ppo_config(TrainConfig(algo="sac"))
     with pytest.raises(InvalidConfigError, match="'use_sde' has no RLlib PPO counterpart"):
         ppo_config(TrainConfig(hyperparams={"use_sde": True}))
+    with pytest.raises(InvalidConfigError, match="frame_stack: the rllib backend"):
+        ppo_config(TrainConfig(frame_stack=4))
 
 
 def test_a_two_trial_tune_sweep_writes_its_table(tmp_path: Path, no_ray_running: None) -> None:

@@ -1,8 +1,11 @@
 """Loading trained models as planners (``adapark.policy``)."""
 
+import json
+
 import numpy as np
 import pytest
-from adapark import InvalidConfigError, policy
+from adapark import InvalidActionError, InvalidConfigError, policy
+from adapark._rescale import from_unit
 
 
 def test_missing_model_is_an_error(tmp_path):
@@ -34,8 +37,62 @@ def test_shipped_models_load_and_act_in_bounds(planner):
         pytest.skip(f"no {planner} model ships in this checkout")
     pol = policy.load_policy(path)
     assert pol.provenance["command"] and pol.provenance["seed"] is not None
+    # Trained before frame_stack existed: unstacked, no state.
+    assert "frame_stack" not in pol.provenance and pol.frame_stack == 1
     obs = np.random.default_rng(0).uniform(0, 5, (16, 26)).astype(np.float32)
-    a, _ = pol.predict(obs)
+    a, state = pol.predict(obs)
+    assert state is None
     assert np.all(a >= pol.action_low) and np.all(a <= pol.action_high)
     with pytest.raises(Exception, match="shape"):
         pol.predict(np.zeros(5))
+
+
+def test_stacked_observations_at_inference_are_vecframestacks(stacked_delta_k_model):
+    """``predict``'s state is, step by step and bit for bit, the observation that training's
+    ``VecFrameStack(VecNormalize(...))`` gives the model, through episode ends (zeros, then the
+    first observation); its actions are the model's on that observation."""
+    from adapark.sb3 import ParkingVecEnv, UnitActionVecEnv
+    from stable_baselines3.common.vec_env import VecFrameStack, VecNormalize
+
+    pol = policy.load_policy(stacked_delta_k_model)
+    assert pol.frame_stack == 3
+    lanes = ParkingVecEnv(4, action_mode="delta_k", vehicle="random", max_episode_steps=7)
+    pkl = policy.sidecar(stacked_delta_k_model, ".vecnormalize.pkl")
+    norm = VecNormalize.load(str(pkl), UnitActionVecEnv(lanes))
+    norm.training, norm.norm_reward = False, False
+    ref = VecFrameStack(norm, 3)
+    ref.seed(5)
+    stacked = ref.reset()
+    state, start, ended = None, None, 0
+    for _ in range(20):
+        actions, state = pol.predict(norm.get_original_obs(), state=state, episode_start=start)
+        np.testing.assert_array_equal(state, stacked)
+        unit, _ = pol.model.predict(stacked, deterministic=True)
+        expected = np.clip(
+            from_unit(unit, pol.action_low, pol.action_high), pol.action_low, pol.action_high
+        )
+        np.testing.assert_array_equal(actions, expected)
+        stacked, _, start, _ = ref.step(unit)
+        ended += int(start.sum())
+    assert ended >= 8  # every lane went through at least two episode ends
+
+
+def test_stacked_policy_state_must_fit(stacked_delta_k_model, tmp_path):
+    pol = policy.load_policy(stacked_delta_k_model)
+    obs = np.zeros(26, dtype=np.float32)
+    a, state = pol.predict(obs)
+    assert a.shape == (3,) and state.shape == (1, 78)
+    with pytest.raises(InvalidActionError, match=r"state must be .* shape \(2, 78\)"):
+        pol.predict(np.zeros((2, 26), dtype=np.float32), state=state)
+    # A JSON whose frame_stack does not fit the model's input is an error naming it.
+    for suffix in (".zip", ".vecnormalize.pkl"):
+        (tmp_path / f"m{suffix}").write_bytes(
+            policy.sidecar(stacked_delta_k_model, suffix).read_bytes()
+        )
+    meta = json.loads(policy.sidecar(stacked_delta_k_model, ".json").read_text())
+    (tmp_path / "m.json").write_text(json.dumps({**meta, "frame_stack": 2}))
+    with pytest.raises(InvalidConfigError, match="frame_stack 2"):
+        policy.load_policy(tmp_path / "m.zip")
+    # Without its JSON the model's input tells.
+    (tmp_path / "m.json").unlink()
+    assert policy.load_policy(tmp_path / "m.zip").frame_stack == 3

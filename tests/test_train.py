@@ -1,6 +1,7 @@
 """``adapark train``: configs, vehicle draws, and a run end to end."""
 
 import json
+import pickle
 
 import numpy as np
 import pytest
@@ -31,6 +32,10 @@ def test_config_from_json_and_toml_with_overrides(tmp_path):
         ({"num_envs": 1}, "num_envs"),
         ({"directions": ["up"]}, "directions"),
         ({"sensor_noise": -1.0}, "sensor_noise"),
+        ({"frame_stack": 0}, "frame_stack must be an integer >= 1"),
+        ({"frame_stack": 2.0}, "frame_stack must be an integer >= 1"),
+        ({"frame_stack": True}, "frame_stack must be an integer >= 1"),
+        ({"kind": "initial_k", "frame_stack": 4}, "frame_stack does not apply to initial_k"),
         ({"whatever": 1}, "unknown fields"),
         ({"reward": "sparse"}, r"train config: reward must be one of \['shaped', 'success'\]"),
         ({"reward": {"succes": 1.0}}, r"train config: reward: unknown weights \['succes'\]"),
@@ -238,3 +243,60 @@ def test_training_curve_plot_draws_intervals_when_the_curve_has_episodes(tmp_pat
     old = [{k: v for k, v in row.items() if k != "episodes"} for row in curve]
     plot.plot_training_curves([("new", curve), ("old", old)], tmp_path / "c.png")
     assert (tmp_path / "c.png").read_bytes()[:8] == PNG
+
+
+def tiny_delta_k(tmp_path, **fields):
+    """A seconds-long ``delta_k`` PPO run's config writing into ``tmp_path``."""
+    return train.load_config(
+        None,
+        {
+            "name": "m",
+            "kind": "delta_k",
+            "timesteps": 256,
+            "num_envs": 4,
+            "scenarios": ["random"],
+            "eval_freq": 128,
+            "n_eval_episodes": 4,
+            "eval_envs": 4,
+            "checkpoint_freq": 128,
+            "out_dir": str(tmp_path),
+            "progress_bar": False,
+            "hyperparams": {"n_steps": 32, "batch_size": 64},
+            **fields,
+        },
+    )
+
+
+def test_frame_stack_defaults_to_one_and_is_recorded(tmp_path):
+    assert train.load_config(None, {}).frame_stack == 1
+    (tmp_path / "c.json").write_text(json.dumps({"name": "c", "frame_stack": 3}))
+    assert train.load_config(tmp_path / "c.json").frame_stack == 3
+
+
+def test_frame_stacked_delta_k_trains_saves_and_benches(tmp_path, capsys):
+    """``frame_stack`` 4: the model sees 4 × 26 observations, the JSON says so, evaluations
+    and checkpoints run on the stacked envs, and ``--planners NAME=PATH.zip`` runs it stacked
+    (an unstacked run would not fit the model's input)."""
+    meta = train.train(tiny_delta_k(tmp_path, frame_stack=4))
+    assert meta["frame_stack"] == 4 and meta["config"]["frame_stack"] == 4
+    assert meta["curve"] and all(row["episodes"] == 4 for row in meta["curve"])
+    # The statistics are those of one observation (VecNormalize under VecFrameStack).
+    with (tmp_path / "m.vecnormalize.pkl").open("rb") as f:
+        assert pickle.load(f).obs_rms.mean.shape == (26,)
+    assert list((tmp_path / "checkpoints").glob("*.zip"))
+    pol = policy.load_policy(tmp_path / "m.zip")
+    assert pol.frame_stack == 4 and pol.model.observation_space.shape == (104,)
+    obs = np.random.default_rng(0).uniform(0, 5, (8, 26)).astype(np.float32)
+    actions, state = pol.predict(obs)
+    assert actions.shape == (8, 3) and state.shape == (8, 104)
+    assert np.all(state[:, :78] == 0.0)
+    actions, state = pol.predict(obs, state=state, episode_start=np.zeros(8, dtype=bool))
+    assert np.all(state[:, :52] == 0.0) and np.all(state[:, 52:78] == state[:, 78:])
+    assert np.all(actions >= pol.action_low) and np.all(actions <= pol.action_high)
+    args = ["bench", "--suites", "held-out", "--random-vehicles", "2", "--no-plots"]
+    args += ["--planners", f"static,stacked={tmp_path / 'm.zip'}", "--out", str(tmp_path / "b")]
+    assert main([*args, "--no-progress", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    (described,) = [p for p in report["planners"] if p["name"] == "stacked"]
+    assert described["kind"] == "delta_k" and described["frame_stack"] == 4
+    assert {r["planner"] for r in report["rows"]} == {"static", "stacked"}

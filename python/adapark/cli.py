@@ -240,6 +240,12 @@ def _train_arguments(p: argparse.ArgumentParser) -> None:
         choices=("shaped", "success"),
         help="reward preset (default: the env's, shaped for Parking-v0, success for InitialK-v0)",
     )
+    p.add_argument(
+        "--frame-stack",
+        type=int,
+        dest="frame_stack",
+        help="observations the agent sees at once, the current one last (default 1)",
+    )
     p.add_argument("--checkpoint-freq", type=int, dest="checkpoint_freq")
     p.add_argument("--out", dest="out_dir", help="directory of the run's files")
     p.add_argument("--no-progress", dest="progress_bar", action="store_const", const=False)

@@ -9,9 +9,22 @@ A model saved by ``adapark train`` is three files side by side::
 :func:`load_policy` reads them into a :class:`LearnedPolicy`, whose ``predict`` takes raw
 observations of the env named in the JSON and returns actions in that env's action space, so a
 learned planner and the baselines of :mod:`adapark.baselines` go through one benchmark loop.
+
 The package ships four such models, :data:`SHIPPED_MODELS`: ``learned-eta`` (η every 4 ticks),
 ``learned-initial-k`` (Ki and η once per episode), ``learned-delta-k`` (ΔK every tick) and
 ``rl-steer`` (steering and speed directly, no fuzzy planner: the pure-RL baseline).
+
+A model trained with ``frame_stack`` N > 1 (``NAME.json``) sees its last N normalised
+observations, as SB3's ``VecFrameStack`` built them in training. Its ``predict`` takes and
+returns that stack as the ``state`` of SB3's recurrent interface: pass back the state of the
+previous call and ``episode_start`` (True for a lane whose observation is its episode's first);
+``state=None`` starts every lane. The other models return None, and every model can be run
+that way, here on an SB3 VecEnv (ended lanes come back reset)::
+
+    state, start = None, None
+    while running:
+        actions, state = policy.predict(obs, state=state, episode_start=start)
+        obs, _, start, _ = venv.step(actions)
 
 Needs stable-baselines3 (``pip install adapark[sb3]``).
 """
@@ -26,7 +39,7 @@ from typing import Any
 
 import numpy as np
 
-from adapark._adapark import ACTION_MODES, InvalidConfigError
+from adapark._adapark import ACTION_MODES, OBS_SIZE, InvalidActionError, InvalidConfigError
 from adapark._rescale import from_unit
 from adapark.baselines import observation_batch
 
@@ -72,7 +85,9 @@ class LearnedPolicy:
 
     ``predict(obs)`` takes raw observations (26,) or (n, 26) of ``env_kwargs``'s env and
     returns actions in its action space (``rescale``: the model acts in [-1, 1], mapped
-    affinely onto ``[action_low, action_high]``).
+    affinely onto ``[action_low, action_high]``). With ``frame_stack`` > 1 the model sees the
+    last ``frame_stack`` observations (see :meth:`stack`), carried from call to call as the
+    returned state.
     """
 
     model: Any
@@ -87,6 +102,8 @@ class LearnedPolicy:
     epsilon: float = 1e-8
     provenance: dict[str, Any] = field(default_factory=dict)
     path: Path | None = None
+    #: Observations the model sees at once (``VecFrameStack``'s ``n_stack``; 1: no stacking).
+    frame_stack: int = 1
 
     @property
     def env_id(self) -> str:
@@ -103,24 +120,55 @@ class LearnedPolicy:
         z = (obs - self.obs_mean) / np.sqrt(self.obs_var + self.epsilon)
         return np.clip(z, -self.clip_obs, self.clip_obs).astype(np.float32)
 
+    def stack(
+        self, normalized: np.ndarray, state: Any = None, episode_start: Any = None
+    ) -> np.ndarray:
+        """The model's input (n, frame_stack × 26) for normalised observations (n, 26), as
+        ``VecFrameStack`` builds it: the previous stack ``state`` shifted one observation
+        left (the oldest dropped), zeroed on lanes where ``episode_start`` is true, and the new
+        observation last. ``state=None``: every lane starts (zeros, then the observation)."""
+        n, size = normalized.shape
+        width = self.frame_stack * size
+        if state is None:
+            stacked = np.zeros((n, width), dtype=np.float32)
+        else:
+            prev = np.asarray(state, dtype=np.float32)
+            if prev.shape != (n, width):
+                raise InvalidActionError(
+                    f"state must be the stack returned by the previous predict, shape "
+                    f"({n}, {width}), got {prev.shape}"
+                )
+            stacked = np.roll(prev, -size, axis=-1)
+            if episode_start is not None:
+                starts = np.broadcast_to(np.asarray(episode_start, dtype=bool).reshape(-1), (n,))
+                stacked[starts] = 0.0
+        stacked[:, -size:] = normalized
+        return stacked
+
     def predict(
         self,
         observation: np.ndarray,
         state: Any = None,
         episode_start: np.ndarray | None = None,
         deterministic: bool = True,
-    ) -> tuple[np.ndarray, None]:
-        """Actions for one observation (26,) or a batch (n, 26), and no recurrent state."""
+    ) -> tuple[np.ndarray, np.ndarray | None]:
+        """Actions for one observation (26,) or a batch (n, 26), and the state to pass to the
+        next call: the stack of observations with ``frame_stack`` > 1, else None."""
         batch, single = observation_batch(observation, np.float64)
-        raw, _ = self.model.predict(self.normalize(batch), deterministic=deterministic)
+        seen = self.normalize(batch)
+        stacked = self.stack(seen, state, episode_start) if self.frame_stack > 1 else None
+        raw, _ = self.model.predict(
+            seen if stacked is None else stacked, deterministic=deterministic
+        )
         raw = np.asarray(raw, dtype=np.float32).reshape(len(batch), -1)
         if self.rescale:
             raw = from_unit(raw, self.action_low, self.action_high)
         actions = np.clip(raw, self.action_low, self.action_high).astype(np.float32)
-        return (actions[0] if single else actions), None
+        return (actions[0] if single else actions), stacked
 
     def __repr__(self) -> str:
-        return f"LearnedPolicy(kind={self.kind!r}, path={str(self.path)!r})"
+        stack = f", frame_stack={self.frame_stack}" if self.frame_stack > 1 else ""
+        return f"LearnedPolicy(kind={self.kind!r}, path={str(self.path)!r}{stack})"
 
 
 def load_policy(path: str | Path, device: str = "cpu") -> LearnedPolicy:
@@ -160,6 +208,7 @@ def load_policy(path: str | Path, device: str = "cpu") -> LearnedPolicy:
             f"model {str(model_path)!r}: action shape {model.action_space.shape} does not fit "
             f"kind {kind!r} {low.shape}"
         )
+    frame_stack = _frame_stack(meta, model.observation_space, model_path)
     policy = LearnedPolicy(
         model=model,
         kind=kind,
@@ -169,6 +218,7 @@ def load_policy(path: str | Path, device: str = "cpu") -> LearnedPolicy:
         rescale=rescale,
         provenance=meta,
         path=model_path,
+        frame_stack=frame_stack,
     )
     norm_path = sidecar(model_path, ".vecnormalize.pkl")
     if norm_path.is_file():
@@ -180,6 +230,25 @@ def load_policy(path: str | Path, device: str = "cpu") -> LearnedPolicy:
             policy.clip_obs = float(norm.clip_obs)
             policy.epsilon = float(norm.epsilon)
     return policy
+
+
+def _frame_stack(meta: dict[str, Any], space: Any, model_path: Path) -> int:
+    """The ``frame_stack`` a model was trained with: its JSON's, or (no JSON, or one written
+    before the field) the number of observations its input holds; checked against that."""
+    shape = tuple(space.shape)
+    if len(shape) != 1 or shape[0] % OBS_SIZE != 0:
+        raise InvalidConfigError(
+            f"model {str(model_path)!r}: observation shape {shape} is not a stack of "
+            f"({OBS_SIZE},) observations"
+        )
+    seen = shape[0] // OBS_SIZE
+    n = meta.get("frame_stack", seen)
+    if not isinstance(n, int) or isinstance(n, bool) or n < 1 or n != seen:
+        raise InvalidConfigError(
+            f"model {str(model_path)!r}: frame_stack {n!r} of its JSON does not fit its "
+            f"observation shape {shape} ({seen} × {OBS_SIZE})"
+        )
+    return n
 
 
 def _kind_from_space(space: Any) -> str:

@@ -71,14 +71,35 @@ def _batch(
 PREDICT_BLOCK = 128
 
 
-def predict_blocks(policy: Any, obs: np.ndarray) -> np.ndarray:
-    """``policy.predict(obs)``'s actions, computed in blocks of :data:`PREDICT_BLOCK` rows."""
+def predict_blocks(
+    policy: Any, obs: np.ndarray, state: Any = None, episode_start: Any = None
+) -> tuple[np.ndarray, Any]:
+    """``policy.predict``'s actions and state for ``obs``, computed in blocks of
+    :data:`PREDICT_BLOCK` rows. A state is per lane (a frame-stacked policy's last
+    observations) and passed back only when the policy returned one: a policy whose state is
+    None is called as ``predict(obs)``."""
     b = PREDICT_BLOCK
     if len(obs) <= b:
-        return np.asarray(policy.predict(obs)[0])
-    return np.concatenate(
-        [np.asarray(policy.predict(obs[i : i + b])[0]) for i in range(0, len(obs), b)]
-    )
+        actions, state = _predict(policy, obs, state, episode_start)
+        return np.asarray(actions), state
+    out = [
+        _predict(
+            policy,
+            obs[i : i + b],
+            None if state is None else state[i : i + b],
+            None if episode_start is None else episode_start[i : i + b],
+        )
+        for i in range(0, len(obs), b)
+    ]
+    states = [s for _, s in out]
+    actions = np.concatenate([np.asarray(a) for a, _ in out])
+    return actions, (None if states[0] is None else np.concatenate(states))
+
+
+def _predict(policy: Any, obs: np.ndarray, state: Any, episode_start: Any) -> tuple[Any, Any]:
+    if state is None:
+        return policy.predict(obs)
+    return policy.predict(obs, state=state, episode_start=episode_start)
 
 
 def run_group(
@@ -106,14 +127,18 @@ def run_group(
     obs = batch.reset(seeds, vehicles=vehicles)
     policy = planner.policy
     if policy.action_mode == "initial_k":
-        actions = predict_blocks(policy, obs)
+        actions, _ = predict_blocks(policy, obs)
         batch.step(np.ascontiguousarray(actions, dtype=np.float32))
         return batch.outcomes(), [batch.metrics(i) for i in range(n)], batch
     outcomes = [None] * n
     metrics = [None] * n
     restart = np.zeros(n, dtype=bool)
+    # The policy's state (a frame-stacked model's last observations; None for the others):
+    # None starts every lane at the reset. Lanes that ended are restarted below and are
+    # marked as starting then (their new episodes are ignored).
+    state = None
     while any(o is None for o in outcomes):
-        actions = predict_blocks(policy, obs)
+        actions, state = predict_blocks(policy, obs, state, restart)
         lanes = np.flatnonzero(restart)
         obs, _, terminated, truncated = batch.step(
             np.ascontiguousarray(actions, dtype=np.float32),

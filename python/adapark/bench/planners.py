@@ -78,7 +78,7 @@ class Planner:
     def describe(self) -> dict[str, Any]:
         if self.learned:
             prov = self.policy.provenance
-            return {
+            row: dict[str, Any] = {
                 "name": self.name,
                 "kind": self.policy.kind,
                 "model": self.model_path,
@@ -87,6 +87,10 @@ class Planner:
                     for k in ("command", "seed", "commit", "timesteps", "wall_time_s")
                 },
             }
+            frame_stack = getattr(self.policy, "frame_stack", 1)
+            if frame_stack > 1:
+                row["frame_stack"] = frame_stack
+            return row
         if self.setting_by_vehicle:
             return {
                 "name": self.name,

@@ -92,6 +92,11 @@ def ppo_config(config: Any) -> Any:
         raise InvalidConfigError(
             f"train config: algo {config.algo!r}: the rllib backend trains PPO only"
         )
+    if config.frame_stack != 1:
+        raise InvalidConfigError(
+            "train config: frame_stack: the rllib backend does not stack observations; "
+            "use the sb3 backend"
+        )
     hyper = dict(DEFAULT_HYPERPARAMS["ppo"])
     hyper.update(config.hyperparams)
     n_steps = int(hyper.pop("n_steps"))

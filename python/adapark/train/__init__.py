@@ -13,10 +13,12 @@ top) and writes into ``out_dir``::
 
 The training env is an :class:`adapark.sb3.ConcatVecEnv` of ``adapark.sb3.ParkingVecEnv``
 batches, one per scenario × direction, with vehicles drawn per episode (domain randomisation),
-under ``VecMonitor`` and ``VecNormalize``. The agent acts in [-1, 1];
+under ``VecMonitor`` and ``VecNormalize`` (and ``VecFrameStack`` over that with
+``frame_stack`` > 1). The agent acts in [-1, 1];
 :class:`adapark.sb3.UnitActionVecEnv` maps
 that affinely onto the env's action box (PPO's Gaussian and SAC's tanh both want it; the
-raw η box is [0, 0.01] m²). :func:`adapark.policy.load_policy` undoes both for inference.
+raw η box is [0, 0.01] m²). :func:`adapark.policy.load_policy` undoes both for inference,
+and stacks the observations as in training.
 
 Torch threads: on a 2-vCPU machine torch's default of one thread per core makes small-MLP
 training about 20× slower than one thread (PPO CartPole measured on this project's machine:

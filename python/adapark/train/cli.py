@@ -41,6 +41,7 @@ def run_cli(args: argparse.Namespace) -> int:
             "eval_freq",
             "n_eval_episodes",
             "reward",
+            "frame_stack",
             "checkpoint_freq",
             "out_dir",
             "progress_bar",

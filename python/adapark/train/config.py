@@ -89,6 +89,10 @@ class TrainConfig:
     normalize: bool = True
     #: The agent acts in [-1, 1], mapped onto the action box.
     rescale_actions: bool = True
+    #: The agent sees its last this many observations, oldest first (SB3's ``VecFrameStack``
+    #: over the normalised observations, zeros before an episode's first; 1: the current one
+    #: only). ``Parking-v0`` kinds only.
+    frame_stack: int = 1
     #: Overrides of the algorithm's hyperparameters (see DEFAULT_HYPERPARAMS).
     hyperparams: dict[str, Any] = field(default_factory=dict)
     #: Evaluate every this many environment steps (0: never).
@@ -116,7 +120,14 @@ class TrainConfig:
             raise bad("kind", f"must be one of {KINDS}, got {self.kind!r}")
         if self.algo not in DEFAULT_HYPERPARAMS:
             raise bad("algo", f"must be one of {sorted(DEFAULT_HYPERPARAMS)}, got {self.algo!r}")
-        for name in ("timesteps", "num_envs", "torch_threads", "ticks_per_step", "eval_envs"):
+        for name in (
+            "timesteps",
+            "num_envs",
+            "torch_threads",
+            "ticks_per_step",
+            "eval_envs",
+            "frame_stack",
+        ):
             value = getattr(self, name)
             if not isinstance(value, int) or isinstance(value, bool) or value < 1:
                 raise bad(name, f"must be an integer >= 1, got {value!r}")
@@ -140,6 +151,8 @@ class TrainConfig:
             raise bad("sensor_noise", f"must be in [0, 1) metres, got {self.sensor_noise!r}")
         if self.kind == "initial_k" and self.ticks_per_step != 1:
             raise bad("ticks_per_step", "does not apply to initial_k")
+        if self.kind == "initial_k" and self.frame_stack != 1:
+            raise bad("frame_stack", "does not apply to initial_k (one step per episode)")
         if self.reward is not None:
             _config.reward_weights(self.reward, what="train config: reward")
         if not self.name or "/" in self.name:

@@ -12,7 +12,7 @@ from typing import Any
 import torch
 from stable_baselines3 import PPO, SAC
 from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
-from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
+from stable_baselines3.common.vec_env import VecFrameStack, VecMonitor, VecNormalize
 
 from adapark._adapark import InvalidConfigError
 from adapark.sb3 import ConcatVecEnv, ParkingVecEnv, SeededEvalCallback, UnitActionVecEnv
@@ -70,9 +70,17 @@ def train(config: TrainConfig, command: Sequence[str] | None = None) -> dict[str
 
     train_env = build_vec_env(config, config.num_envs, config.seed)
     eval_env = build_vec_env(config, config.eval_envs, config.eval_seed)
+    norm: VecNormalize | None = None
     if config.normalize:
-        train_env = VecNormalize(train_env, norm_obs=True, norm_reward=True, clip_obs=10.0)
+        train_env = norm = VecNormalize(train_env, norm_obs=True, norm_reward=True, clip_obs=10.0)
         eval_env = VecNormalize(eval_env, training=False, norm_obs=True, norm_reward=False)
+    if config.frame_stack > 1:
+        # Stacked after VecNormalize, as rl-zoo3 does: the statistics stay those of one
+        # observation (NAME.vecnormalize.pkl as without stacking), and the zeros that pad an
+        # episode's first steps are the mean observation. The eval env is stacked the same way
+        # (EvalCallback syncs the statistics along both wrapper chains).
+        train_env = VecFrameStack(train_env, config.frame_stack)
+        eval_env = VecFrameStack(eval_env, config.frame_stack)
 
     hyper = copy.deepcopy(DEFAULT_HYPERPARAMS[config.algo])
     hyper.update(copy.deepcopy(config.hyperparams))
@@ -127,8 +135,8 @@ def train(config: TrainConfig, command: Sequence[str] | None = None) -> dict[str
 
     stem = out / config.name
     model.save(str(stem) + ".zip")
-    if config.normalize:
-        train_env.save(str(stem) + ".vecnormalize.pkl")
+    if norm is not None:
+        norm.save(str(stem) + ".vecnormalize.pkl")
     curve = read_curve(out / "eval" / "evaluations.npz")
     write_curve(Path(str(stem) + ".curve.csv"), curve)
     record = provenance(

@@ -62,6 +62,7 @@ def provenance(
         "env_id": env_id(config.kind),
         "env_kwargs": env_kwargs(config),
         "rescale_actions": config.rescale_actions,
+        "frame_stack": config.frame_stack,
         "config": config.to_dict(),
         "hyperparams": hyperparams,
         "command": shlex.join(command) if command is not None else None,
