@@ -83,3 +83,19 @@ def test_stacked_policy_state_goes_through_the_blocks_lane_by_lane(stacked_delta
     np.testing.assert_array_equal(actions[b], alone)
     # Unstacked policies are called as before: predict(obs), no state.
     assert episodes.predict_blocks(ConstantEta(), first)[1] is None
+
+
+def test_the_parking_controller_is_the_groups_choice():
+    """``parking="planned"`` runs the planned manoeuvre: on paper-static the Range Rover parks
+    forward in a few gear changes, where the reactive controller's corrections take many
+    more; the default is the reactive controller."""
+    g = suites.Group(
+        "t", "paper-static", "paper-static", False, ("range-rover",), ("range-rover",), (0,)
+    )
+    static = Planner("static", "static")
+    reactive, m_reactive, _ = episodes.run_group(g, static)
+    again, m_again, _ = episodes.run_group(g, static, parking="reactive")
+    planned, m_planned, _ = episodes.run_group(g, static, parking="planned")
+    assert (reactive, m_reactive) == (again, m_again)
+    assert planned == ["parked"] == reactive
+    assert m_planned[0]["gear_changes"] <= 4 < m_reactive[0]["gear_changes"]

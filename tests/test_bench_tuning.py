@@ -98,3 +98,25 @@ def test_tuned_baselines_never_see_an_evaluation_seed(tmp_path):
     assert all(
         bench.TUNING_SEED0 <= s < bench.TUNING_SEED0 + bench.TUNING_SEED_SPAN for s in tuning_seeds
     )
+
+
+def test_a_planned_bench_plans_in_every_job(tmp_path):
+    """``parking="planned"``: the tuning, every row and the oracle's settings all run on the
+    planned controller, and the report says so."""
+    config = BenchConfig(
+        planners=("static", "tuned-adaptive", "oracle"),
+        suites=("random",),
+        episodes=1,
+        random_vehicles=1,
+        tuning_episodes=1,
+        parking="planned",
+        out_dir=str(tmp_path / "out"),
+        plots=False,
+        progress=False,
+    )
+    executor = RecordingExecutor()
+    report = bench.run(config, executor=executor)
+    assert {j.group.suite for j in executor.jobs} == {"tuning", "random"}
+    assert {j.parking for j in executor.jobs} == {"planned"}
+    assert report["config"]["parking"] == "planned" and report["notes"] == []
+    assert "Parking controller: `planned`" in (tmp_path / "out" / "bench.md").read_text()

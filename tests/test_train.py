@@ -8,6 +8,7 @@ import pytest
 from adapark import InvalidConfigError, policy, train
 from adapark._sizes import random_sizes
 from adapark.cli import main
+from adapark.sb3 import ParkingVecEnv
 
 PNG = b"\x89PNG\r\n\x1a\n"
 
@@ -300,3 +301,31 @@ def test_frame_stacked_delta_k_trains_saves_and_benches(tmp_path, capsys):
     (described,) = [p for p in report["planners"] if p["name"] == "stacked"]
     assert described["kind"] == "delta_k" and described["frame_stack"] == 4
     assert {r["planner"] for r in report["rows"]} == {"static", "stacked"}
+
+
+def test_parking_is_checked_recorded_and_reaches_the_envs(tmp_path, capsys):
+    """``parking``: the default keeps the env keywords of every earlier run; ``"planned"``
+    reaches the episode config of the training env, the model's record says so, and a bench
+    on the other controller says that the model was trained with this one."""
+    assert train.load_config(None, {}).parking == "reactive"
+    assert "config" not in train.env_kwargs(train.load_config(None, {}))
+    with pytest.raises(InvalidConfigError, match="train config: parking must be one of"):
+        train.load_config(None, {"parking": "valet"})
+    config = tiny_delta_k(tmp_path, parking="planned")
+    env = ParkingVecEnv(2, scenario="paper-static", **train.env_kwargs(config))
+    assert env.venv._spec.episode_config["planner"]["parking"] == "planned"
+    env.close()
+    meta = train.train(config)
+    assert meta["config"]["parking"] == "planned"
+    assert meta["env_kwargs"]["config"] == {"planner": {"parking": "planned"}}
+    args = ["bench", "--suites", "held-out", "--random-vehicles", "2", "--no-plots"]
+    args += ["--planners", f"mine={tmp_path / 'm.zip'}", "--out", str(tmp_path / "b")]
+    assert main([*args, "--no-progress", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["notes"] == [
+        "mine was trained with the planned parking controller and runs here with the reactive one"
+    ]
+    (described,) = report["planners"]
+    assert described["trained_parking"] == "planned"
+    assert main([*args, "--parking", "planned", "--no-progress", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["notes"] == []

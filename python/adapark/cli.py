@@ -256,6 +256,11 @@ def _train_arguments(p: argparse.ArgumentParser) -> None:
         dest="frame_stack",
         help="observations the agent sees at once, the current one last (default 1)",
     )
+    p.add_argument(
+        "--parking",
+        choices=_config.PARKING_MODES,
+        help="parking controller after the hand-over (default reactive)",
+    )
     p.add_argument("--checkpoint-freq", type=int, dest="checkpoint_freq")
     p.add_argument("--out", dest="out_dir", help="directory of the run's files")
     p.add_argument("--no-progress", dest="progress_bar", action="store_const", const=False)

@@ -63,6 +63,13 @@ class Planner:
     def learned(self) -> bool:
         return self.policy is not None
 
+    @property
+    def trained_parking(self) -> str:
+        """The parking controller a learned planner was trained with (``TrainConfig.parking``;
+        models from before the option: ``"reactive"``)."""
+        config = (self.policy.provenance.get("config") or {}) if self.learned else {}
+        return str(config.get("parking", "reactive"))
+
     def eta_for(self, vehicle: Any) -> float:
         """The η this heuristic uses for ``vehicle`` (a preset name or (L, W))."""
         table = self.eta_by_vehicle
@@ -90,6 +97,8 @@ class Planner:
             frame_stack = getattr(self.policy, "frame_stack", 1)
             if frame_stack > 1:
                 row["frame_stack"] = frame_stack
+            if self.trained_parking != "reactive":
+                row["trained_parking"] = self.trained_parking
             return row
         if self.setting_by_vehicle:
             return {

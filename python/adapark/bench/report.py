@@ -168,7 +168,10 @@ def markdown_report(report: dict[str, Any]) -> str:
     """The report as Markdown: summary, η sweep, one table per suite, the plots."""
     parts = ["# adapark bench", ""]
     parts += [f"{report['episodes']} episodes in {report['wall_time_s']} s.", ""]
-    for note in report["skipped"]:
+    parking = (report.get("config") or {}).get("parking", "reactive")
+    if parking != "reactive":
+        parts += [f"Parking controller: `{parking}` (every row, the tuning and the oracle).", ""]
+    for note in [*report["skipped"], *report.get("notes", [])]:
         parts.append(f"- {note}")
     parts += ["## Success rate (%, 95% Wilson interval)", "", summary_table(report["rows"]), ""]
     for note in tuning_notes(report["tuning"]):
@@ -215,7 +218,7 @@ def terminal_table(report: dict[str, Any]) -> str:
                     f"{h['best_heuristic']} {100 * h['best_heuristic_parked']:.1f} % = "
                     f"{100 * h['headroom']:+.1f} points"
                 )
-    for note in report["skipped"]:
+    for note in [*report["skipped"], *report.get("notes", [])]:
         lines.append(note)
     lines.append(
         f"{report['episodes']} episodes in {report['wall_time_s']} s; "

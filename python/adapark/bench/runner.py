@@ -57,12 +57,21 @@ def run(
     with_oracle = ORACLE in config.planners
     runnable = replace(config, planners=tuple(p for p in config.planners if p != ORACLE))
     planners, notes = resolve_planners(runnable, tuning)
-    for note in notes:
+    # Not an error (how a policy transfers is a fair question), but worth saying.
+    transfers = [
+        f"{p.name} was trained with the {p.trained_parking} parking controller and runs here "
+        f"with the {config.parking} one"
+        for p in planners
+        if p.learned and p.trained_parking != config.parking
+    ]
+    for note in notes + transfers:
         if log:
             log(note)
     # The oracle's settings run as hidden planners after the rows: the rows' jobs stay the same.
     grid = oracle.grid_planners() if with_oracle else []
-    jobs = make_jobs(groups, [p.learned for p in planners + grid], config.sensor_noise)
+    jobs = make_jobs(
+        groups, [p.learned for p in planners + grid], config.sensor_noise, parking=config.parking
+    )
     portable = [PortablePlanner.of(p) for p in planners + grid]
     bar.reset(total=len(jobs), desc="episodes")
     results = executor.map(run_job, jobs, portable, bar.tick)
@@ -93,6 +102,7 @@ def run(
         "suite_files": [read_suite_file(p).spec for p in config.suite_files],
         "planners": described,
         "skipped": notes,
+        "notes": transfers,
         "tuning": tuning or None,
         "oracle": oracle_info if with_oracle else None,
         "episodes": len(episodes),

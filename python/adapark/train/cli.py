@@ -42,6 +42,7 @@ def run_cli(args: argparse.Namespace) -> int:
             "n_eval_episodes",
             "reward",
             "frame_stack",
+            "parking",
             "checkpoint_freq",
             "out_dir",
             "progress_bar",

@@ -78,6 +78,9 @@ class TrainConfig:
     vehicles: Any = "presets"
     #: Standard deviation of the range noise of the sensors, metres.
     sensor_noise: float = 0.0
+    #: The parking controller after the hand-over: ``"reactive"`` (the default) or
+    #: ``"planned"`` (the planned manoeuvre, ``planner.parking`` of the episode config).
+    parking: str = "reactive"
     #: Control ticks of 0.05 s per step (``Parking-v0`` only).
     ticks_per_step: int = 1
     #: Upper bound of η actions, m² (None: the env's default, 5 × DEFAULT_ETA).
@@ -153,6 +156,8 @@ class TrainConfig:
             raise bad("ticks_per_step", "does not apply to initial_k")
         if self.kind == "initial_k" and self.frame_stack != 1:
             raise bad("frame_stack", "does not apply to initial_k (one step per episode)")
+        if self.parking not in _config.PARKING_MODES:
+            raise bad("parking", f"must be one of {_config.PARKING_MODES}, got {self.parking!r}")
         if self.reward is not None:
             _config.reward_weights(self.reward, what="train config: reward")
         if not self.name or "/" in self.name:
@@ -205,6 +210,9 @@ def env_kwargs(config: TrainConfig) -> dict[str, Any]:
         kw["eta_max"] = float(config.eta_max)
     if config.reward is not None:
         kw["reward"] = config.reward
+    if config.parking != "reactive":
+        # Only when it differs, so the env keywords of the default runs stay as they were.
+        kw["config"] = {"planner": {"parking": config.parking}}
     if config.kind != "initial_k":
         kw["action_mode"] = config.kind
         kw["ticks_per_step"] = config.ticks_per_step
