@@ -246,35 +246,13 @@ def test_training_curve_plot_draws_intervals_when_the_curve_has_episodes(tmp_pat
     assert (tmp_path / "c.png").read_bytes()[:8] == PNG
 
 
-def tiny_delta_k(tmp_path, **fields):
-    """A seconds-long ``delta_k`` PPO run's config writing into ``tmp_path``."""
-    return train.load_config(
-        None,
-        {
-            "name": "m",
-            "kind": "delta_k",
-            "timesteps": 256,
-            "num_envs": 4,
-            "scenarios": ["random"],
-            "eval_freq": 128,
-            "n_eval_episodes": 4,
-            "eval_envs": 4,
-            "checkpoint_freq": 128,
-            "out_dir": str(tmp_path),
-            "progress_bar": False,
-            "hyperparams": {"n_steps": 32, "batch_size": 64},
-            **fields,
-        },
-    )
-
-
 def test_frame_stack_defaults_to_one_and_is_recorded(tmp_path):
     assert train.load_config(None, {}).frame_stack == 1
     (tmp_path / "c.json").write_text(json.dumps({"name": "c", "frame_stack": 3}))
     assert train.load_config(tmp_path / "c.json").frame_stack == 3
 
 
-def test_frame_stacked_delta_k_trains_saves_and_benches(tmp_path, capsys):
+def test_frame_stacked_delta_k_trains_saves_and_benches(tmp_path, capsys, tiny_delta_k):
     """``frame_stack`` 4: the model sees 4 × 26 observations, the JSON says so, evaluations
     and checkpoints run on the stacked envs, and ``--planners NAME=PATH.zip`` runs it stacked
     (an unstacked run would not fit the model's input)."""
@@ -303,7 +281,7 @@ def test_frame_stacked_delta_k_trains_saves_and_benches(tmp_path, capsys):
     assert {r["planner"] for r in report["rows"]} == {"static", "stacked"}
 
 
-def test_parking_is_checked_recorded_and_reaches_the_envs(tmp_path, capsys):
+def test_parking_is_checked_recorded_and_reaches_the_envs(tmp_path, capsys, tiny_delta_k):
     """``parking``: the default keeps the env keywords of every earlier run; ``"planned"``
     reaches the episode config of the training env, the model's record says so, and a bench
     on the other controller says that the model was trained with this one."""
