@@ -76,3 +76,25 @@ def test_shipped_delta_k_and_steer_models_round_trip_through_planners(
     assert rows and all(r["suite"] == "held-out" for r in rows)
     assert report["episodes"] == 2 * 2 * 2  # planners × directions × random sizes
     assert rows == [r for r in reports[1]["rows"] if r["planner"] == planner]
+
+
+def test_planned_bench_notes_the_models_trained_on_the_reactive_controller(tmp_path, capsys):
+    """``--parking planned`` with the shipped ΔK model (trained with the reactive controller)
+    says so; the steering policy runs no parking controller, so nothing is said of it."""
+    from adapark import policy
+
+    if policy.shipped_model("learned-delta-k") is None or policy.shipped_model("rl-steer") is None:
+        pytest.skip("the shipped ΔK and steer models are not in this checkout")
+    args = ["bench", "--planners", "learned-delta-k,rl-steer", "--suites", "held-out"]
+    args += ["--random-vehicles", "1", "--parking", "planned", "--no-plots", "--no-progress"]
+    assert main([*args, "--out", str(tmp_path), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["config"]["parking"] == "planned"
+    assert report["notes"] == [
+        "learned-delta-k was trained with the reactive parking controller and runs here with "
+        "the planned one"
+    ]
+    with pytest.raises(SystemExit) as bad:
+        main(["bench", "--parking", "valet", "--out", str(tmp_path)])
+    assert bad.value.code == 2
+    assert "--parking: invalid choice: 'valet'" in capsys.readouterr().err

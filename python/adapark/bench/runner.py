@@ -57,12 +57,13 @@ def run(
     with_oracle = ORACLE in config.planners
     runnable = replace(config, planners=tuple(p for p in config.planners if p != ORACLE))
     planners, notes = resolve_planners(runnable, tuning)
-    # Not an error (how a policy transfers is a fair question), but worth saying.
+    # Not an error (how a policy transfers is a fair question), but worth saying. A policy
+    # that steers the car itself runs no parking controller.
     transfers = [
         f"{p.name} was trained with the {p.trained_parking} parking controller and runs here "
         f"with the {config.parking} one"
         for p in planners
-        if p.learned and p.trained_parking != config.parking
+        if p.learned and p.policy.action_mode != "steer" and p.trained_parking != config.parking
     ]
     for note in notes + transfers:
         if log:
