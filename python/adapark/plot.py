@@ -244,7 +244,14 @@ def plot_training_curves(
 
     plt = _plt()
     fig, (sx, rx) = plt.subplots(1, 2, figsize=(12, 4), constrained_layout=True)
+    steps = [c["timesteps"] for _, curve in curves for c in curve if c["timesteps"] > 0]
+    # The models' budgets differ by two orders of magnitude (a bandit's 120 k steps, a
+    # per-tick policy's 24 M): on a linear axis the short curves are a vertical smear. A log
+    # axis has no place for the evaluation before training (step 0): it is left out there.
+    log_x = bool(steps) and max(steps) > 20 * min(steps)
     for i, (name, curve) in enumerate(curves):
+        if log_x:
+            curve = [c for c in curve if c["timesteps"] > 0]
         if not curve:
             continue
         # Offset by the default bench's heuristic rows, so that a shipped model keeps the
@@ -267,10 +274,7 @@ def plot_training_curves(
                     t, [100 * v for v in lo], [100 * v for v in hi], color=colour, alpha=0.2
                 )
         rx.plot(t, [c["mean_return"] for c in curve], color=colour, label=name)
-    steps = [c["timesteps"] for _, curve in curves for c in curve if c["timesteps"] > 0]
-    if steps and max(steps) > 20 * min(steps):
-        # The models' budgets differ by two orders of magnitude (a bandit's 120 k steps, a
-        # per-tick policy's 24 M): on a linear axis the short curves are a vertical smear.
+    if log_x:
         sx.set_xscale("log")
         rx.set_xscale("log")
     sx.set_xlabel("environment steps")
