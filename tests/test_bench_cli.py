@@ -36,14 +36,19 @@ def test_cli_bench_json(tmp_path, capsys):
 
 
 @pytest.mark.parametrize(
-    ("planner", "kind", "stem"),
-    [("learned-delta-k", "delta_k", "learned_delta_k"), ("rl-steer", "steer", "rl_steer_ppo")],
+    ("planner", "kind", "stem", "parking"),
+    [
+        ("learned-delta-k", "delta_k", "learned_delta_k", "reactive"),
+        ("rl-steer", "steer", "rl_steer_ppo", "reactive"),
+        ("learned-delta-k-planned", "delta_k", "learned_delta_k_planned_sizes", "planned"),
+    ],
 )
 def test_shipped_delta_k_and_steer_models_round_trip_through_planners(
-    planner, kind, stem, tmp_path, capsys
+    planner, kind, stem, parking, tmp_path, capsys
 ):
     """The shipped ΔK and steer models are bench planners by name, described by their own
-    training record, and their rows repeat bit for bit."""
+    training record, and their rows repeat bit for bit (on the controller they were trained
+    with: no note)."""
     from adapark import policy
 
     path = policy.shipped_model(planner)
@@ -57,6 +62,8 @@ def test_shipped_delta_k_and_steer_models_round_trip_through_planners(
         "held-out",
         "--random-vehicles",
         "2",
+        "--parking",
+        parking,
         "--no-plots",
         "--no-progress",
         "--json",
@@ -66,7 +73,7 @@ def test_shipped_delta_k_and_steer_models_round_trip_through_planners(
         assert main([*args, "--out", str(tmp_path / run)]) == 0
         reports.append(json.loads(capsys.readouterr().out))
     report = reports[0]
-    assert report["skipped"] == []
+    assert report["skipped"] == [] and report["notes"] == []
     (learned,) = [p for p in report["planners"] if p["name"] == planner]
     assert learned["kind"] == kind and learned["model"].endswith(f"{stem}.zip")
     meta = json.loads(path.with_suffix(".json").read_text())

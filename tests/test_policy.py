@@ -37,8 +37,8 @@ def test_shipped_models_load_and_act_in_bounds(planner):
         pytest.skip(f"no {planner} model ships in this checkout")
     pol = policy.load_policy(path)
     assert pol.provenance["command"] and pol.provenance["seed"] is not None
-    # Trained before frame_stack existed: unstacked, no state.
-    assert "frame_stack" not in pol.provenance and pol.frame_stack == 1
+    # Unstacked (trained before frame_stack existed, or with frame_stack 1): no state.
+    assert pol.provenance.get("frame_stack", 1) == 1 and pol.frame_stack == 1
     obs = np.random.default_rng(0).uniform(0, 5, (16, 26)).astype(np.float32)
     a, state = pol.predict(obs)
     assert state is None

@@ -10,9 +10,11 @@ A model saved by ``adapark train`` is three files side by side::
 observations of the env named in the JSON and returns actions in that env's action space, so a
 learned planner and the baselines of :mod:`adapark.baselines` go through one benchmark loop.
 
-The package ships four such models, :data:`SHIPPED_MODELS`: ``learned-eta`` (η every 4 ticks),
-``learned-initial-k`` (Ki and η once per episode), ``learned-delta-k`` (ΔK every tick) and
-``rl-steer`` (steering and speed directly, no fuzzy planner: the pure-RL baseline).
+The package ships five such models, :data:`SHIPPED_MODELS`: ``learned-eta`` (η every 4 ticks),
+``learned-initial-k`` (Ki and η once per episode), ``learned-delta-k`` (ΔK every tick),
+``rl-steer`` (steering and speed directly, no fuzzy planner: the pure-RL baseline), all trained
+with the reactive parking controller, and ``learned-delta-k-planned`` (ΔK every tick, trained
+with the planned parking controller on random car sizes: bench it with ``--parking planned``).
 
 A model trained with ``frame_stack`` N > 1 (``NAME.json``) sees its last N normalised
 observations, as SB3's ``VecFrameStack`` built them in training. Its ``predict`` takes and
@@ -51,6 +53,8 @@ SHIPPED_MODELS: dict[str, str] = {
     "learned-eta": "learned_eta",
     "learned-initial-k": "learned_initial_k",
     "learned-delta-k": "learned_delta_k",
+    # Trained with the planned parking controller: bench it with ``--parking planned``.
+    "learned-delta-k-planned": "learned_delta_k_planned_sizes",
     "rl-steer": "rl_steer_ppo",
 }
 
