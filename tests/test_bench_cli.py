@@ -38,7 +38,7 @@ def test_cli_bench_json(tmp_path, capsys):
 @pytest.mark.parametrize(
     ("planner", "kind", "stem", "parking"),
     [
-        ("learned-delta-k", "delta_k", "learned_delta_k", "reactive"),
+        ("learned-delta-k", "delta_k", "learned_delta_k_sizes", "reactive"),
         ("rl-steer", "steer", "rl_steer_ppo", "reactive"),
         ("learned-delta-k-planned", "delta_k", "learned_delta_k_planned_sizes", "planned"),
     ],

@@ -11,7 +11,8 @@ observations of the env named in the JSON and returns actions in that env's acti
 learned planner and the baselines of :mod:`adapark.baselines` go through one benchmark loop.
 
 The package ships five such models, :data:`SHIPPED_MODELS`: ``learned-eta`` (η every 4 ticks),
-``learned-initial-k`` (Ki and η once per episode), ``learned-delta-k`` (ΔK every tick),
+``learned-initial-k`` (Ki and η once per episode), ``learned-delta-k`` (ΔK every tick, trained
+on random car sizes),
 ``rl-steer`` (steering and speed directly, no fuzzy planner: the pure-RL baseline), all trained
 with the reactive parking controller, and ``learned-delta-k-planned`` (ΔK every tick, trained
 with the planned parking controller on random car sizes: bench it with ``--parking planned``).
@@ -52,7 +53,7 @@ MODELS_DIR = Path(__file__).parent / "models"
 SHIPPED_MODELS: dict[str, str] = {
     "learned-eta": "learned_eta",
     "learned-initial-k": "learned_initial_k",
-    "learned-delta-k": "learned_delta_k",
+    "learned-delta-k": "learned_delta_k_sizes",
     # Trained with the planned parking controller: bench it with ``--parking planned``.
     "learned-delta-k-planned": "learned_delta_k_planned_sizes",
     "rl-steer": "rl_steer_ppo",
