@@ -246,6 +246,36 @@ def test_training_curve_plot_draws_intervals_when_the_curve_has_episodes(tmp_pat
     assert (tmp_path / "c.png").read_bytes()[:8] == PNG
 
 
+def test_training_curve_plot_keeps_the_untrained_evaluation_on_a_log_axis(tmp_path, monkeypatch):
+    """Budgets 100× apart put the steps on a log axis; the evaluation at step 0 is drawn as a
+    marker at half the first step (and in the legend), not dropped."""
+    pytest.importorskip("matplotlib")
+    import matplotlib.pyplot as plt
+    from adapark import plot
+
+    long = [
+        {"timesteps": t, "mean_return": r, "success_rate": r, "episodes": 512}
+        for t, r in ((0, 0.4), (10_000, 0.6), (100_000, 0.7))
+    ]
+    short = [{"timesteps": 1_000, "mean_return": 0.5, "success_rate": 0.5}]
+    saved = []
+    real_savefig = plt.Figure.savefig
+
+    def savefig(fig, *args, **kwargs):
+        saved.append(fig)
+        return real_savefig(fig, *args, **kwargs)
+
+    monkeypatch.setattr(plt.Figure, "savefig", savefig)
+    plot.plot_training_curves([("long", long), ("short", short)], tmp_path / "c.png")
+    assert (tmp_path / "c.png").read_bytes()[:8] == PNG
+    success_axis = saved[0].axes[0]
+    assert success_axis.get_xscale() == "log"
+    markers = [ln for ln in success_axis.lines if ln.get_marker() == "o" and len(ln.get_xdata())]
+    assert [(ln.get_xdata()[0], ln.get_ydata()[0]) for ln in markers] == [(5_000, 40.0)]
+    labels = success_axis.get_legend_handles_labels()[1]
+    assert "untrained (step 0)" in labels
+
+
 def test_frame_stack_defaults_to_one_and_is_recorded(tmp_path):
     assert train.load_config(None, {}).frame_stack == 1
     (tmp_path / "c.json").write_text(json.dumps({"name": "c", "frame_stack": 3}))

@@ -247,16 +247,27 @@ def plot_training_curves(
     steps = [c["timesteps"] for _, curve in curves for c in curve if c["timesteps"] > 0]
     # The models' budgets differ by two orders of magnitude (a bandit's 120 k steps, a
     # per-tick policy's 24 M): on a linear axis the short curves are a vertical smear. A log
-    # axis has no place for the evaluation before training (step 0): it is left out there.
+    # axis has no place for the evaluation before training (step 0): it is drawn as a hollow
+    # marker at half the curve's first step, joined to it by a dotted line.
     log_x = bool(steps) and max(steps) > 20 * min(steps)
+    untrained = False
     for i, (name, curve) in enumerate(curves):
-        if log_x:
-            curve = [c for c in curve if c["timesteps"] > 0]
-        if not curve:
-            continue
         # Offset by the default bench's heuristic rows, so that a shipped model keeps the
         # colour it has in the other figures of the default bench.
         colour = PLANNER_COLOURS[(i + 5) % len(PLANNER_COLOURS)]
+        if log_x:
+            start = [c for c in curve if c["timesteps"] == 0]
+            curve = [c for c in curve if c["timesteps"] > 0]
+            if start and curve:
+                untrained = True
+                x = [curve[0]["timesteps"] / 2, curve[0]["timesteps"]]
+                for ax, key, scale in ((sx, "success_rate", 100), (rx, "mean_return", 1)):
+                    if key in start[0] and key in curve[0]:
+                        y = [scale * start[0][key], scale * curve[0][key]]
+                        ax.plot(x, y, color=colour, linestyle=":")
+                        ax.plot(x[:1], y[:1], "o", color=colour, markerfacecolor="none")
+        if not curve:
+            continue
         t = [c["timesteps"] for c in curve]
         if all("success_rate" in c for c in curve):
             rate = [100 * c["success_rate"] for c in curve]
@@ -281,6 +292,8 @@ def plot_training_curves(
     sx.set_ylabel("evaluation success (%)")
     rx.set_xlabel("environment steps")
     rx.set_ylabel("evaluation return")
+    if untrained:
+        sx.plot([], [], "o", color="grey", markerfacecolor="none", label="untrained (step 0)")
     sx.legend(fontsize=8)
     sx.set_title("training curves")
     fig.savefig(path, dpi=110)
