@@ -76,20 +76,23 @@ def tuning_groups(config: BenchConfig) -> list[Group]:
     ]
 
 
+def _jobs(config: BenchConfig, settings: int) -> list[Job]:
+    """The tuning episodes' jobs for ``settings`` heuristic settings, in the bench's world
+    (its sensor noise and parking controller)."""
+    return make_jobs(
+        tuning_groups(config), [False] * settings, config.sensor_noise, parking=config.parking
+    )
+
+
 def tuning_jobs(config: BenchConfig) -> tuple[list[Job], list[PortablePlanner]]:
     """The η sweep's jobs, and its planners (the adaptive planner with each η of the sweep)."""
     planners = [PortablePlanner("sweep", "adaptive", eta) for eta in ETA_SWEEP]
-    jobs = make_jobs(
-        tuning_groups(config), [False] * len(planners), config.sensor_noise, parking=config.parking
-    )
-    return jobs, planners
+    return _jobs(config, len(planners)), planners
 
 
 def tuning_job_count(config: BenchConfig, planners: Sequence[str]) -> int:
     """Jobs of the tuning that ``planners`` need (for a progress bar)."""
-    per_setting = len(
-        make_jobs(tuning_groups(config), [False], config.sensor_noise, parking=config.parking)
-    )
+    per_setting = len(_jobs(config, 1))
     settings = len(ETA_SWEEP) if "tuned-eta" in planners else 0
     if "tuned-adaptive" in planners:
         settings += len(GRID) + len(REFINE_STEPS) * MOVES_PER_ROUND
@@ -108,9 +111,7 @@ def _parked(
         from adapark.distributed.executor import LocalExecutor
 
         executor = LocalExecutor()
-    jobs = make_jobs(
-        tuning_groups(config), [False] * len(planners), config.sensor_noise, parking=config.parking
-    )
+    jobs = _jobs(config, len(planners))
     results = executor.map(run_job, jobs, planners, tick)
     out: list[dict[str, list[bool]]] = [{v: [] for v in presets()} for _ in planners]
     for job, (outcomes, _) in zip(jobs, results, strict=True):
