@@ -10,6 +10,7 @@ from adapark.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
 UNSEEN = ROOT / "docs" / "suites" / "unseen.json"
+VALIDATION = ROOT / "docs" / "suites" / "validation.json"
 
 SMALL = {
     "name": "mine",
@@ -128,6 +129,23 @@ def test_the_shipped_unseen_suite_loads_and_is_no_tuning_or_training_distributio
     seeds = {s for g in suite.groups for s in g.seeds}
     others = {s for g in bench.build_suites(bench.BenchConfig()) for s in g.seeds}
     assert not seeds & others
+
+
+def test_the_validation_suite_is_the_training_world_on_seeds_no_suite_uses():
+    from adapark._config import TRAIN_GENERATOR
+    from adapark.train.config import TrainConfig
+
+    suite = suite_file.read_suite_file(VALIDATION)
+    assert suite.name == "validation"
+    assert suite.spec["generator"] == TRAIN_GENERATOR
+    seeds = {s for g in suite.groups for s in g.seeds}
+    unseen = {s for g in suite_file.read_suite_file(UNSEEN).groups for s in g.seeds}
+    others = {s for g in bench.build_suites(bench.BenchConfig()) for s in g.seeds}
+    assert not seeds & (others | unseen)
+    # Nor the episodes evaluated during training (eval_seed on, one per evaluation lane).
+    eval_seed = TrainConfig().eval_seed
+    assert not seeds & set(range(eval_seed, eval_seed + TrainConfig().n_eval_episodes))
+    assert sum(len(g.seeds) for g in suite.groups) == 2 * (7 * 50 + 100)
 
 
 def test_two_suites_of_one_name_are_an_error(tmp_path):
