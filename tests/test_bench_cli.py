@@ -40,7 +40,7 @@ def test_cli_bench_json(tmp_path, capsys):
     [
         ("learned-delta-k", "delta_k", "learned_delta_k_sizes", "reactive"),
         ("rl-steer", "steer", "rl_steer_ppo", "reactive"),
-        ("learned-delta-k-planned", "delta_k", "learned_delta_k_planned_sizes", "planned"),
+        ("learned-delta-k-planned", "delta_k", "learned_delta_k_planned_sizes_notime", "planned"),
     ],
 )
 def test_shipped_delta_k_and_steer_models_round_trip_through_planners(

@@ -15,7 +15,8 @@ The package ships five such models, :data:`SHIPPED_MODELS`: ``learned-eta`` (η 
 on random car sizes),
 ``rl-steer`` (steering and speed directly, no fuzzy planner: the pure-RL baseline), all trained
 with the reactive parking controller, and ``learned-delta-k-planned`` (ΔK every tick, trained
-with the planned parking controller on random car sizes: bench it with ``--parking planned``).
+with the planned parking controller on random car sizes and a reward without the time penalty,
+the seed chosen on ``docs/suites/validation.json``: bench it with ``--parking planned``).
 
 A model trained with ``frame_stack`` N > 1 (``NAME.json``) sees its last N normalised
 observations, as SB3's ``VecFrameStack`` built them in training. Its ``predict`` takes and
@@ -55,7 +56,7 @@ SHIPPED_MODELS: dict[str, str] = {
     "learned-initial-k": "learned_initial_k",
     "learned-delta-k": "learned_delta_k_sizes",
     # Trained with the planned parking controller: bench it with ``--parking planned``.
-    "learned-delta-k-planned": "learned_delta_k_planned_sizes",
+    "learned-delta-k-planned": "learned_delta_k_planned_sizes_notime",
     "rl-steer": "rl_steer_ppo",
 }
 

@@ -15,7 +15,8 @@ Planners (any can also be a path to an SB3 zip saved by ``adapark train``):
   ``adapark/models`` that learn the fuzzy planner's adaptation (η, the initial Ki, ΔK);
 - ``rl-steer``: the shipped pure-RL baseline, a policy that steers the car itself (``steer``);
 - ``learned-delta-k-planned``: the shipped ΔK model trained with the planned parking controller
-  (over random car sizes of the ``random`` suite's range): for ``--parking planned``;
+  (over random car sizes of the ``random`` suite's range, no time penalty in the reward): for
+  ``--parking planned``;
 - others: a model given as a path or ``NAME=PATH.zip``;
 - ``oracle``: not a planner but an upper bound: per episode, in hindsight, the best of the
   :data:`GRID` settings and the heuristic rows (:mod:`~adapark.bench.oracle`); the report
