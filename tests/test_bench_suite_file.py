@@ -142,7 +142,7 @@ def test_the_validation_suite_is_the_training_world_on_seeds_no_suite_uses():
     unseen = {s for g in suite_file.read_suite_file(UNSEEN).groups for s in g.seeds}
     others = {s for g in bench.build_suites(bench.BenchConfig()) for s in g.seeds}
     assert not seeds & (others | unseen)
-    # Nor the episodes evaluated during training (eval_seed on, one per evaluation lane).
+    # Nor the seeds from eval_seed on, where the evaluations during training start.
     eval_seed = TrainConfig().eval_seed
     assert not seeds & set(range(eval_seed, eval_seed + TrainConfig().n_eval_episodes))
     assert sum(len(g.seeds) for g in suite.groups) == 2 * (7 * 50 + 100)
