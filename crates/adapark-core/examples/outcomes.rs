@@ -5,7 +5,7 @@
 
 use std::sync::Arc;
 
-use adapark_core::control::{ParkingMode, PlannerConfig, PlannerVariant};
+use adapark_core::control::{PlannerConfig, PlannerVariant};
 use adapark_core::sim::{Episode, EpisodeConfig, Outcome};
 use adapark_core::vehicle::all_presets;
 use adapark_core::world::{embedded, embedded_names};
@@ -30,7 +30,6 @@ fn main() {
                     let config = EpisodeConfig {
                         reverse,
                         planner: PlannerConfig {
-                            parking: ParkingMode::from_env().expect("PARKING"),
                             ..PlannerConfig::variant(variant)
                         },
                         ..Default::default()

@@ -12,7 +12,7 @@
 use std::sync::Arc;
 
 use adapark_core::batch::Batch;
-use adapark_core::control::{ParkingMode, PlannerConfig, PlannerVariant};
+use adapark_core::control::{PlannerConfig, PlannerVariant};
 use adapark_core::sim::{Episode, EpisodeConfig, Outcome};
 use adapark_core::vehicle::all_presets;
 use adapark_core::world::GeneratorConfig;
@@ -33,11 +33,6 @@ fn main() {
     let base: PlannerConfig = match std::env::var("PLANNER") {
         Ok(text) => serde_json::from_str(&text).expect("PLANNER is a PlannerConfig JSON"),
         Err(_) => PlannerConfig::default(),
-    };
-    // PARKING (`reactive` or `planned`) replaces PLANNER's parking controller.
-    let parking = match std::env::var("PARKING") {
-        Ok(_) => ParkingMode::from_env().expect("PARKING"),
-        Err(_) => base.parking,
     };
     let first: u64 = std::env::var("FIRST_SEED")
         .map(|t| t.parse().expect("FIRST_SEED is an unsigned integer"))
@@ -79,7 +74,6 @@ fn main() {
                 reverse,
                 planner: PlannerConfig {
                     variant,
-                    parking,
                     ..base.clone()
                 },
                 ..Default::default()

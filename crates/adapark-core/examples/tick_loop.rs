@@ -10,7 +10,7 @@
 use std::hint::black_box;
 use std::sync::Arc;
 
-use adapark_core::control::{Adaptation, ParkingMode, PlannerConfig};
+use adapark_core::control::{Adaptation, PlannerConfig};
 use adapark_core::sim::{Control, Episode, EpisodeConfig, Outcome};
 use adapark_core::vehicle::preset;
 use adapark_core::world::embedded;
@@ -27,7 +27,6 @@ fn main() {
         EpisodeConfig {
             reverse,
             planner: PlannerConfig {
-                parking: ParkingMode::from_env().expect("PARKING"),
                 ..PlannerConfig::default()
             },
             ..EpisodeConfig::default()

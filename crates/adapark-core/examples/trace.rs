@@ -6,7 +6,7 @@
 
 use std::sync::Arc;
 
-use adapark_core::control::{ParkingMode, PlannerConfig, PlannerVariant};
+use adapark_core::control::{PlannerConfig, PlannerVariant};
 use adapark_core::sim::{Episode, EpisodeConfig};
 use adapark_core::vehicle::preset;
 use adapark_core::world::{load, GeneratorConfig};
@@ -42,7 +42,6 @@ fn main() {
                 Some(eta) => [eta; 3],
                 None => PlannerConfig::default().eta,
             },
-            parking: ParkingMode::from_env().expect("PARKING"),
             ..PlannerConfig::variant(variant)
         },
         ..Default::default()
@@ -62,8 +61,8 @@ fn main() {
         "{} {:?} goal ({:.2},{:.2}) plans {}",
         ep.outcome.as_str(),
         ep.metrics,
-        ep.planner.parking.goal().center_x,
-        ep.planner.parking.goal().center_y,
-        ep.planner.parking.plans()
+        ep.planner.parking.goal.center_x,
+        ep.planner.parking.goal.center_y,
+        ep.planner.parking.plans
     );
 }

@@ -251,7 +251,7 @@ pub fn frame(ep: &Episode, path: &[[f64; 2]], width: usize, height: usize) -> Ca
         }
     }
 
-    let goal = ep.planner.parking.goal();
+    let goal = ep.planner.parking.goal;
     canvas.fill_circle(
         view.px([goal.center_x, goal.center_y]),
         (0.12 * px_per_m).max(2.0),

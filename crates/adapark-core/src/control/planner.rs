@@ -4,11 +4,11 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::parking::{Phase, CREEP_SPEED_M_S};
 use super::{
-    decide, r1, r2, AdaptiveFactors, AvoidanceController, Mode, ParkingCommand, ParkingController,
-    ParkingGoal, R2Reading, ReactiveParking,
+    decide, r1, r2, AdaptiveFactors, AvoidanceController, ManoeuvreFailure, Mode,
+    ParkingController, R2Reading,
 };
-use crate::sensors::SensorConfig;
 use crate::vehicle::{preset, Pose, VehicleSpec};
 use crate::world::{Scenario, World};
 
@@ -40,50 +40,6 @@ pub enum UpdatePolicy {
     WhenAvoiding,
 }
 
-/// Which parking controller (φ1) drives in parking mode.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ParkingMode {
-    /// The reactive reference-line controller ([`ReactiveParking`]): pure
-    /// pursuit of a line that descends into the slot, with S-shaped
-    /// back-ups when the car ends not parked. Every published figure so far
-    /// is measured with it.
-    #[default]
-    Reactive,
-    /// The planned manoeuvre ([`ParkingController`]): an arc-and-line plan
-    /// for this car, checked against the bodies, made at hand-over and
-    /// tracked move by move, with the reactive controller as its fallback
-    /// (issue 13). It costs 1.6-5.6 × the reactive controller's
-    /// instructions a tick on `paper-static` (docs/planned-parking.md).
-    Planned,
-}
-
-impl ParkingMode {
-    /// The mode the environment variable `PARKING` names (`reactive` or
-    /// `planned`), the default when it is unset: how the examples are told.
-    pub fn from_env() -> Result<Self, String> {
-        match std::env::var("PARKING") {
-            Err(_) => Ok(ParkingMode::default()),
-            Ok(v) => v.parse(),
-        }
-    }
-}
-
-impl std::str::FromStr for ParkingMode {
-    type Err = String;
-
-    /// `reactive` or `planned`.
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "reactive" => Ok(ParkingMode::Reactive),
-            "planned" => Ok(ParkingMode::Planned),
-            _ => Err(format!(
-                "parking must be \"reactive\" or \"planned\", got {s:?}"
-            )),
-        }
-    }
-}
-
 /// Configuration of the planner. Every field has a default; the paper gives
 /// d1s = d3s = 0.5 m and d2s = 1 m, and neither η nor the initial Ki.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -107,8 +63,11 @@ pub struct PlannerConfig {
     /// Avoidance starts when d2 or d3 falls below this multiple of Ri·Ki
     /// (1.25: where the reading stops being fully Far).
     pub avoid_threshold_factor: f64,
-    /// The parking controller.
-    pub parking: ParkingMode,
+    /// Accepted for configurations written before the planned manoeuvre
+    /// became the only parking controller (v0.2.0): `"planned"` or absent;
+    /// `"reactive"` is refused with a message that says where it went.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub parking: Option<String>,
 }
 
 /// η of the paper's adaptive planner as this project calibrated it (the
@@ -126,7 +85,7 @@ impl Default for PlannerConfig {
             update_policy: UpdatePolicy::EveryTick,
             goal_threshold_m: None,
             avoid_threshold_factor: 1.25,
-            parking: ParkingMode::Reactive,
+            parking: None,
         }
     }
 }
@@ -180,6 +139,21 @@ impl PlannerConfig {
                 self.avoid_threshold_factor
             ));
         }
+        match self.parking.as_deref() {
+            None | Some("planned") => {}
+            Some("reactive") => {
+                return Err("planner.parking: the reactive parking controller was removed in \
+                     v0.2.0 (the planned manoeuvre is the only one; check out v0.1.0 to \
+                     reproduce results measured with it)"
+                    .into())
+            }
+            Some(other) => {
+                return Err(format!(
+                    "planner.parking must be \"planned\" (the only parking controller) or \
+                     absent, got {other:?}"
+                ))
+            }
+        }
         Ok(())
     }
 }
@@ -205,99 +179,13 @@ pub struct PlannerOutput {
     pub speed_m_s: f64,
     /// Controller in charge.
     pub mode: Mode,
-    /// The parking controller has reached the goal and stopped.
+    /// The parking controller has finished: parked, or `failure` says why
+    /// not.
     pub done: bool,
+    /// Why the manoeuvre ended unparked.
+    pub failure: Option<ManoeuvreFailure>,
     /// Bearing of the pursuit point in the frame of travel, radians.
     pub target_bearing_rad: f64,
-}
-
-/// The parking controller of a planner, as [`PlannerConfig::parking`]
-/// chose it.
-///
-/// The default, reactive controller stays inline (no indirection in the
-/// tick of every published figure); the planned one, several times its
-/// size, is boxed.
-#[allow(clippy::large_enum_variant)]
-#[derive(Debug, Clone)]
-pub enum Parking {
-    /// The reactive controller.
-    Reactive(ReactiveParking),
-    /// The planned manoeuvre.
-    Planned(Box<ParkingController>),
-}
-
-impl Parking {
-    /// The controller `mode` names for `vehicle` in `scenario`.
-    pub fn new(
-        mode: ParkingMode,
-        scenario: &Scenario,
-        vehicle: &VehicleSpec,
-        reverse: bool,
-    ) -> Self {
-        match mode {
-            ParkingMode::Reactive => {
-                Parking::Reactive(ReactiveParking::new(scenario, vehicle, reverse))
-            }
-            ParkingMode::Planned => {
-                Parking::Planned(Box::new(ParkingController::new(scenario, vehicle, reverse)))
-            }
-        }
-    }
-
-    /// The goal in the slot.
-    #[inline]
-    pub fn goal(&self) -> &ParkingGoal {
-        match self {
-            Parking::Reactive(c) => &c.goal,
-            Parking::Planned(c) => &c.goal,
-        }
-    }
-
-    /// The planned manoeuvre predicts the decision module with the
-    /// episode's sensor model `config` (noise left out); the reactive
-    /// controller reads no sensors.
-    pub fn set_sensor_model(&mut self, config: &SensorConfig) {
-        if let Parking::Planned(c) = self {
-            c.set_sensor_model(config);
-        }
-    }
-
-    /// Plans asked for so far (none by the reactive controller).
-    pub fn plans(&self) -> u32 {
-        match self {
-            Parking::Reactive(_) => 0,
-            Parking::Planned(c) => c.plans,
-        }
-    }
-
-    /// The avoidance controller handed back with the rear axle at `pose`.
-    #[inline]
-    pub fn replan(&mut self, pose: Pose) {
-        match self {
-            Parking::Reactive(c) => c.replan(pose),
-            Parking::Planned(c) => c.replan(pose),
-        }
-    }
-
-    /// The command for a car whose rear axle is at `pose` with the wheels
-    /// at `steer_rad` (radians) among the bodies of `world`, with the
-    /// decision module's goal threshold (metres) and group thresholds
-    /// ([left, front, right], metres); the reactive controller reads the
-    /// pose alone.
-    #[inline]
-    pub fn command(
-        &mut self,
-        pose: Pose,
-        steer_rad: f64,
-        world: &World,
-        goal_threshold_m: f64,
-        thresholds: [f64; 3],
-    ) -> ParkingCommand {
-        match self {
-            Parking::Reactive(c) => c.command(pose),
-            Parking::Planned(c) => c.command(pose, steer_rad, world, goal_threshold_m, thresholds),
-        }
-    }
 }
 
 /// The planner of one episode.
@@ -311,10 +199,9 @@ pub struct Planner {
     /// metres.
     pub radii: [f64; 3],
     /// Parking controller.
-    pub parking: Parking,
+    pub parking: ParkingController,
     avoidance: AvoidanceController,
     goal_threshold_m: f64,
-    last_mode: Mode,
     reverse: bool,
     max_steer: f64,
 }
@@ -341,12 +228,11 @@ impl Planner {
         let factors = AdaptiveFactors::new(vehicle.length_m, vehicle.width_m, initial);
         let goal_threshold_m = config.goal_threshold_m.unwrap_or(vehicle.length_m + 2.0);
         Planner {
-            parking: Parking::new(config.parking, scenario, vehicle, reverse),
+            parking: ParkingController::new(scenario, vehicle, reverse),
             avoidance: AvoidanceController::new(),
             factors,
             radii,
             goal_threshold_m,
-            last_mode: Mode::Parking,
             reverse,
             max_steer: vehicle.max_steer_rad,
             config,
@@ -367,13 +253,18 @@ impl Planner {
     /// One control tick for the rear axle at `pose` with the wheels at
     /// `steer_rad` (radians), group distances `d` (metres, frame of travel),
     /// body-centre distance to the goal `goal_distance_m`, among the bodies
-    /// of `world` (the parking controller plans against them when it takes
-    /// charge).
+    /// of `world` of which the sensors have returned from those `seen`
+    /// flags (the manoeuvre plans among those). In the approach the
+    /// decision module of Algorithm 1 chooses the controller; in the
+    /// manoeuvre (from the first tick within the goal threshold, where
+    /// Algorithm 1 leaves the car to parking) the plan owns the car.
+    #[allow(clippy::too_many_arguments)]
     pub fn tick(
         &mut self,
         pose: Pose,
         steer_rad: f64,
         world: &World,
+        seen: &[bool],
         d: [f64; 3],
         goal_distance_m: f64,
         adaptation: Adaptation,
@@ -381,14 +272,19 @@ impl Planner {
         let thresholds = self
             .scaled_radii()
             .map(|r| r * self.config.avoid_threshold_factor);
-        let mode = decide(goal_distance_m, self.goal_threshold_m, d, thresholds);
-        if mode == Mode::Parking && self.last_mode == Mode::Avoiding {
-            self.parking.replan(pose);
-        }
-        self.last_mode = mode;
-        let park = self
-            .parking
-            .command(pose, steer_rad, world, self.goal_threshold_m, thresholds);
+        let mode = if self.parking.phase == Phase::Manoeuvre {
+            Mode::Parking
+        } else {
+            decide(goal_distance_m, self.goal_threshold_m, d, thresholds)
+        };
+        let park = self.parking.command(
+            pose,
+            steer_rad,
+            world,
+            seen,
+            goal_distance_m,
+            self.goal_threshold_m,
+        );
         if self.config.variant == PlannerVariant::Adaptive
             && (self.config.update_policy == UpdatePolicy::EveryTick || mode == Mode::Avoiding)
         {
@@ -409,6 +305,7 @@ impl Planner {
                 speed_m_s: park.speed_m_s,
                 mode,
                 done: park.done,
+                failure: park.failure,
                 target_bearing_rad: park.target_bearing_rad,
             },
             Mode::Avoiding => {
@@ -416,7 +313,7 @@ impl Planner {
                     self.avoidance
                         .steer(d, park.target_bearing_rad, self.scaled_radii());
                 let travel_steer = fraction * self.max_steer;
-                let speed = park.speed_m_s.abs().max(super::parking::CREEP_SPEED_M_S);
+                let speed = park.speed_m_s.abs().max(CREEP_SPEED_M_S);
                 PlannerOutput {
                     steer_rad: if self.reverse {
                         -travel_steer
@@ -426,6 +323,7 @@ impl Planner {
                     speed_m_s: if self.reverse { -speed } else { speed },
                     mode,
                     done: false,
+                    failure: None,
                     target_bearing_rad: park.target_bearing_rad,
                 }
             }

@@ -225,6 +225,14 @@ pub(crate) struct ReadingOrder {
     first: [u32; SENSOR_COUNT],
 }
 
+impl ReadingOrder {
+    /// Per sensor, the index of the body its last reading came from (a
+    /// value beyond the world's bodies when none).
+    pub(crate) fn bodies(&self) -> &[u32; SENSOR_COUNT] {
+        &self.first
+    }
+}
+
 impl Default for ReadingOrder {
     fn default() -> Self {
         ReadingOrder {

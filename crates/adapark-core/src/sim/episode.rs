@@ -142,6 +142,8 @@ pub struct Episode {
     reading_order: ReadingOrder,
     /// Sign of the last non-zero speed (0 before the car first moves).
     gear: f64,
+    /// Per body of the world: some reading has returned from it.
+    seen: Vec<bool>,
 }
 
 impl Episode {
@@ -170,8 +172,7 @@ impl Episode {
             y: scenario.start.y_m - off * heading.sin(),
             heading,
         };
-        let mut planner = Planner::new(config.planner.clone(), &scenario, &vehicle, config.reverse);
-        planner.parking.set_sensor_model(&config.sensors);
+        let planner = Planner::new(config.planner.clone(), &scenario, &vehicle, config.reverse);
         let sensors = UltrasonicArray::new(config.sensors.clone(), &vehicle);
         let footprint = Cuboid::new(Vector::new(0.5 * vehicle.length_m, 0.5 * vehicle.width_m));
         let max_obstacle_speed = scenario
@@ -208,8 +209,10 @@ impl Episode {
             trig: HeadingTrig::of(pose.heading),
             reading_order: ReadingOrder::default(),
             gear: 0.0,
+            seen: Vec::new(),
             config,
         };
+        ep.seen = vec![false; ep.world.bodies.len()];
         if let Some(i) = ep.colliding_body() {
             return Err(SimError::StartBlocked {
                 what: ep.body_name(i),
@@ -263,6 +266,12 @@ impl Episode {
         [self.pose.x + off * c, self.pose.y + off * s]
     }
 
+    /// Per body of the world (`world.bodies`): some reading has returned
+    /// from it since the start.
+    pub fn seen(&self) -> &[bool] {
+        &self.seen
+    }
+
     /// The car's ultrasonic sensor array (its mounts and model).
     pub fn sensors(&self) -> &UltrasonicArray {
         &self.sensors
@@ -285,14 +294,14 @@ impl Episode {
     #[inline]
     pub fn goal_distance(&self) -> f64 {
         let c = self.center();
-        let g = self.planner.parking.goal();
+        let g = self.planner.parking.goal;
         (c[0] - g.center_x).hypot(c[1] - g.center_y)
     }
 
     /// Heading error to the goal heading, radians in (−π, π].
     #[inline]
     pub fn heading_error(&self) -> f64 {
-        wrap_angle(self.pose.heading - self.planner.parking.goal().heading)
+        wrap_angle(self.pose.heading - self.planner.parking.goal.heading)
     }
 
     /// The four corners of the footprint, metres.
@@ -336,6 +345,14 @@ impl Episode {
             &mut self.readings,
         );
         self.groups = group_distances(&self.readings, self.config.reverse);
+        let max = self.config.sensors.max_range_m;
+        for (r, &body) in self.readings.iter().zip(self.reading_order.bodies()) {
+            if *r < max {
+                if let Some(s) = self.seen.get_mut(body as usize) {
+                    *s = true;
+                }
+            }
+        }
         PointBounds { center: c, bounds }
     }
 
@@ -548,6 +565,29 @@ impl Episode {
         }
     }
 
+    /// What body `i` is for the failure tables: `"moving_obstacle"`,
+    /// `"parked_car"` (obstacles named so by the generator), `"obstacle"`,
+    /// `"kerb"` (a wall along the slot's kerb line) or `"wall"`.
+    fn body_kind(&self, i: usize) -> &'static str {
+        let body = &self.world.bodies[i];
+        match body.obstacle {
+            Some(_) if body.moving => "moving_obstacle",
+            Some(k) if self.world.scenario.obstacles[k].name.starts_with("parked car") => {
+                "parked_car"
+            }
+            Some(_) => "obstacle",
+            None => {
+                let s = &self.world.scenario.slot;
+                let [_, y0, _, y1] = crate::control::parking::clearance::body_box(body);
+                if y0 <= s.kerb_y_m + 1e-6 && y1 >= s.kerb_y_m - 0.5 && y1 <= s.kerb_y_m + 0.3 {
+                    "kerb"
+                } else {
+                    "wall"
+                }
+            }
+        }
+    }
+
     fn inside_slot(&self) -> bool {
         let s = &self.world.scenario.slot;
         self.corners().iter().all(|p| {
@@ -591,7 +631,7 @@ impl Episode {
         }
         let dt = self.config.dt_s;
         let before = self.goal_distance();
-        let (steer_cmd, speed, done) = match control {
+        let (steer_cmd, speed, done, failure) = match control {
             Control::Planner(adaptation) => {
                 if let Adaptation::Eta(v) | Adaptation::DeltaK(v) = adaptation {
                     if !v.iter().all(|x| x.is_finite()) {
@@ -604,12 +644,19 @@ impl Episode {
                     self.pose,
                     self.steer_rad,
                     &self.world,
+                    &self.seen,
                     self.groups,
                     before,
                     adaptation,
                 );
                 self.mode = out.mode;
-                (out.steer_rad, out.speed_m_s, out.done)
+                if self.metrics.handover_s.is_none()
+                    && self.planner.parking.phase == crate::control::Phase::Manoeuvre
+                {
+                    self.metrics.handover_s = Some(self.time_s);
+                }
+                self.metrics.plans = self.planner.parking.plans;
+                (out.steer_rad, out.speed_m_s, out.done, out.failure)
             }
             Control::Direct { steer, speed } => {
                 if !(steer.is_finite() && speed.is_finite()) {
@@ -622,6 +669,7 @@ impl Episode {
                     steer.clamp(-1.0, 1.0) * self.vehicle.max_steer_rad,
                     speed.clamp(-1.0, 1.0) * self.vehicle.cruise_speed_m_s,
                     false,
+                    None,
                 )
             }
         };
@@ -696,9 +744,11 @@ impl Episode {
             time: -w.time,
             ..Default::default()
         };
+        let mut cause = None;
         if let Some(i) = collided {
             self.outcome = Outcome::Collision;
             self.metrics.collided_with = Some(self.body_name(i));
+            cause = Some(self.body_kind(i));
             terms.collision = -w.collision;
         } else {
             let stopped = match control {
@@ -710,18 +760,29 @@ impl Episode {
                 self.metrics.time_to_park_s = Some(self.time_s);
                 terms.success = w.success;
             } else if done {
-                // The planner stopped at the goal's station but not in a
-                // valid pose: it has nothing more to try.
+                // The manoeuvre has nothing more to try.
                 self.outcome = Outcome::Timeout;
-                self.metrics.stalled = true;
+                let failure = failure.unwrap_or(crate::control::ManoeuvreFailure::Stalled);
+                self.metrics.stalled = failure == crate::control::ManoeuvreFailure::Stalled;
+                cause = Some(failure.as_str());
             } else if self.ticks >= self.config.max_ticks {
                 self.outcome = Outcome::Timeout;
+                cause = Some("timeout");
             }
+        }
+        if let Some(cause) = cause {
+            self.metrics.failure_cause = Some(cause.to_string());
+            let phase = match control {
+                Control::Planner(_) => self.planner.parking.phase,
+                // A steering agent drives the whole episode itself.
+                Control::Direct { .. } => crate::control::Phase::Approach,
+            };
+            self.metrics.failure_phase = Some(phase.as_str().to_string());
         }
         self.metrics.final_k = self.planner.factors.k;
         if self.outcome != Outcome::Running {
             let c = self.center();
-            let g = self.planner.parking.goal();
+            let g = self.planner.parking.goal;
             self.metrics.final_position_error_m = (c[0] - g.center_x).hypot(c[1] - g.center_y);
             self.metrics.final_heading_error_rad = self.heading_error().abs();
         }

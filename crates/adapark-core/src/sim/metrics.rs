@@ -25,7 +25,8 @@ pub struct Metrics {
     pub avoiding_ticks: u32,
     /// K1, K2, K3 at the latest tick.
     pub final_k: [f64; 3],
-    /// The planner stopped at the goal's station in an invalid pose.
+    /// The manoeuvre was driven to its end and the car is not parked, with
+    /// no correction left.
     pub stalled: bool,
     /// What the car hit, on a collision.
     pub collided_with: Option<String>,
@@ -35,6 +36,19 @@ pub struct Metrics {
     /// Time from the start to the parked stop, seconds (`None` unless
     /// parked).
     pub time_to_park_s: Option<f64>,
+    /// Plans the manoeuvre made (found or not).
+    pub plans: u32,
+    /// Time of the hand-over from the approach to the manoeuvre, seconds
+    /// (`None` while the approach lasts).
+    pub handover_s: Option<f64>,
+    /// Phase the episode ended in unparked: `"approach"` or `"manoeuvre"`
+    /// (`None` when parked or running).
+    pub failure_phase: Option<String>,
+    /// Why the episode ended unparked: `"obstacle"`, `"parked_car"`,
+    /// `"moving_obstacle"`, `"wall"` or `"kerb"` (collisions), `"no_plan"`,
+    /// `"blocked"`, `"stalled"` or `"timeout"` (`None` when parked or
+    /// running).
+    pub failure_cause: Option<String>,
 }
 
 /// One tick of the trace (for plots of the path and of the factors).

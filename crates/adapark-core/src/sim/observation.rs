@@ -90,7 +90,7 @@ impl Episode {
     pub fn observe(&self, out: &mut [f32]) {
         debug_assert!(out.len() >= OBS_SIZE);
         let c = self.center();
-        let g = self.planner.parking.goal();
+        let g = self.planner.parking.goal;
         let travel = if self.reverse() {
             self.pose.heading + std::f64::consts::PI
         } else {

@@ -123,7 +123,7 @@ impl Episode {
 
     /// The episode's state now.
     pub fn summary(&self) -> EpisodeSummary {
-        let goal = self.planner.parking.goal();
+        let goal = self.planner.parking.goal;
         let world = &self.world.scenario.world;
         EpisodeSummary {
             outcome: self.outcome,

@@ -1,0 +1,363 @@
+//! Clearance of a planned footprint from the bodies the plan knows: the
+//! check every candidate move passes before the car may drive it.
+
+use parry2d_f64::math::{Pose as PPose, Vector};
+use parry2d_f64::query;
+use parry2d_f64::shape::Cuboid;
+
+use super::moves::{Path, PathSample, Segment, SAMPLE_STEP_M};
+use crate::vehicle::{drive_with, Pose, VehicleSpec};
+use crate::world::{Body, ConvexShape, World};
+
+/// The static bodies of the world that a planned footprint must keep clear
+/// of, with the footprint.
+#[derive(Debug, Clone)]
+pub struct Clearance<'a> {
+    bodies: Vec<&'a Body>,
+    /// Bounding boxes of the bodies: x min, y min, x max, y max, metres.
+    boxes: Vec<[f64; 4]>,
+    footprint: Cuboid,
+    half: [f64; 2],
+    center_offset: f64,
+    /// Farthest point of the footprint from the rear axle, metres.
+    axle_reach: f64,
+}
+
+/// The bounding box of `body` now: x min, y min, x max, y max, metres.
+pub fn body_box(body: &Body) -> [f64; 4] {
+    match &body.shape {
+        ConvexShape::Polygon { vertices, .. } => vertices.iter().fold(
+            [
+                f64::INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::NEG_INFINITY,
+            ],
+            |a, v| [a[0].min(v[0]), a[1].min(v[1]), a[2].max(v[0]), a[3].max(v[1])],
+        ),
+        ConvexShape::Circle { center, radius } => [
+            center[0] - radius,
+            center[1] - radius,
+            center[0] + radius,
+            center[1] + radius,
+        ],
+    }
+}
+
+/// Slack kept when a clearance bound lets samples go unchecked, metres
+/// (rounding).
+const SKIP_SLACK_M: f64 = 1e-9;
+/// Clearance beyond the margin past which a body's bounding box alone
+/// bounds it in [`Clearance::segments_clear`], metres.
+const FAR_M: f64 = 1.0;
+/// Samples between those [`Clearance::segments_clear`] checks before the
+/// rest.
+const COARSE_SAMPLES: usize = 10;
+
+impl<'a> Clearance<'a> {
+    /// The active, non-moving bodies of `world` against the footprint of
+    /// `vehicle`.
+    pub fn new(world: &'a World, vehicle: &VehicleSpec) -> Self {
+        Self::among(world, vehicle, |_, b| !b.moving)
+    }
+
+    /// The active bodies of `world` that `keep` accepts (given the index
+    /// and the body), against the footprint of `vehicle`.
+    pub fn among(
+        world: &'a World,
+        vehicle: &VehicleSpec,
+        keep: impl Fn(usize, &Body) -> bool,
+    ) -> Self {
+        let half = [0.5 * vehicle.length_m, 0.5 * vehicle.width_m];
+        let bodies: Vec<&Body> = world
+            .bodies
+            .iter()
+            .enumerate()
+            .filter(|(i, b)| b.active && keep(*i, b))
+            .map(|(_, b)| b)
+            .collect();
+        let boxes = bodies.iter().map(|b| body_box(b)).collect();
+        Clearance {
+            bodies,
+            boxes,
+            footprint: Cuboid::new(Vector::new(half[0], half[1])),
+            half,
+            center_offset: vehicle.center_offset_m(),
+            axle_reach: (vehicle.center_offset_m().abs() + half[0]).hypot(half[1]),
+        }
+    }
+
+    /// A lower bound of the distance between the footprint centred at
+    /// `center` with axis `axis` and the body of bounding box `b`: the gap
+    /// between their bounding boxes, metres.
+    fn box_gap(&self, center: [f64; 2], axis: [f64; 2], b: &[f64; 4]) -> f64 {
+        let [c, s] = axis;
+        let [hl, hw] = self.half;
+        let ex = hl * c.abs() + hw * s.abs();
+        let ey = hl * s.abs() + hw * c.abs();
+        let gx = (b[0] - center[0] - ex).max(center[0] - ex - b[2]).max(0.0);
+        let gy = (b[1] - center[1] - ey).max(center[1] - ey - b[3]).max(0.0);
+        (gx * gx + gy * gy).sqrt()
+    }
+
+    /// Number of bodies checked.
+    pub fn len(&self) -> usize {
+        self.bodies.len()
+    }
+
+    /// True when no body is checked.
+    pub fn is_empty(&self) -> bool {
+        self.bodies.is_empty()
+    }
+
+    /// True when the footprint of the car whose rear axle is at `pose` keeps
+    /// at least `margin_m` metres from every body (parry's distance, asked
+    /// only where the separating-axis bound does not already decide).
+    pub fn pose_clear(&self, pose: Pose, margin_m: f64) -> bool {
+        self.pose_clear_among(&self.bodies, pose, margin_m)
+    }
+
+    /// Distance from the footprint of the car whose rear axle is at `pose`
+    /// to the nearest body, metres (infinite with no body).
+    pub fn distance(&self, pose: Pose) -> f64 {
+        let (s, c) = pose.heading.sin_cos();
+        let center = [
+            pose.x + self.center_offset * c,
+            pose.y + self.center_offset * s,
+        ];
+        let fp = PPose::new(Vector::new(center[0], center[1]), pose.heading);
+        self.bodies
+            .iter()
+            .map(|body| {
+                query::distance(&fp, &self.footprint, &body.pose(), body.parry.as_ref())
+                    .map(|d| d.distance)
+                    .unwrap_or(0.0)
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    fn pose_clear_among(&self, bodies: &[&Body], pose: Pose, margin_m: f64) -> bool {
+        let (s, c) = pose.heading.sin_cos();
+        let center = [
+            pose.x + self.center_offset * c,
+            pose.y + self.center_offset * s,
+        ];
+        let mut fp: Option<PPose> = None;
+        for body in bodies {
+            if body
+                .shape
+                .box_distance_lower_bound(center, [c, s], self.half)
+                >= margin_m
+            {
+                continue;
+            }
+            let fp = *fp
+                .get_or_insert_with(|| PPose::new(Vector::new(center[0], center[1]), pose.heading));
+            let d = query::distance(&fp, &self.footprint, &body.pose(), body.parry.as_ref())
+                .map(|d| d.distance)
+                .unwrap_or(0.0);
+            if d < margin_m {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// A lower bound of the clearance of the footprint centred at `center`
+    /// with heading `heading` (`axis` its cosine and sine) from `body`,
+    /// metres, when it keeps `margin_m` (the test of
+    /// [`pose_clear`](Self::pose_clear)); `None` when it does not. A body
+    /// more than [`FAR_M`] beyond the margin by its bounding box is bounded
+    /// by that box alone.
+    fn body_clearance(
+        &self,
+        (body, aabb): (&Body, &[f64; 4]),
+        center: [f64; 2],
+        heading: f64,
+        axis: [f64; 2],
+        margin_m: f64,
+    ) -> Option<f64> {
+        let gap = self.box_gap(center, axis, aabb);
+        if gap >= margin_m + FAR_M {
+            return Some(gap);
+        }
+        let bound = body.shape.box_distance_lower_bound(center, axis, self.half);
+        if bound >= margin_m {
+            return Some(bound.max(gap));
+        }
+        let fp = PPose::new(Vector::new(center[0], center[1]), heading);
+        let d = query::distance(&fp, &self.footprint, &body.pose(), body.parry.as_ref())
+            .map(|d| d.distance)
+            .unwrap_or(0.0);
+        (d >= margin_m).then_some(d)
+    }
+
+    /// [`pose_clear`](Self::pose_clear), the bounding boxes first; `sc` the
+    /// sine and cosine of `pose.heading`.
+    fn quick_clear(&self, pose: Pose, sc: (f64, f64), margin_m: f64) -> bool {
+        let (s, c) = sc;
+        let center = [
+            pose.x + self.center_offset * c,
+            pose.y + self.center_offset * s,
+        ];
+        self.bodies.iter().zip(&self.boxes).all(|(body, aabb)| {
+            self.box_gap(center, [c, s], aabb) >= margin_m
+                || self
+                    .body_clearance((body, aabb), center, pose.heading, [c, s], margin_m)
+                    .is_some()
+        })
+    }
+
+    /// At the rear-axle pose `pose`, where the footprint has moved at most
+    /// `odometer` metres (any point of it) since the check began: checks
+    /// again every body whose entry of `until` (the odometer up to which
+    /// its last clearance vouches for it) is below `wanted`, and returns
+    /// the least entry, or `None` when a body is nearer than `margin_m`.
+    /// `sc` is the sine and cosine of `pose.heading`.
+    fn refresh(
+        &self,
+        pose: Pose,
+        sc: (f64, f64),
+        margin_m: f64,
+        odometer: f64,
+        wanted: f64,
+        until: &mut [f64],
+    ) -> Option<f64> {
+        let (s, c) = sc;
+        let center = [
+            pose.x + self.center_offset * c,
+            pose.y + self.center_offset * s,
+        ];
+        let mut least = f64::INFINITY;
+        for ((body, aabb), u) in self.bodies.iter().zip(&self.boxes).zip(until.iter_mut()) {
+            if *u < wanted {
+                let d =
+                    self.body_clearance((body, aabb), center, pose.heading, [c, s], margin_m)?;
+                *u = odometer + d - margin_m - SKIP_SLACK_M;
+            }
+            least = least.min(*u);
+        }
+        Some(least)
+    }
+
+    /// The end of the path driven from `start` through `segments` (as
+    /// [`Path::from_segments`] makes it) when every one of its samples keeps
+    /// `margin_m` metres from every body, else `None`; the same answer as
+    /// [`path_clear`](Self::path_clear) on that path, without making it.
+    ///
+    /// Samples are checked in order and the first that fails ends the
+    /// check. A body's clearance beyond the margin, `c`, vouches for it
+    /// until no point of the footprint can have moved `c` (on an arc of
+    /// curvature κ a point ρ from the rear axle moves at most `(1 + |κ| ρ)`
+    /// times the axle's distance): samples every body vouches for go
+    /// unchecked, and at a sample checked only the bodies that would not
+    /// vouch for the next one are looked at again.
+    pub fn segments_clear(
+        &self,
+        start: Pose,
+        segments: &[Segment],
+        margin_m: f64,
+    ) -> Option<Option<Pose>> {
+        // A path of no move has no sample.
+        if !segments.iter().any(|s| s.length_m > 1e-3) {
+            return Some(None);
+        }
+        // A path that fails mostly goes on into the body it meets: the end
+        // of each segment and every COARSE_SAMPLES-th sample first.
+        let mut pose = start;
+        let mut sc = start.heading.sin_cos();
+        for seg in segments.iter().filter(|s| s.length_m > 1e-3) {
+            let len = seg.length_m;
+            let steps = (len / SAMPLE_STEP_M).ceil().max(1.0) as usize;
+            let (end, end_sc) = drive_with(pose, sc, seg.gear * len, seg.curvature);
+            if !self.quick_clear(end, end_sc, margin_m) {
+                return None;
+            }
+            for j in (COARSE_SAMPLES..steps).step_by(COARSE_SAMPLES) {
+                let d = (j as f64 * SAMPLE_STEP_M).min(len);
+                let (p, psc) = drive_with(pose, sc, seg.gear * d, seg.curvature);
+                if !self.quick_clear(p, psc, margin_m) {
+                    return None;
+                }
+            }
+            pose = end;
+            sc = end_sc;
+        }
+        let mut until = vec![f64::NEG_INFINITY; self.bodies.len()];
+        let start_sc = start.heading.sin_cos();
+        let mut horizon = self.refresh(start, start_sc, margin_m, 0.0, 0.0, &mut until)?;
+        let mut odometer = 0.0;
+        let mut pose = start;
+        let mut sc = start_sc;
+        for seg in segments.iter().filter(|s| s.length_m > 1e-3) {
+            let len = seg.length_m;
+            let rate = 1.0 + seg.curvature.abs() * self.axle_reach;
+            let steps = (len / SAMPLE_STEP_M).ceil().max(1.0) as usize;
+            let (from, from_sc) = (pose, sc);
+            // Index of the last sample checked in this segment (0: its
+            // start).
+            let mut k = 0usize;
+            let mut end = None;
+            while k < steps {
+                // Distance along the segment the bodies vouch for.
+                let covered = (horizon - odometer) / rate;
+                if covered >= len {
+                    break;
+                }
+                // The first sample beyond it.
+                let j = (((covered / SAMPLE_STEP_M).floor() as usize) + 1).clamp(k + 1, steps);
+                let d = (j as f64 * SAMPLE_STEP_M).min(len);
+                let (p, psc) = drive_with(from, from_sc, seg.gear * d, seg.curvature);
+                let at = odometer + d * rate;
+                horizon =
+                    self.refresh(p, psc, margin_m, at, at + SAMPLE_STEP_M * rate, &mut until)?;
+                k = j;
+                if j == steps {
+                    end = Some((p, psc));
+                }
+            }
+            odometer += len * rate;
+            (pose, sc) =
+                end.unwrap_or_else(|| drive_with(from, from_sc, seg.gear * len, seg.curvature));
+        }
+        Some(Some(pose))
+    }
+
+    /// True when every sample keeps `margin_m` metres from every body.
+    pub fn samples_clear<'s>(
+        &self,
+        samples: impl Iterator<Item = &'s PathSample> + Clone,
+        margin_m: f64,
+    ) -> bool {
+        // Only bodies near the samples' bounding box can matter.
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for s in samples.clone() {
+            lo = [lo[0].min(s.pose.x), lo[1].min(s.pose.y)];
+            hi = [hi[0].max(s.pose.x), hi[1].max(s.pose.y)];
+        }
+        let reach = self.center_offset.abs() + self.half[0].hypot(self.half[1]) + margin_m;
+        let near: Vec<&Body> = self
+            .bodies
+            .iter()
+            .copied()
+            .filter(|b| {
+                let (c, r) = b.shape.bounding_circle();
+                let dx = (lo[0] - c[0]).max(c[0] - hi[0]).max(0.0);
+                let dy = (lo[1] - c[1]).max(c[1] - hi[1]).max(0.0);
+                dx.hypot(dy) <= r + reach
+            })
+            .collect();
+        if near.is_empty() {
+            return true;
+        }
+        samples
+            .into_iter()
+            .all(|s| self.pose_clear_among(&near, s.pose, margin_m))
+    }
+
+    /// True when the whole path keeps `margin_m` metres from every body.
+    pub fn path_clear(&self, path: &Path, margin_m: f64) -> bool {
+        self.samples_clear(path.samples(), margin_m)
+    }
+}
+

@@ -1,0 +1,333 @@
+//! The parking controller (φ1) in its two phases.
+//!
+//! - **Approach**: lane pursuit towards the slot ([`Approach`]); the
+//!   decision module of Algorithm 1 hands the car to the avoidance
+//!   controller whenever a body comes inside the memberships.
+//! - **Manoeuvre**: from the first tick at which the goal is within the
+//!   decision module's goal threshold (where Algorithm 1 leaves the car to
+//!   the parking controller alone) the plan owns the car. The planner
+//!   ([`ManeuverPlanner`]) plans the whole manoeuvre among the bodies the
+//!   car knows ([`Supervisor`]) and the tracker drives it move by move,
+//!   stopping at the end of each. At every stop the rest of the plan is
+//!   checked from where the car really stands: kept when the car is on it,
+//!   else driven from there when that clears the bodies, else planned again.
+//!   The supervisor stops the car for bodies the plan did not know and for
+//!   moving ones. When no plan exists the controller ends the episode with
+//!   that cause ([`ManoeuvreFailure`]), never driving blind.
+
+use super::approach::Approach;
+use super::goal::{aligned_in_slot, ManoeuvreFailure, ParkingCommand, ParkingGoal};
+use super::moves::{Path, Segment};
+use super::planner::{ManeuverPlanner, Plan};
+use super::supervisor::Supervisor;
+use super::tracker::{PathTracker, STEER_READY_RAD};
+use crate::vehicle::{wrap_angle, Pose, VehicleSpec};
+use crate::world::{ParkingSlot, Scenario, World};
+
+/// Slowest speed of a move before its stop, metres per second.
+pub const CREEP_SPEED_M_S: f64 = 0.25;
+/// Deceleration gain towards a stop: speed = gain × remaining distance,
+/// per second.
+pub const STOP_GAIN: f64 = 1.5;
+/// Distance to a move's end below which the car stops, metres.
+pub const STOP_DISTANCE_M: f64 = 0.03;
+/// Pursuit distance of the bearing given to the avoidance controller, as a
+/// multiple of the smallest turning radius.
+pub const LOOKAHEAD_FACTOR: f64 = 0.3;
+/// Distance from a move's planned end within which the car keeps the plan
+/// at a stop, metres.
+pub const ON_PLAN_M: f64 = 0.03;
+/// Heading error from a move's planned end within which the car keeps the
+/// plan at a stop, radians (about 1°).
+pub const ON_PLAN_RAD: f64 = 0.02;
+/// Most plans made again after the whole plan was driven and the car is not
+/// parked.
+pub const MAX_CORRECTIONS: u32 = 2;
+/// Most plans in one episode.
+pub const MAX_PLANS: u32 = 12;
+
+/// Which phase of the episode the parking controller is in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Phase {
+    /// Driving to the slot; Algorithm 1 may hand the car to avoidance.
+    #[default]
+    Approach,
+    /// The plan owns the car.
+    Manoeuvre,
+}
+
+impl Phase {
+    /// The name used in JSON and tables.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Phase::Approach => "approach",
+            Phase::Manoeuvre => "manoeuvre",
+        }
+    }
+}
+
+/// The parking controller of one episode.
+#[derive(Debug, Clone)]
+pub struct ParkingController {
+    /// The goal.
+    pub goal: ParkingGoal,
+    /// The manoeuvre planner of this car and slot.
+    pub planner: ManeuverPlanner,
+    /// The lane pursuit of the approach.
+    pub approach: Approach,
+    /// What the plan knows, and the supervision.
+    pub supervisor: Supervisor,
+    /// The plan being driven, if any.
+    pub tracker: Option<PathTracker>,
+    /// The phase.
+    pub phase: Phase,
+    /// Plans made so far (found or not).
+    pub plans: u32,
+    /// Why the manoeuvre ended unparked, once it has.
+    pub failure: Option<ManoeuvreFailure>,
+    /// Segments of each move of the plan driven, in order.
+    moves: Vec<Vec<Segment>>,
+    vehicle: VehicleSpec,
+    slot: ParkingSlot,
+    corrections: u32,
+    stopped: bool,
+    lookahead_m: f64,
+}
+
+/// Segments grouped into moves (runs of one gear), leaving out those
+/// shorter than a millimetre as [`Path::from_segments`] does.
+fn by_move(segments: &[Segment]) -> Vec<Vec<Segment>> {
+    let mut out: Vec<Vec<Segment>> = Vec::new();
+    for s in segments.iter().filter(|s| s.length_m > 1e-3) {
+        match out.last_mut() {
+            Some(m) if m[0].gear == s.gear => m.push(*s),
+            _ => out.push(vec![*s]),
+        }
+    }
+    out
+}
+
+impl ParkingController {
+    /// The controller for `vehicle` in `scenario`, in reverse when
+    /// `reverse`; it starts in the approach.
+    pub fn new(scenario: &Scenario, vehicle: &VehicleSpec, reverse: bool) -> Self {
+        let goal = ParkingGoal::new(scenario, vehicle, reverse);
+        ParkingController {
+            goal,
+            planner: ManeuverPlanner::new(goal, scenario.slot, vehicle, scenario.lane_y_m),
+            approach: Approach::new(scenario, vehicle, reverse),
+            supervisor: Supervisor::default(),
+            tracker: None,
+            phase: Phase::Approach,
+            plans: 0,
+            failure: None,
+            moves: Vec::new(),
+            vehicle: vehicle.clone(),
+            slot: scenario.slot,
+            corrections: 0,
+            stopped: true,
+            lookahead_m: LOOKAHEAD_FACTOR * vehicle.min_turn_radius_m(),
+        }
+    }
+
+    /// True when the car whose rear axle is at `pose` is parked as far as
+    /// the controller can tell (see [`aligned_in_slot`]).
+    pub fn aligned(&self, pose: Pose) -> bool {
+        let v = &self.vehicle;
+        aligned_in_slot(
+            pose,
+            self.goal.heading,
+            &self.slot,
+            v.center_offset_m(),
+            [0.5 * v.length_m, 0.5 * v.width_m],
+        )
+    }
+
+    fn follow(&mut self, start: Pose, segments: &[Segment]) {
+        self.moves = by_move(segments);
+        self.tracker = Some(PathTracker::new(Path::from_segments(start, segments)));
+    }
+
+    /// Plans from `pose` among the bodies the plan knows; a failure ends
+    /// the manoeuvre.
+    fn plan(&mut self, pose: Pose, world: &World) {
+        self.plans += 1;
+        let plan = if self.plans > MAX_PLANS {
+            None
+        } else {
+            let clear = self.supervisor.clearance(world, &self.vehicle);
+            self.planner.plan(pose, &clear)
+        };
+        match plan {
+            Some(Plan { segments, .. }) => {
+                self.follow(pose, &segments);
+                self.stopped = true;
+            }
+            None => {
+                self.tracker = None;
+                self.failure = Some(ManoeuvreFailure::NoPlan);
+            }
+        }
+    }
+
+    /// At a stop with the rear axle at `pose` and moves `next..` left: keep
+    /// the plan when the car is on it, else drive the same moves from here
+    /// when they clear the known bodies, else plan again.
+    fn at_stop(&mut self, pose: Pose, world: &World) {
+        let Some(t) = self.tracker.as_ref() else {
+            return;
+        };
+        let next = t.move_index;
+        let Some(end) = next
+            .checked_sub(1)
+            .and_then(|i| t.path.moves.get(i))
+            .and_then(|m| m.end())
+        else {
+            return;
+        };
+        let rest: Vec<Segment> = self.moves.iter().skip(next).flatten().copied().collect();
+        if rest.is_empty() {
+            return;
+        }
+        let on_plan = (end.x - pose.x).hypot(end.y - pose.y) <= ON_PLAN_M
+            && wrap_angle(end.heading - pose.heading).abs() <= ON_PLAN_RAD;
+        if on_plan {
+            return;
+        }
+        let clear = self.supervisor.clearance(world, &self.vehicle);
+        let margin = self.planner.margin_m().min(clear.distance(pose) - 0.005);
+        let path = Path::from_segments(pose, &rest);
+        if margin > 0.0 && clear.path_clear(&path, margin) && path.end().is_some_and(|e| self.aligned(e)) {
+            self.moves = by_move(&rest);
+            self.tracker = Some(PathTracker::new(path));
+        } else {
+            self.plan(pose, world);
+        }
+    }
+
+    /// The hand-over: the slot as measured becomes known, and the first
+    /// plan is made.
+    fn hand_over(&mut self, pose: Pose, world: &World, seen: &[bool]) {
+        self.phase = Phase::Manoeuvre;
+        self.supervisor.measure_slot(world, &self.slot);
+        self.supervisor.learn(world, seen);
+        self.plan(pose, world);
+    }
+
+    fn stop(&self, steer_rad: f64, bearing: f64) -> ParkingCommand {
+        ParkingCommand {
+            steer_rad,
+            speed_m_s: 0.0,
+            target_bearing_rad: bearing,
+            done: self.failure.is_some(),
+            failure: self.failure,
+        }
+    }
+
+    /// The command for a car whose rear axle is at `pose` with the wheels at
+    /// `steer_rad` (radians) among the bodies of `world`, the sensors having
+    /// returned from the bodies `seen` flags (per body, since the start),
+    /// with the goal `goal_distance_m` away (body centre, metres) and the
+    /// decision module's goal threshold `goal_threshold_m` (metres).
+    pub fn command(
+        &mut self,
+        pose: Pose,
+        steer_rad: f64,
+        world: &World,
+        seen: &[bool],
+        goal_distance_m: f64,
+        goal_threshold_m: f64,
+    ) -> ParkingCommand {
+        if self.phase == Phase::Approach {
+            if goal_distance_m > goal_threshold_m {
+                return self.approach.command(pose);
+            }
+            self.hand_over(pose, world, seen);
+        } else if self.failure.is_none() && self.supervisor.learn(world, seen) {
+            // A body the plan did not know: does the rest still clear it?
+            let clear = self.supervisor.clearance(world, &self.vehicle);
+            let margin = self.planner.margin_m().min(clear.distance(pose) - 0.005);
+            let free = self.tracker.as_ref().is_none_or(|t| {
+                margin > 0.0 && clear.samples_clear(t.remaining_samples(), margin)
+            });
+            if !free {
+                self.plan(pose, world);
+            }
+        }
+        if self.failure.is_some() {
+            return self.stop(steer_rad, 0.0);
+        }
+        let v = self.vehicle.clone();
+        let cruise = v.cruise_speed_m_s;
+        let Some(tracker) = self.tracker.as_mut() else {
+            return self.stop(steer_rad, 0.0);
+        };
+        if self
+            .supervisor
+            .moving_in_the_way(world, seen, &v, tracker)
+        {
+            self.supervisor.waited += 1;
+            if self.supervisor.waited > super::supervisor::MAX_WAIT_TICKS {
+                self.failure = Some(ManoeuvreFailure::Blocked);
+            }
+            self.stopped = true;
+            return self.stop(steer_rad, 0.0);
+        }
+        self.supervisor.waited = 0;
+        if let Some(cmd) = tracker.command(pose, cruise, steer_rad, &v, self.lookahead_m) {
+            if cmd.remaining_m <= STOP_DISTANCE_M {
+                tracker.next_move();
+                self.stopped = true;
+                self.at_stop(pose, world);
+                let steer = self
+                    .tracker
+                    .as_mut()
+                    .and_then(|t| t.command(pose, 0.0, steer_rad, &v, self.lookahead_m))
+                    .map_or(steer_rad, |c| c.steer_rad);
+                return ParkingCommand {
+                    steer_rad: steer,
+                    speed_m_s: 0.0,
+                    target_bearing_rad: cmd.bearing_rad,
+                    done: self.failure.is_some(),
+                    failure: self.failure,
+                };
+            }
+            // After a stop the wheels turn for the move first.
+            let ready = !self.stopped || (cmd.steer_rad - steer_rad).abs() <= STEER_READY_RAD;
+            if ready {
+                self.stopped = false;
+            }
+            let speed = if ready || tracker.started() {
+                (STOP_GAIN * cmd.remaining_m)
+                    .min(cmd.speed_limit_m_s)
+                    .clamp(CREEP_SPEED_M_S, cruise)
+            } else {
+                0.0
+            };
+            return ParkingCommand {
+                steer_rad: cmd.steer_rad,
+                speed_m_s: cmd.gear * speed,
+                target_bearing_rad: cmd.bearing_rad,
+                done: false,
+                failure: None,
+            };
+        }
+        // The whole plan driven.
+        if self.aligned(pose) {
+            return ParkingCommand {
+                steer_rad,
+                speed_m_s: 0.0,
+                target_bearing_rad: 0.0,
+                done: true,
+                failure: None,
+            };
+        }
+        if self.corrections < MAX_CORRECTIONS {
+            self.corrections += 1;
+            self.plan(pose, world);
+            return self.stop(steer_rad, 0.0);
+        }
+        self.failure = Some(ManoeuvreFailure::Stalled);
+        self.stop(steer_rad, 0.0)
+    }
+}

@@ -1,0 +1,412 @@
+//! The manoeuvre planner: from wherever the approach left the car, a plan
+//! into the slot for this car's footprint, among the bodies the car knows.
+//!
+//! The plan is searched backwards from the slot, where the room is tight,
+//! and joined to the car with Reeds-Shepp words, where the room is open:
+//!
+//! 1. **Parked poses** ([`ManeuverPlanner::roots`]): the goal at the far end
+//!    of the slot and poses up to [`MAX_ROOTS`] − 1 steps of
+//!    [`ROOT_STEP_M`] nearer its other end, each costing the distance from
+//!    the goal.
+//! 2. **Escapes** (after Vorobieva et al. 2015, "Automatic parallel parking
+//!    in tiny spots"): from each parked pose the car drives out of the slot
+//!    at the planning lock, turning its travel towards the lane; in a tight
+//!    slot the moves alternate gear, each as long as the known bodies allow,
+//!    until one move can turn the car [`EXIT_TURN_RAD`] out. Poses along
+//!    that last arc are exits: driven backwards, the escape from an exit is
+//!    the way in.
+//! 3. **Joins**: every Reeds-Shepp word from the car to a parked pose or to
+//!    an exit, ranked by length plus [`CUSP_COST_M`] a gear change; the
+//!    first that clears the known bodies by the margin wins.
+//! 4. **Search** ([`super::search`]): when no join is free (a body between
+//!    the car and the slot, a pose after a detour), a hybrid A* grows from
+//!    the parked poses and exits towards the car, trying a join at its
+//!    nodes, until one is free.
+//!
+//! Arcs are planned at [`PLAN_LOCK`] of the steering limit, so that the
+//! tracker keeps some steering to correct with.
+
+use super::clearance::Clearance;
+use super::goal::ParkingGoal;
+use super::moves::{Path, Segment};
+use super::reeds_shepp;
+use super::search;
+use crate::vehicle::{drive, Pose, VehicleSpec};
+use crate::world::ParkingSlot;
+
+/// Fraction of the steering limit's curvature that plans use.
+pub const PLAN_LOCK: f64 = 0.9;
+/// Least clearance between a planned footprint and a known body, metres
+/// (less for a car with little room at the kerb, or one that starts
+/// nearer a body).
+pub const PLAN_MARGIN_M: f64 = 0.1;
+/// Smallest margin a plan is made with, metres.
+pub const MIN_PLAN_MARGIN_M: f64 = 0.01;
+/// Cost of a gear change in a plan, metres of driving.
+pub const CUSP_COST_M: f64 = 3.0;
+/// Spacing of the parked poses along the slot, metres.
+pub const ROOT_STEP_M: f64 = 0.35;
+/// Parked poses [`ROOT_STEP_M`] apart from the goal; the rest of the slot
+/// has them [`FAR_ROOT_STEP_M`] apart.
+pub const MAX_ROOTS: usize = 5;
+/// Spacing of the parked poses beyond the first [`MAX_ROOTS`], metres.
+pub const FAR_ROOT_STEP_M: f64 = 1.0;
+/// Turns of the lifts from a parked pose: an S towards the lane in the
+/// gear out of the slot, ending parallel (radians: 8° to 24°).
+pub const LIFT_TURNS_RAD: [f64; 3] = [
+    8.0 * std::f64::consts::PI / 180.0,
+    16.0 * std::f64::consts::PI / 180.0,
+    24.0 * std::f64::consts::PI / 180.0,
+];
+/// Most moves of an escape from a parked pose.
+pub const MAX_ESCAPE_MOVES: usize = 10;
+/// Turn out of the slot at which an escape's last arc is out, radians
+/// (45°).
+pub const EXIT_TURN_RAD: f64 = std::f64::consts::FRAC_PI_4;
+/// Turns of the exits along an escape's last arc, radians (15° to 45°).
+pub const EXIT_TURNS_RAD: [f64; 5] = [
+    15.0 * std::f64::consts::PI / 180.0,
+    22.5 * std::f64::consts::PI / 180.0,
+    30.0 * std::f64::consts::PI / 180.0,
+    37.5 * std::f64::consts::PI / 180.0,
+    45.0 * std::f64::consts::PI / 180.0,
+];
+/// Shortest move of an escape, metres.
+pub const MIN_MOVE_M: f64 = 0.05;
+/// Joins checked against the bodies before the search starts.
+pub const DIRECT_CHECKS: usize = 40;
+/// Step of the free-run check along an arc, metres.
+const RUN_STEP_M: f64 = 0.1;
+
+/// A pose from which a plan's tail, already checked, leads into the slot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Root {
+    /// Rear-axle pose.
+    pub pose: Pose,
+    /// Cost of the tail, metres.
+    pub cost: f64,
+    /// The tail, in driving order from `pose`.
+    pub tail: Vec<Segment>,
+    /// Gear the plan drives on in from `pose` (0: none, the car is parked
+    /// there), for the cost of a gear change at the join.
+    pub next_gear: f64,
+}
+
+/// A plan: its segments from the start and the path they make.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    /// Rear-axle pose the plan starts from.
+    pub start: Pose,
+    /// Segments in driving order.
+    pub segments: Vec<Segment>,
+    /// Cost, metres (length plus [`CUSP_COST_M`] a gear change plus the
+    /// parked pose's distance from the goal).
+    pub cost: f64,
+    /// The sampled path.
+    pub path: Path,
+}
+
+/// Cost of `segments` with a gear change before them from `gear_before`
+/// (0: none) and after them into `gear_after` (0: none), metres.
+pub fn segments_cost(segments: &[Segment], gear_before: f64, gear_after: f64) -> f64 {
+    let mut cost = 0.0;
+    let mut gear = gear_before;
+    for s in segments.iter().filter(|s| s.length_m > 1e-9) {
+        if gear != 0.0 && s.gear != gear {
+            cost += CUSP_COST_M;
+        }
+        gear = s.gear;
+        cost += s.length_m;
+    }
+    if gear != 0.0 && gear_after != 0.0 && gear != gear_after {
+        cost += CUSP_COST_M;
+    }
+    cost
+}
+
+/// `segments` driven backwards: in reverse order, each in the other gear
+/// (the same arcs, so from the end of `segments` they lead to its start).
+pub fn reversed(segments: &[Segment]) -> Vec<Segment> {
+    segments
+        .iter()
+        .rev()
+        .map(|s| Segment {
+            gear: -s.gear,
+            ..*s
+        })
+        .collect()
+}
+
+/// The manoeuvre planner of one car and slot.
+#[derive(Debug, Clone)]
+pub struct ManeuverPlanner {
+    /// The goal.
+    pub goal: ParkingGoal,
+    /// The slot.
+    pub slot: ParkingSlot,
+    /// Radius of the planned arcs, metres.
+    pub radius_m: f64,
+    /// +1 when the lane lies towards +y of the slot, −1 towards −y.
+    pub lane_side: f64,
+    length_m: f64,
+    kerb_gap_m: f64,
+}
+
+impl ManeuverPlanner {
+    /// The planner for `vehicle` parking at `goal` in `slot`, the lane
+    /// at `lane_y_m` (metres).
+    pub fn new(goal: ParkingGoal, slot: ParkingSlot, vehicle: &VehicleSpec, lane_y_m: f64) -> Self {
+        let kerb_gap_m = goal.center_y - 0.5 * vehicle.width_m - slot.kerb_y_m;
+        ManeuverPlanner {
+            goal,
+            slot,
+            radius_m: vehicle.min_turn_radius_m() / PLAN_LOCK,
+            lane_side: if lane_y_m >= slot.kerb_y_m { 1.0 } else { -1.0 },
+            length_m: vehicle.length_m,
+            kerb_gap_m,
+        }
+    }
+
+    /// The margin plans keep from the bodies, metres: [`PLAN_MARGIN_M`], less
+    /// for a car with little room at the kerb (at most 0.4 of its kerb gap:
+    /// the rear corner on the kerb side dips towards it by a few centimetres
+    /// as the car turns out).
+    pub fn margin_m(&self) -> f64 {
+        PLAN_MARGIN_M
+            .min(0.4 * self.kerb_gap_m)
+            .max(MIN_PLAN_MARGIN_M)
+    }
+
+    /// The parked poses: the goal, then poses [`ROOT_STEP_M`] apart towards
+    /// the slot's other end (after [`MAX_ROOTS`] of them, [`FAR_ROOT_STEP_M`]
+    /// apart) while the body stays inside it, each that clears the bodies by
+    /// `margin_m`.
+    pub fn roots(&self, clear: &Clearance, margin_m: f64) -> Vec<Root> {
+        let g = self.goal;
+        let spare = (self.slot.x_max_m - self.slot.x_min_m - self.length_m).max(0.0);
+        let end = super::goal::END_GAP_M.min(0.5 * spare);
+        let nearest = self.slot.x_min_m + end + 0.5 * self.length_m;
+        let room = (g.center_x - nearest).max(0.0);
+        let back = g.heading.cos().signum();
+        let near = (0..MAX_ROOTS).map(|k| k as f64 * ROOT_STEP_M);
+        let far = (1..).map(|k| (MAX_ROOTS - 1) as f64 * ROOT_STEP_M + k as f64 * FAR_ROOT_STEP_M);
+        near.chain(far)
+            .take_while(|d| *d <= room + 1e-9 || *d == 0.0)
+            .map(|d| Root {
+                pose: Pose {
+                    x: g.axle_x - d,
+                    y: g.center_y,
+                    heading: g.heading,
+                },
+                cost: d,
+                tail: Vec::new(),
+                next_gear: 0.0,
+            })
+            .filter(|r| clear.pose_clear(r.pose, margin_m))
+            .map(|r| {
+                let _ = back;
+                r
+            })
+            .collect()
+    }
+
+    /// How far (metres, at most `max_m`) the car can drive from `pose` in
+    /// `gear` on an arc of `curvature` keeping `margin_m` from the bodies,
+    /// checked every [`RUN_STEP_M`] and then to a centimetre at the end.
+    fn free_run(
+        &self,
+        pose: Pose,
+        gear: f64,
+        curvature: f64,
+        max_m: f64,
+        clear: &Clearance,
+        margin_m: f64,
+    ) -> f64 {
+        let ok = |d: f64| clear.pose_clear(drive(pose, gear * d, curvature), margin_m);
+        let mut free = 0.0;
+        while free < max_m {
+            let next = (free + RUN_STEP_M).min(max_m);
+            if !ok(next) {
+                // The last free centimetre before it.
+                let mut d = free;
+                while d + 0.01 < next && ok(d + 0.01) {
+                    d += 0.01;
+                }
+                return d;
+            }
+            free = next;
+        }
+        max_m
+    }
+
+    /// The exits of the escape from `root` whose first move outwards is in
+    /// `gear`: roots whose tail is the escape driven backwards.
+    pub fn escape(&self, root: &Root, gear: f64, clear: &Clearance, margin_m: f64) -> Vec<Root> {
+        let kappa = 1.0 / self.radius_m;
+        let out = self.lane_side * root.pose.heading.cos().signum() * kappa;
+        let mut exits = Vec::new();
+        let mut segments: Vec<Segment> = Vec::new();
+        let mut pose = root.pose;
+        let mut turned = 0.0;
+        let mut g = gear;
+        for i in 0..MAX_ESCAPE_MOVES {
+            let curvature = if g == gear { out } else { -out };
+            let max_m = (EXIT_TURN_RAD - turned).max(0.0) / kappa;
+            if max_m < MIN_MOVE_M {
+                break;
+            }
+            let free = self.free_run(pose, g, curvature, max_m, clear, margin_m);
+            if g == gear {
+                // Exits along this arc, each a root.
+                for &t in EXIT_TURNS_RAD.iter() {
+                    let d = (t - turned) / kappa;
+                    if d < MIN_MOVE_M || d > free {
+                        continue;
+                    }
+                    let mut escape = segments.clone();
+                    escape.push(Segment {
+                        gear: g,
+                        curvature,
+                        length_m: d,
+                    });
+                    let tail = reversed(&escape);
+                    exits.push(Root {
+                        pose: drive(pose, g * d, curvature),
+                        cost: root.cost + segments_cost(&tail, 0.0, root.next_gear),
+                        next_gear: tail[0].gear,
+                        tail: tail.into_iter().chain(root.tail.iter().copied()).collect(),
+                    });
+                }
+                if free >= max_m - 1e-9 {
+                    break;
+                }
+            }
+            if free < MIN_MOVE_M {
+                if i == 0 {
+                    // No room this way first: start the other way.
+                    g = -g;
+                    continue;
+                }
+                break;
+            }
+            segments.push(Segment {
+                gear: g,
+                curvature,
+                length_m: free,
+            });
+            pose = drive(pose, g * free, curvature);
+            turned += free * kappa;
+            g = -g;
+        }
+        exits
+    }
+
+    /// The lifts from `root` in `gear`: an S towards the lane (an arc
+    /// turning the travel out by each of [`LIFT_TURNS_RAD`], the opposite arc
+    /// back to parallel), each a root whose tail is the S driven backwards.
+    pub fn lifts(&self, root: &Root, gear: f64, clear: &Clearance, margin_m: f64) -> Vec<Root> {
+        let kappa = 1.0 / self.radius_m;
+        let out = self.lane_side * root.pose.heading.cos().signum() * kappa;
+        LIFT_TURNS_RAD
+            .iter()
+            .filter_map(|&t| {
+                let d = t / kappa;
+                let escape = [
+                    Segment {
+                        gear,
+                        curvature: out,
+                        length_m: d,
+                    },
+                    Segment {
+                        gear,
+                        curvature: -out,
+                        length_m: d,
+                    },
+                ];
+                let end = clear.segments_clear(root.pose, &escape, margin_m)??;
+                let tail = reversed(&escape);
+                Some(Root {
+                    pose: end,
+                    cost: root.cost + segments_cost(&tail, 0.0, root.next_gear),
+                    next_gear: tail[0].gear,
+                    tail: tail.into_iter().chain(root.tail.iter().copied()).collect(),
+                })
+            })
+            .collect()
+    }
+
+    /// Roots of every kind: the parked poses and the exits of their escapes
+    /// (outwards in the gear of the plan's last move first: forward out of
+    /// the slot is reversing into it).
+    pub fn all_roots(&self, clear: &Clearance, margin_m: f64) -> Vec<Root> {
+        let parked = self.roots(clear, margin_m);
+        let mut all = parked.clone();
+        for gear in [1.0, -1.0] {
+            for r in &parked {
+                all.extend(self.escape(r, gear, clear, margin_m));
+                all.extend(self.lifts(r, gear, clear, margin_m));
+            }
+        }
+        all
+    }
+
+    /// The cheapest free join among the Reeds-Shepp words from `start` to
+    /// each of `roots`, checking at most `checks` of them (cheapest first):
+    /// the joined plan's segments and cost.
+    pub fn join(
+        &self,
+        start: Pose,
+        roots: &[Root],
+        clear: &Clearance,
+        margin_m: f64,
+        checks: usize,
+    ) -> Option<(Vec<Segment>, f64)> {
+        let mut candidates: Vec<(f64, usize, Vec<Segment>)> = Vec::new();
+        for (i, root) in roots.iter().enumerate() {
+            let words = reeds_shepp::words(start, root.pose, self.radius_m);
+            for w in words {
+                let cost = segments_cost(&w.segments, 0.0, root.next_gear) + root.cost;
+                candidates.push((cost, i, w.segments));
+            }
+            if root.cost < 1e-12 && (start.x - root.pose.x).hypot(start.y - root.pose.y) < 1e-9 {
+                candidates.push((0.0, i, Vec::new()));
+            }
+        }
+        candidates.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        candidates
+            .into_iter()
+            .take(checks)
+            .find(|(_, _, segs)| segs.is_empty() || clear.segments_clear(start, segs, margin_m).is_some())
+            .map(|(cost, i, segs)| {
+                let mut all = segs;
+                all.extend(roots[i].tail.iter().copied());
+                (all, cost)
+            })
+    }
+
+    /// A plan from the rear-axle pose `start` among the bodies of `clear`,
+    /// or `None` when neither a join nor the search finds one.
+    pub fn plan(&self, start: Pose, clear: &Clearance) -> Option<Plan> {
+        // A car already nearer a body than the margin plans with what it has.
+        let margin = self
+            .margin_m()
+            .min(clear.distance(start) - 0.005)
+            .max(MIN_PLAN_MARGIN_M);
+        let roots = self.all_roots(clear, margin);
+        if roots.is_empty() {
+            return None;
+        }
+        let found = self
+            .join(start, &roots, clear, margin, DIRECT_CHECKS)
+            .or_else(|| search::search(self, start, &roots, clear, margin));
+        let (segments, cost) = found?;
+        let path = Path::from_segments(start, &segments);
+        // The whole plan once more, as it will be driven.
+        clear.path_clear(&path, margin - 1e-6).then_some(Plan {
+            start,
+            segments,
+            cost,
+            path,
+        })
+    }
+}

@@ -1,0 +1,196 @@
+//! The planner's search for the poses no join reaches: a hybrid A* (after
+//! Dolgov, Thrun, Montemerlo & Diebel 2010) grown backwards from the roots
+//! (parked poses and exits) towards the car.
+//!
+//! Each node is a rear-axle pose with a checked way into the slot. It grows
+//! by arcs of [`STEP_M`] at the planning lock either way or straight, in
+//! either gear, each checked against the known bodies; a cell of
+//! [`CELL_M`] × [`CELL_M`] × [`CELL_RAD`] keeps the cheapest node that
+//! reached it. The cost is the planner's (metres plus
+//! [`CUSP_COST_M`](super::planner::CUSP_COST_M) a gear change), the
+//! heuristic the straight-line distance to the car. Every
+//! [`JOIN_EVERY`]-th node tries the Reeds-Shepp words from the car to it;
+//! the first free one ends the search. At most [`MAX_NODES`] nodes.
+
+use std::cmp::Ordering;
+use std::collections::{BinaryHeap, HashMap};
+
+use super::clearance::Clearance;
+use super::moves::Segment;
+use super::planner::{reversed, ManeuverPlanner, Root, CUSP_COST_M};
+use crate::vehicle::{wrap_angle, Pose};
+
+/// Length of one expansion, metres.
+pub const STEP_M: f64 = 0.6;
+/// Cell side in x and y, metres.
+pub const CELL_M: f64 = 0.3;
+/// Cell side in heading, radians (7.5°).
+pub const CELL_RAD: f64 = 7.5 * std::f64::consts::PI / 180.0;
+/// Most nodes expanded.
+pub const MAX_NODES: usize = 2500;
+/// Nodes between two join attempts.
+pub const JOIN_EVERY: usize = 3;
+/// Joins checked against the bodies at a node.
+pub const JOIN_CHECKS: usize = 3;
+/// Weight of the heuristic (above 1: greedier, faster, not optimal).
+pub const HEURISTIC_WEIGHT: f64 = 1.5;
+
+#[derive(Debug, Clone)]
+struct Node {
+    pose: Pose,
+    cost: f64,
+    /// Gear of the plan's segment from this pose on (0: none, a root
+    /// with no tail).
+    gear: f64,
+    parent: Option<usize>,
+    /// The segment from the parent to this node as the search drove it
+    /// (the plan drives it backwards).
+    step: Option<Segment>,
+    root: usize,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Open {
+    f: f64,
+    index: usize,
+}
+
+impl Eq for Open {}
+
+impl Ord for Open {
+    fn cmp(&self, other: &Self) -> Ordering {
+        // The least f first (BinaryHeap is a max-heap); ties by the older.
+        other
+            .f
+            .total_cmp(&self.f)
+            .then(other.index.cmp(&self.index))
+    }
+}
+
+impl PartialOrd for Open {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+fn cell(p: Pose) -> (i32, i32, i32) {
+    (
+        (p.x / CELL_M).floor() as i32,
+        (p.y / CELL_M).floor() as i32,
+        (wrap_angle(p.heading) / CELL_RAD).floor() as i32,
+    )
+}
+
+/// The plan's segments from a node to its root's parked pose.
+fn way_in(nodes: &[Node], roots: &[Root], mut i: usize) -> Vec<Segment> {
+    let mut out = Vec::new();
+    while let Some(step) = nodes[i].step {
+        out.extend(reversed(&[step]));
+        match nodes[i].parent {
+            Some(p) => i = p,
+            None => break,
+        }
+    }
+    out.extend(roots[nodes[i].root].tail.iter().copied());
+    out
+}
+
+/// A plan from `start` into one of `roots` through the search, with its
+/// cost; `None` when none is found within [`MAX_NODES`].
+pub fn search(
+    planner: &ManeuverPlanner,
+    start: Pose,
+    roots: &[Root],
+    clear: &Clearance,
+    margin_m: f64,
+) -> Option<(Vec<Segment>, f64)> {
+    let kappa = 1.0 / planner.radius_m;
+    let h = |p: Pose| HEURISTIC_WEIGHT * (p.x - start.x).hypot(p.y - start.y);
+    let mut nodes: Vec<Node> = Vec::new();
+    let mut open = BinaryHeap::new();
+    let mut best: HashMap<(i32, i32, i32), f64> = HashMap::new();
+    for (i, r) in roots.iter().enumerate() {
+        nodes.push(Node {
+            pose: r.pose,
+            cost: r.cost,
+            gear: r.next_gear,
+            parent: None,
+            step: None,
+            root: i,
+        });
+        open.push(Open {
+            f: r.cost + h(r.pose),
+            index: nodes.len() - 1,
+        });
+    }
+    let mut expanded = 0;
+    while let Some(Open { index, .. }) = open.pop() {
+        let node = nodes[index].clone();
+        let key = cell(node.pose);
+        if best.get(&key).is_some_and(|&c| c < node.cost - 1e-12) {
+            continue;
+        }
+        expanded += 1;
+        if expanded > MAX_NODES {
+            return None;
+        }
+        if expanded % JOIN_EVERY == 1 && node.parent.is_some() {
+            let here = Root {
+                pose: node.pose,
+                cost: node.cost,
+                tail: Vec::new(),
+                next_gear: node.gear,
+            };
+            let joined = planner.join(
+                start,
+                std::slice::from_ref(&here),
+                clear,
+                margin_m,
+                JOIN_CHECKS,
+            );
+            if let Some((mut segs, cost)) = joined {
+                segs.extend(way_in(&nodes, roots, index));
+                return Some((segs, cost));
+            }
+        }
+        for gear in [1.0, -1.0] {
+            for curvature in [kappa, 0.0, -kappa] {
+                let step = Segment {
+                    gear,
+                    curvature,
+                    length_m: STEP_M,
+                };
+                let Some(Some(pose)) = clear.segments_clear(node.pose, &[step], margin_m) else {
+                    continue;
+                };
+                // The plan drives this step backwards, in the other gear.
+                let plan_gear = -gear;
+                let cost = node.cost
+                    + STEP_M
+                    + if node.gear != 0.0 && node.gear != plan_gear {
+                        CUSP_COST_M
+                    } else {
+                        0.0
+                    };
+                let key = cell(pose);
+                if best.get(&key).is_some_and(|&c| c <= cost) {
+                    continue;
+                }
+                best.insert(key, cost);
+                nodes.push(Node {
+                    pose,
+                    cost,
+                    gear: plan_gear,
+                    parent: Some(index),
+                    step: Some(step),
+                    root: node.root,
+                });
+                open.push(Open {
+                    f: cost + h(pose),
+                    index: nodes.len() - 1,
+                });
+            }
+        }
+    }
+    None
+}
