@@ -10,6 +10,7 @@
 //! - `open`: obstacle-free generated scenes, the slot open to the road's end;
 //! - `bounded`: obstacle-free, a parked car behind and one ahead, rows split
 //!   into tight slots (L + 1.0 m to 1.4 L) and the rest (1.4 L to 2 L);
+//! - `tight`: as `bounded`, every slot tight;
 //! - `beyond`: obstacle-free bounded slots of exactly L + 0.5, 0.7 and 0.9 m;
 //! - `obstacles`: the generator's defaults (and with `PARKED=P` parked cars
 //!   with probability P);
@@ -188,6 +189,12 @@ fn main() {
             generator.parked_cars_probability = 1.0;
             vec![("bounded".into(), generator)]
         }
+        "tight" => {
+            generator.obstacle_count = [0, 0];
+            generator.parked_cars_probability = 1.0;
+            generator.bounded_slot_roomy_factor = 1.4;
+            vec![("tight bounded (L + 1.0 m to 1.4 L)".into(), generator)]
+        }
         "beyond" => [0.5, 0.7, 0.9]
             .iter()
             .map(|&extra| {
@@ -210,7 +217,7 @@ fn main() {
             g.parked_cars_probability = parked;
             vec![("held-out".into(), g)]
         }
-        other => panic!("unknown KIND {other}: open, bounded, beyond, obstacles or held-out"),
+        other => panic!("unknown KIND {other}: open, bounded, tight, beyond, obstacles or held-out"),
     };
     let mut rng = Pcg64Mcg::seed_from_u64(13);
     let random: Vec<VehicleSpec> = (0..sizes)

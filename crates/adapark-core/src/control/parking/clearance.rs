@@ -23,6 +23,37 @@ pub struct Clearance<'a> {
     axle_reach: f64,
 }
 
+/// True when the footprint of `vehicle` with its rear axle at `pose` keeps
+/// `margin_m` metres from every active body of `world` that `keep` accepts
+/// (given the index and the body): [`Clearance::pose_clear`] without
+/// gathering the bodies first, for one pose.
+pub fn pose_clear_in(
+    world: &World,
+    vehicle: &VehicleSpec,
+    keep: impl Fn(usize, &Body) -> bool,
+    pose: Pose,
+    margin_m: f64,
+) -> bool {
+    let half = [0.5 * vehicle.length_m, 0.5 * vehicle.width_m];
+    let (s, c) = pose.heading.sin_cos();
+    let off = vehicle.center_offset_m();
+    let center = [pose.x + off * c, pose.y + off * s];
+    let footprint = Cuboid::new(Vector::new(half[0], half[1]));
+    world.bodies.iter().enumerate().all(|(i, body)| {
+        if !body.active || !keep(i, body) {
+            return true;
+        }
+        if body.shape.box_distance_lower_bound(center, [c, s], half) >= margin_m {
+            return true;
+        }
+        let fp = PPose::new(Vector::new(center[0], center[1]), pose.heading);
+        query::distance(&fp, &footprint, &body.pose(), body.parry.as_ref())
+            .map(|d| d.distance)
+            .unwrap_or(0.0)
+            >= margin_m
+    })
+}
+
 /// The bounding box of `body` now: x min, y min, x max, y max, metres.
 pub fn body_box(body: &Body) -> [f64; 4] {
     match &body.shape {

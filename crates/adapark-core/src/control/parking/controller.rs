@@ -16,12 +16,13 @@
 //!   that cause ([`ManoeuvreFailure`]), never driving blind.
 
 use super::approach::Approach;
+use super::clearance::pose_clear_in;
 use super::goal::{aligned_in_slot, ManoeuvreFailure, ParkingCommand, ParkingGoal};
 use super::moves::{Path, Segment};
 use super::planner::{ManeuverPlanner, Plan};
 use super::supervisor::Supervisor;
 use super::tracker::{PathTracker, STEER_READY_RAD};
-use crate::vehicle::{wrap_angle, Pose, VehicleSpec};
+use crate::vehicle::{drive, wrap_angle, Pose, VehicleSpec};
 use crate::world::{ParkingSlot, Scenario, World};
 
 /// Slowest speed of a move before its stop, metres per second.
@@ -45,6 +46,15 @@ pub const ON_PLAN_RAD: f64 = 0.02;
 pub const MAX_CORRECTIONS: u32 = 2;
 /// Most plans in one episode.
 pub const MAX_PLANS: u32 = 12;
+/// Least clearance from a known body that the car's pose a moment ahead
+/// (see [`GUARD_TIME_S`]) may come to before the car stops and plans again
+/// from where it stands, metres.
+pub const GUARD_MARGIN_M: f64 = 0.01;
+/// How far ahead the guard looks, seconds of driving at the speed asked
+/// (at least [`GUARD_MIN_M`]).
+pub const GUARD_TIME_S: f64 = 0.15;
+/// Shortest look ahead of the guard, metres.
+pub const GUARD_MIN_M: f64 = 0.05;
 
 /// Which phase of the episode the parking controller is in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -304,6 +314,24 @@ impl ParkingController {
             } else {
                 0.0
             };
+            // Tracking error must not carry the car into a body: where the
+            // car will be a moment from now, at the wheels' present angle.
+            if speed > 0.0 {
+                let ahead = (speed * GUARD_TIME_S).max(GUARD_MIN_M);
+                let next = drive(pose, cmd.gear * ahead, steer_rad.tan() / v.wheelbase_m);
+                let known = &self.supervisor.known;
+                let safe = pose_clear_in(
+                    world,
+                    &v,
+                    |i, b| !b.moving && known.get(i).copied().unwrap_or(false),
+                    next,
+                    GUARD_MARGIN_M,
+                );
+                if !safe {
+                    self.plan(pose, world);
+                    return self.stop(steer_rad, cmd.bearing_rad);
+                }
+            }
             return ParkingCommand {
                 steer_rad: cmd.steer_rad,
                 speed_m_s: cmd.gear * speed,

@@ -49,6 +49,14 @@ pub const ROOT_STEP_M: f64 = 0.35;
 /// Parked poses [`ROOT_STEP_M`] apart from the goal; the rest of the slot
 /// has them [`FAR_ROOT_STEP_M`] apart.
 pub const MAX_ROOTS: usize = 5;
+/// Distance of the second row of parked poses from the first, away from
+/// the kerb, metres (less in a shallow slot).
+pub const SECOND_ROW_M: f64 = 0.25;
+/// Least gap between the body and the slot's outer side in the second row,
+/// metres.
+pub const SLOT_TOP_GAP_M: f64 = 0.08;
+/// Cost of each metre of the second row from the first, metres of driving.
+const ROW_COST: f64 = 2.0;
 /// Spacing of the parked poses beyond the first [`MAX_ROOTS`], metres.
 pub const FAR_ROOT_STEP_M: f64 = 1.0;
 /// Turns of the lifts from a parked pose: an S towards the lane in the
@@ -149,6 +157,7 @@ pub struct ManeuverPlanner {
     /// +1 when the lane lies towards +y of the slot, −1 towards −y.
     pub lane_side: f64,
     length_m: f64,
+    width_m: f64,
     kerb_gap_m: f64,
 }
 
@@ -163,6 +172,7 @@ impl ManeuverPlanner {
             radius_m: vehicle.min_turn_radius_m() / PLAN_LOCK,
             lane_side: if lane_y_m >= slot.kerb_y_m { 1.0 } else { -1.0 },
             length_m: vehicle.length_m,
+            width_m: vehicle.width_m,
             kerb_gap_m,
         }
     }
@@ -187,26 +197,35 @@ impl ManeuverPlanner {
         let end = super::goal::END_GAP_M.min(0.5 * spare);
         let nearest = self.slot.x_min_m + end + 0.5 * self.length_m;
         let room = (g.center_x - nearest).max(0.0);
-        let back = g.heading.cos().signum();
         let near = (0..MAX_ROOTS).map(|k| k as f64 * ROOT_STEP_M);
-        let far = (1..).map(|k| (MAX_ROOTS - 1) as f64 * ROOT_STEP_M + k as f64 * FAR_ROOT_STEP_M);
-        near.chain(far)
+        let far =
+            (1..).map(|k| (MAX_ROOTS - 1) as f64 * ROOT_STEP_M + k as f64 * FAR_ROOT_STEP_M);
+        let stations: Vec<f64> = near
+            .chain(far)
             .take_while(|d| *d <= room + 1e-9 || *d == 0.0)
-            .map(|d| Root {
-                pose: Pose {
-                    x: g.axle_x - d,
-                    y: g.center_y,
-                    heading: g.heading,
-                },
-                cost: d,
-                tail: Vec::new(),
-                next_gear: 0.0,
+            .collect();
+        // A second row farther from the kerb, where the slot is deep enough:
+        // turning out of the slot swings the rear corner towards the kerb.
+        let top = self.slot.depth_m - (g.center_y - self.slot.kerb_y_m) - 0.5 * self.width_m;
+        let mut rows = vec![0.0];
+        let lift = (top - SLOT_TOP_GAP_M).min(SECOND_ROW_M);
+        if lift > 0.02 {
+            rows.push(lift * self.lane_side);
+        }
+        rows.iter()
+            .flat_map(|&dy| {
+                stations.iter().map(move |&d| Root {
+                    pose: Pose {
+                        x: g.axle_x - d,
+                        y: g.center_y + dy,
+                        heading: g.heading,
+                    },
+                    cost: d + ROW_COST * dy.abs(),
+                    tail: Vec::new(),
+                    next_gear: 0.0,
+                })
             })
             .filter(|r| clear.pose_clear(r.pose, margin_m))
-            .map(|r| {
-                let _ = back;
-                r
-            })
             .collect()
     }
 
@@ -256,6 +275,7 @@ impl ManeuverPlanner {
                 break;
             }
             let free = self.free_run(pose, g, curvature, max_m, clear, margin_m);
+            if std::env::var("ESC").is_ok() { eprintln!("    esc i{i} g{g} k{curvature:.3} turned {turned:.3} max {max_m:.2} free {free:.2} pose {pose:?}"); }
             if g == gear {
                 // Exits along this arc, each a root.
                 for &t in EXIT_TURNS_RAD.iter() {
