@@ -35,12 +35,12 @@ pub const STOP_DISTANCE_M: f64 = 0.03;
 /// Pursuit distance of the bearing given to the avoidance controller, as a
 /// multiple of the smallest turning radius.
 pub const LOOKAHEAD_FACTOR: f64 = 0.3;
-/// Distance from a move's planned end within which the car keeps the plan
-/// at a stop, metres.
-pub const ON_PLAN_M: f64 = 0.03;
-/// Heading error from a move's planned end within which the car keeps the
-/// plan at a stop, radians (about 1°).
-pub const ON_PLAN_RAD: f64 = 0.02;
+/// Share of the planning margin the rest of a plan must keep when it is
+/// driven from where the car stopped.
+pub const REANCHOR_MARGIN_SHARE: f64 = 0.5;
+/// Shortest arc left after the heading error at a stop is taken up,
+/// metres.
+pub const MIN_ARC_M: f64 = 0.02;
 /// Most plans made again after the whole plan was driven and the car is not
 /// parked.
 pub const MAX_CORRECTIONS: u32 = 2;
@@ -160,8 +160,9 @@ impl ParkingController {
 
     /// Plans from `pose` among the bodies the plan knows; a failure ends
     /// the manoeuvre.
-    fn plan(&mut self, pose: Pose, world: &World) {
+    fn plan(&mut self, pose: Pose, world: &World, why: &str) {
         self.plans += 1;
+        if std::env::var("PDEBUG").is_ok() { eprintln!("plan {} at {pose:?}: {why}", self.plans); }
         let plan = if self.plans > MAX_PLANS {
             None
         } else {
@@ -180,9 +181,10 @@ impl ParkingController {
         }
     }
 
-    /// At a stop with the rear axle at `pose` and moves `next..` left: keep
-    /// the plan when the car is on it, else drive the same moves from here
-    /// when they clear the known bodies, else plan again.
+    /// At a stop with the rear axle at `pose` and moves `next..` left: the
+    /// same moves driven from where the car stands, the last arc's length
+    /// changed to take up the heading error, when they clear the known
+    /// bodies and end parked; else a new plan.
     fn at_stop(&mut self, pose: Pose, world: &World) {
         let Some(t) = self.tracker.as_ref() else {
             return;
@@ -195,23 +197,31 @@ impl ParkingController {
         else {
             return;
         };
-        let rest: Vec<Segment> = self.moves.iter().skip(next).flatten().copied().collect();
+        let mut rest: Vec<Segment> = self.moves.iter().skip(next).flatten().copied().collect();
         if rest.is_empty() {
             return;
         }
-        let on_plan = (end.x - pose.x).hypot(end.y - pose.y) <= ON_PLAN_M
-            && wrap_angle(end.heading - pose.heading).abs() <= ON_PLAN_RAD;
-        if on_plan {
-            return;
+        let error = wrap_angle(end.heading - pose.heading);
+        if let Some(arc) = rest.iter_mut().rev().find(|s| s.curvature != 0.0) {
+            let longer = error / (arc.gear * arc.curvature);
+            if arc.length_m + longer > MIN_ARC_M {
+                arc.length_m += longer;
+            }
         }
         let clear = self.supervisor.clearance(world, &self.vehicle);
-        let margin = self.planner.margin_m().min(clear.distance(pose) - 0.005);
+        // Driven from where the car stands, the rest only needs room for
+        // the tracking error still to come.
+        let margin = (REANCHOR_MARGIN_SHARE * self.planner.margin_m())
+            .min(clear.distance(pose) - 0.005);
         let path = Path::from_segments(pose, &rest);
-        if margin > 0.0 && clear.path_clear(&path, margin) && path.end().is_some_and(|e| self.aligned(e)) {
+        if margin > 0.0
+            && clear.path_clear(&path, margin)
+            && path.end().is_some_and(|e| self.aligned(e))
+        {
             self.moves = by_move(&rest);
             self.tracker = Some(PathTracker::new(path));
         } else {
-            self.plan(pose, world);
+            self.plan(pose, world, "1");
         }
     }
 
@@ -221,7 +231,7 @@ impl ParkingController {
         self.phase = Phase::Manoeuvre;
         self.supervisor.measure_slot(world, &self.slot);
         self.supervisor.learn(world, seen);
-        self.plan(pose, world);
+        self.plan(pose, world, "2");
     }
 
     fn stop(&self, steer_rad: f64, bearing: f64) -> ParkingCommand {
@@ -261,7 +271,7 @@ impl ParkingController {
                 margin > 0.0 && clear.samples_clear(t.remaining_samples(), margin)
             });
             if !free {
-                self.plan(pose, world);
+                self.plan(pose, world, "3");
             }
         }
         if self.failure.is_some() {
@@ -328,7 +338,7 @@ impl ParkingController {
                     GUARD_MARGIN_M,
                 );
                 if !safe {
-                    self.plan(pose, world);
+                    self.plan(pose, world, "4");
                     return self.stop(steer_rad, cmd.bearing_rad);
                 }
             }
@@ -352,7 +362,7 @@ impl ParkingController {
         }
         if self.corrections < MAX_CORRECTIONS {
             self.corrections += 1;
-            self.plan(pose, world);
+            self.plan(pose, world, "5");
             return self.stop(steer_rad, 0.0);
         }
         self.failure = Some(ManoeuvreFailure::Stalled);

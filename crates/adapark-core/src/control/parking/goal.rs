@@ -10,7 +10,7 @@ pub const KERB_GAP_M: f64 = 0.3;
 /// Gap left at the far end of the slot, metres (less in a short slot).
 pub const END_GAP_M: f64 = 0.4;
 /// Heading tolerance of the controller's own alignment test, radians.
-pub const ALIGN_TOLERANCE_RAD: f64 = 0.05;
+pub const ALIGN_TOLERANCE_RAD: f64 = 0.07;
 /// Least margin between the footprint and the slot's sides in the
 /// controller's own alignment test, metres: a pose passes only when every
 /// corner of the body lies at least this far inside the slot rectangle.

@@ -15,7 +15,7 @@ pub const TRACK_PREVIEW_S: f64 = 0.35;
 pub const STEER_WINDOW_M: f64 = 0.4;
 /// Largest steering error at a move's start that the car waits out at a
 /// standstill, radians.
-pub const STEER_READY_RAD: f64 = 0.1;
+pub const STEER_READY_RAD: f64 = 0.02;
 
 /// What the tracker asks for this tick.
 #[derive(Debug, Clone, Copy, PartialEq)]
