@@ -187,6 +187,25 @@ impl ManeuverPlanner {
             .max(MIN_PLAN_MARGIN_M)
     }
 
+    /// True when the body centre of a car whose rear axle is at `pose` is
+    /// inside the slot: where the search takes short steps on a fine grid.
+    pub fn near_slot(&self, pose: Pose) -> bool {
+        let (s, c) = pose.heading.sin_cos();
+        let off = self.goal.center_x - self.goal.axle_x;
+        let off = off.abs();
+        let (x, y) = (pose.x + off * c, pose.y + off * s);
+        let top = self.slot.kerb_y_m + self.slot.depth_m;
+        let (y0, y1) = if self.lane_side > 0.0 {
+            (self.slot.kerb_y_m, top)
+        } else {
+            (self.slot.kerb_y_m - self.slot.depth_m, self.slot.kerb_y_m)
+        };
+        x >= self.slot.x_min_m
+            && x <= self.slot.x_max_m
+            && y >= y0
+            && y <= y1
+    }
+
     /// The parked poses: the goal, then poses [`ROOT_STEP_M`] apart towards
     /// the slot's other end (after [`MAX_ROOTS`] of them, [`FAR_ROOT_STEP_M`]
     /// apart) while the body stays inside it, each that clears the bodies by

@@ -26,6 +26,13 @@ pub const STEP_M: f64 = 0.6;
 pub const CELL_M: f64 = 0.3;
 /// Cell side in heading, radians (7.5°).
 pub const CELL_RAD: f64 = 7.5 * std::f64::consts::PI / 180.0;
+/// Length of one expansion near the slot (see [`ManeuverPlanner::near_slot`]),
+/// metres.
+pub const SLOT_STEP_M: f64 = 0.2;
+/// Cell side in x and y near the slot, metres.
+pub const SLOT_CELL_M: f64 = 0.08;
+/// Cell side in heading near the slot, radians (2.5°).
+pub const SLOT_CELL_RAD: f64 = 2.5 * std::f64::consts::PI / 180.0;
 /// Most nodes expanded.
 pub const MAX_NODES: usize = 2500;
 /// Nodes between two join attempts.
@@ -73,11 +80,19 @@ impl PartialOrd for Open {
     }
 }
 
-fn cell(p: Pose) -> (i32, i32, i32) {
+/// The cell of `p`, the fine one near the slot (the fourth index tells
+/// the two grids apart).
+fn cell(p: Pose, near: bool) -> (i32, i32, i32, bool) {
+    let (m, r) = if near {
+        (SLOT_CELL_M, SLOT_CELL_RAD)
+    } else {
+        (CELL_M, CELL_RAD)
+    };
     (
-        (p.x / CELL_M).floor() as i32,
-        (p.y / CELL_M).floor() as i32,
-        (wrap_angle(p.heading) / CELL_RAD).floor() as i32,
+        (p.x / m).floor() as i32,
+        (p.y / m).floor() as i32,
+        (wrap_angle(p.heading) / r).floor() as i32,
+        near,
     )
 }
 
@@ -108,7 +123,7 @@ pub fn search(
     let h = |p: Pose| HEURISTIC_WEIGHT * (p.x - start.x).hypot(p.y - start.y);
     let mut nodes: Vec<Node> = Vec::new();
     let mut open = BinaryHeap::new();
-    let mut best: HashMap<(i32, i32, i32), f64> = HashMap::new();
+    let mut best: HashMap<(i32, i32, i32, bool), f64> = HashMap::new();
     for (i, r) in roots.iter().enumerate() {
         nodes.push(Node {
             pose: r.pose,
@@ -126,7 +141,8 @@ pub fn search(
     let mut expanded = 0;
     while let Some(Open { index, .. }) = open.pop() {
         let node = nodes[index].clone();
-        let key = cell(node.pose);
+        let near = planner.near_slot(node.pose);
+        let key = cell(node.pose, near);
         if best.get(&key).is_some_and(|&c| c < node.cost - 1e-12) {
             continue;
         }
@@ -153,12 +169,13 @@ pub fn search(
                 return Some((segs, cost));
             }
         }
+        let step_m = if near { SLOT_STEP_M } else { STEP_M };
         for gear in [1.0, -1.0] {
             for curvature in [kappa, 0.0, -kappa] {
                 let step = Segment {
                     gear,
                     curvature,
-                    length_m: STEP_M,
+                    length_m: step_m,
                 };
                 let Some(Some(pose)) = clear.segments_clear(node.pose, &[step], margin_m) else {
                     continue;
@@ -166,13 +183,13 @@ pub fn search(
                 // The plan drives this step backwards, in the other gear.
                 let plan_gear = -gear;
                 let cost = node.cost
-                    + STEP_M
+                    + step_m
                     + if node.gear != 0.0 && node.gear != plan_gear {
                         CUSP_COST_M
                     } else {
                         0.0
                     };
-                let key = cell(pose);
+                let key = cell(pose, planner.near_slot(pose));
                 if best.get(&key).is_some_and(|&c| c <= cost) {
                     continue;
                 }
