@@ -183,7 +183,7 @@ impl ManeuverPlanner {
     /// as the car turns out).
     pub fn margin_m(&self) -> f64 {
         PLAN_MARGIN_M
-            .min(0.4 * self.kerb_gap_m)
+            .min(0.2 * self.kerb_gap_m)
             .max(MIN_PLAN_MARGIN_M)
     }
 
