@@ -160,9 +160,8 @@ impl ParkingController {
 
     /// Plans from `pose` among the bodies the plan knows; a failure ends
     /// the manoeuvre.
-    fn plan(&mut self, pose: Pose, world: &World, why: &str) {
+    fn plan(&mut self, pose: Pose, world: &World) {
         self.plans += 1;
-        if std::env::var("PDEBUG").is_ok() { eprintln!("plan {} at {pose:?}: {why}", self.plans); }
         let plan = if self.plans > MAX_PLANS {
             None
         } else {
@@ -221,7 +220,7 @@ impl ParkingController {
             self.moves = by_move(&rest);
             self.tracker = Some(PathTracker::new(path));
         } else {
-            self.plan(pose, world, "1");
+            self.plan(pose, world);
         }
     }
 
@@ -231,7 +230,7 @@ impl ParkingController {
         self.phase = Phase::Manoeuvre;
         self.supervisor.measure_slot(world, &self.slot);
         self.supervisor.learn(world, seen);
-        self.plan(pose, world, "2");
+        self.plan(pose, world);
     }
 
     fn stop(&self, steer_rad: f64, bearing: f64) -> ParkingCommand {
@@ -271,7 +270,7 @@ impl ParkingController {
                 margin > 0.0 && clear.samples_clear(t.remaining_samples(), margin)
             });
             if !free {
-                self.plan(pose, world, "3");
+                self.plan(pose, world);
             }
         }
         if self.failure.is_some() {
@@ -338,7 +337,7 @@ impl ParkingController {
                     GUARD_MARGIN_M,
                 );
                 if !safe {
-                    self.plan(pose, world, "4");
+                    self.plan(pose, world);
                     return self.stop(steer_rad, cmd.bearing_rad);
                 }
             }
@@ -362,7 +361,7 @@ impl ParkingController {
         }
         if self.corrections < MAX_CORRECTIONS {
             self.corrections += 1;
-            self.plan(pose, world, "5");
+            self.plan(pose, world);
             return self.stop(steer_rad, 0.0);
         }
         self.failure = Some(ManoeuvreFailure::Stalled);

@@ -79,10 +79,15 @@ pub const EXIT_TURNS_RAD: [f64; 5] = [
     37.5 * std::f64::consts::PI / 180.0,
     45.0 * std::f64::consts::PI / 180.0,
 ];
+/// Straights between an exit and the counter-arc that turns the car back
+/// parallel to the lane, metres.
+pub const OUT_STRAIGHTS_M: [f64; 3] = [0.0, 1.0, 2.5];
 /// Shortest move of an escape, metres.
 pub const MIN_MOVE_M: f64 = 0.05;
 /// Joins checked against the bodies before the search starts.
-pub const DIRECT_CHECKS: usize = 40;
+pub const DIRECT_CHECKS: usize = 250;
+/// Cheapest Reeds-Shepp words of each root that are candidates.
+pub const WORDS_PER_ROOT: usize = 3;
 /// Step of the free-run check along an arc, metres.
 const RUN_STEP_M: f64 = 0.1;
 
@@ -294,9 +299,10 @@ impl ManeuverPlanner {
                 break;
             }
             let free = self.free_run(pose, g, curvature, max_m, clear, margin_m);
-            if std::env::var("ESC").is_ok() { eprintln!("    esc i{i} g{g} k{curvature:.3} turned {turned:.3} max {max_m:.2} free {free:.2} pose {pose:?}"); }
             if g == gear {
-                // Exits along this arc, each a root.
+                // Exits along this arc, each a root, and from each the
+                // way on out to parallel with the lane: a straight and the
+                // counter-arc (driven backwards: the classic reverse entry).
                 for &t in EXIT_TURNS_RAD.iter() {
                     let d = (t - turned) / kappa;
                     if d < MIN_MOVE_M || d > free {
@@ -308,13 +314,27 @@ impl ManeuverPlanner {
                         curvature,
                         length_m: d,
                     });
-                    let tail = reversed(&escape);
-                    exits.push(Root {
-                        pose: drive(pose, g * d, curvature),
-                        cost: root.cost + segments_cost(&tail, 0.0, root.next_gear),
-                        next_gear: tail[0].gear,
-                        tail: tail.into_iter().chain(root.tail.iter().copied()).collect(),
-                    });
+                    let exit = drive(pose, g * d, curvature);
+                    exits.push(self.root_from(root, exit, &escape));
+                    for &straight in OUT_STRAIGHTS_M.iter() {
+                        let out_way = [
+                            Segment {
+                                gear: g,
+                                curvature: 0.0,
+                                length_m: straight,
+                            },
+                            Segment {
+                                gear: g,
+                                curvature: -curvature,
+                                length_m: t / kappa,
+                            },
+                        ];
+                        if let Some(Some(end)) = clear.segments_clear(exit, &out_way, margin_m) {
+                            let mut all = escape.clone();
+                            all.extend(out_way);
+                            exits.push(self.root_from(root, end, &all));
+                        }
+                    }
                 }
                 if free >= max_m - 1e-9 {
                     break;
@@ -338,6 +358,18 @@ impl ManeuverPlanner {
             g = -g;
         }
         exits
+    }
+
+    /// The root at `pose` reached from `root` by `escape` (driven outwards):
+    /// its tail is the escape driven backwards, then `root`'s.
+    fn root_from(&self, root: &Root, pose: Pose, escape: &[Segment]) -> Root {
+        let tail = reversed(escape);
+        Root {
+            pose,
+            cost: root.cost + segments_cost(&tail, 0.0, root.next_gear),
+            next_gear: tail[0].gear,
+            tail: tail.into_iter().chain(root.tail.iter().copied()).collect(),
+        }
     }
 
     /// The lifts from `root` in `gear`: an S towards the lane (an arc
@@ -402,14 +434,21 @@ impl ManeuverPlanner {
     ) -> Option<(Vec<Segment>, f64)> {
         let mut candidates: Vec<(f64, usize, Vec<Segment>)> = Vec::new();
         for (i, root) in roots.iter().enumerate() {
-            let words = reeds_shepp::words(start, root.pose, self.radius_m);
-            for w in words {
-                let cost = segments_cost(&w.segments, 0.0, root.next_gear) + root.cost;
-                candidates.push((cost, i, w.segments));
-            }
+            let mut words: Vec<(f64, usize, Vec<Segment>)> =
+                reeds_shepp::words(start, root.pose, self.radius_m)
+                    .into_iter()
+                    .map(|w| {
+                        let cost = segments_cost(&w.segments, 0.0, root.next_gear) + root.cost;
+                        (cost, i, w.segments)
+                    })
+                    .collect();
             if root.cost < 1e-12 && (start.x - root.pose.x).hypot(start.y - root.pose.y) < 1e-9 {
-                candidates.push((0.0, i, Vec::new()));
+                words.push((0.0, i, Vec::new()));
             }
+            // The cheapest few of each root, so that no one root's words
+            // crowd out the others.
+            words.sort_by(|a, b| a.0.total_cmp(&b.0));
+            candidates.extend(words.into_iter().take(WORDS_PER_ROOT));
         }
         candidates.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         candidates
