@@ -202,7 +202,7 @@ fn main() {
                     obstacle_count: [0, 0],
                     parked_cars_probability: 1.0,
                     bounded_slot_tight_m: extra,
-                    bounded_slot_roomy_factor: 0.0,
+                    bounded_slot_roomy_factor: 1.0,
                     ..GeneratorConfig::default()
                 };
                 (format!("L + {extra} m"), g)
@@ -217,7 +217,9 @@ fn main() {
             g.parked_cars_probability = parked;
             vec![("held-out".into(), g)]
         }
-        other => panic!("unknown KIND {other}: open, bounded, tight, beyond, obstacles or held-out"),
+        other => {
+            panic!("unknown KIND {other}: open, bounded, tight, beyond, obstacles or held-out")
+        }
     };
     let mut rng = Pcg64Mcg::seed_from_u64(13);
     let random: Vec<VehicleSpec> = (0..sizes)

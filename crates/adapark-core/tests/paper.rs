@@ -50,10 +50,8 @@ fn static_crashes_the_range_rover_where_adaptive_parks_it() {
 fn adaptive_takes_the_range_rover_through_the_narrow_passage() {
     // Paper Fig. 9: the adaptive planner parks the large car beyond the
     // passage. The paper's failing baseline there is a repulsive potential
-    // field, which this project does not model; of our planners the one
-    // with the i20's memberships does not finish (it reaches the slot
-    // misaligned and runs out of corrections), while the one with the
-    // car's own memberships and fixed factors parks as well.
+    // field, which this project does not model; the static and
+    // dimension-aware planners take it through as well.
     let ep = common::run(
         "paper-narrow",
         "range-rover",
@@ -62,8 +60,30 @@ fn adaptive_takes_the_range_rover_through_the_narrow_passage() {
     );
     assert_eq!(ep.outcome, Outcome::Parked, "{:?}", ep.metrics);
     assert!(ep.metrics.min_clearance_m > 0.0);
-    let ep = common::run("paper-narrow", "range-rover", PlannerVariant::Static, false);
-    assert_ne!(ep.outcome, Outcome::Parked, "{:?}", ep.metrics);
+    assert!(
+        ep.metrics.avoiding_ticks > 0,
+        "the passage is the approach's"
+    );
+}
+
+#[test]
+fn forward_every_planner_parks_the_i20_and_the_adaptive_planner_the_range_rover() {
+    // Paper Figs. 5(a), 6 and 7 in the paper's direction. Fig. 5(b), the
+    // static planner's Range Rover colliding forward, is not reproduced:
+    // its approach passes the road works (docs/parking.md).
+    for variant in ALL {
+        let ep = common::run("paper-static", "i20", variant, false);
+        assert_eq!(ep.outcome, Outcome::Parked, "{variant:?}: {:?}", ep.metrics);
+    }
+    let ep = common::run(
+        "paper-static",
+        "range-rover",
+        PlannerVariant::Adaptive,
+        false,
+    );
+    assert_eq!(ep.outcome, Outcome::Parked, "{:?}", ep.metrics);
+    assert!(ep.metrics.avoiding_ticks > 0);
+    assert!(ep.metrics.gear_changes <= 6, "{:?}", ep.metrics);
 }
 
 #[test]

@@ -142,10 +142,12 @@ impl PlannerConfig {
         match self.parking.as_deref() {
             None | Some("planned") => {}
             Some("reactive") => {
-                return Err("planner.parking: the reactive parking controller was removed in \
+                return Err(
+                    "planner.parking: the reactive parking controller was removed in \
                      v0.2.0 (the planned manoeuvre is the only one; check out v0.1.0 to \
                      reproduce results measured with it)"
-                    .into())
+                        .into(),
+                )
             }
             Some(other) => {
                 return Err(format!(

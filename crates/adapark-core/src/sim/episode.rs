@@ -572,7 +572,11 @@ impl Episode {
         let body = &self.world.bodies[i];
         match body.obstacle {
             Some(_) if body.moving => "moving_obstacle",
-            Some(k) if self.world.scenario.obstacles[k].name.starts_with("parked car") => {
+            Some(k)
+                if self.world.scenario.obstacles[k]
+                    .name
+                    .starts_with("parked car") =>
+            {
                 "parked_car"
             }
             Some(_) => "obstacle",

@@ -36,7 +36,11 @@ impl Approach {
         Approach {
             lane_y_m: scenario.lane_y_m,
             lookahead_m: APPROACH_LOOKAHEAD_FACTOR * vehicle.min_turn_radius_m(),
-            direction: if slot_x >= scenario.start.x_m { 1.0 } else { -1.0 },
+            direction: if slot_x >= scenario.start.x_m {
+                1.0
+            } else {
+                -1.0
+            },
             gear: if reverse { -1.0 } else { 1.0 },
             wheelbase_m: vehicle.wheelbase_m,
             max_steer_rad: vehicle.max_steer_rad,

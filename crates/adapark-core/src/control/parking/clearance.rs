@@ -64,7 +64,14 @@ pub fn body_box(body: &Body) -> [f64; 4] {
                 f64::NEG_INFINITY,
                 f64::NEG_INFINITY,
             ],
-            |a, v| [a[0].min(v[0]), a[1].min(v[1]), a[2].max(v[0]), a[3].max(v[1])],
+            |a, v| {
+                [
+                    a[0].min(v[0]),
+                    a[1].min(v[1]),
+                    a[2].max(v[0]),
+                    a[3].max(v[1]),
+                ]
+            },
         ),
         ConvexShape::Circle { center, radius } => [
             center[0] - radius,
@@ -391,4 +398,3 @@ impl<'a> Clearance<'a> {
         self.samples_clear(path.samples(), margin_m)
     }
 }
-

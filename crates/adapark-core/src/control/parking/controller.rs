@@ -46,6 +46,11 @@ pub const MIN_ARC_M: f64 = 0.02;
 pub const MAX_CORRECTIONS: u32 = 2;
 /// Most plans in one episode.
 pub const MAX_PLANS: u32 = 12;
+/// Plans tried at the hand-over, one every [`HANDOVER_RETRY_TICKS`] while
+/// the approach goes on, before the episode ends with no plan.
+pub const HANDOVER_TRIES: u32 = 4;
+/// Ticks between two tries at the hand-over.
+pub const HANDOVER_RETRY_TICKS: u32 = 10;
 /// Least clearance from a known body that the car's pose a moment ahead
 /// (see [`GUARD_TIME_S`]) may come to before the car stops and plans again
 /// from where it stands, metres.
@@ -102,6 +107,8 @@ pub struct ParkingController {
     corrections: u32,
     stopped: bool,
     lookahead_m: f64,
+    /// Ticks to the next try at the hand-over.
+    wait: u32,
 }
 
 /// Segments grouped into moves (runs of one gear), leaving out those
@@ -137,6 +144,7 @@ impl ParkingController {
             corrections: 0,
             stopped: true,
             lookahead_m: LOOKAHEAD_FACTOR * vehicle.min_turn_radius_m(),
+            wait: 0,
         }
     }
 
@@ -210,8 +218,8 @@ impl ParkingController {
         let clear = self.supervisor.clearance(world, &self.vehicle);
         // Driven from where the car stands, the rest only needs room for
         // the tracking error still to come.
-        let margin = (REANCHOR_MARGIN_SHARE * self.planner.margin_m())
-            .min(clear.distance(pose) - 0.005);
+        let margin =
+            (REANCHOR_MARGIN_SHARE * self.planner.margin_m()).min(clear.distance(pose) - 0.005);
         let path = Path::from_segments(pose, &rest);
         if margin > 0.0
             && clear.path_clear(&path, margin)
@@ -231,6 +239,35 @@ impl ParkingController {
         self.supervisor.measure_slot(world, &self.slot);
         self.supervisor.learn(world, seen);
         self.plan(pose, world);
+    }
+
+    /// The approach's command inside the goal threshold before a plan
+    /// exists (Algorithm 1 leaves the car to the parking controller there):
+    /// a stop, and the end of the episode with no plan, when the car would
+    /// come within [`GUARD_MARGIN_M`] of a body it knows.
+    fn approach_guarded(&mut self, pose: Pose, world: &World, steer_rad: f64) -> ParkingCommand {
+        let cmd = self.approach.command(pose);
+        let v = &self.vehicle;
+        let ahead = (cmd.speed_m_s.abs() * GUARD_TIME_S).max(GUARD_MIN_M);
+        let next = drive(
+            pose,
+            self.approach.gear * ahead,
+            steer_rad.tan() / v.wheelbase_m,
+        );
+        let known = &self.supervisor.known;
+        if pose_clear_in(
+            world,
+            v,
+            |i, b| !b.moving && known.get(i).copied().unwrap_or(false),
+            next,
+            GUARD_MARGIN_M,
+        ) {
+            cmd
+        } else {
+            self.failure = Some(ManoeuvreFailure::NoPlan);
+            self.phase = Phase::Manoeuvre;
+            self.stop(steer_rad, cmd.target_bearing_rad)
+        }
     }
 
     fn stop(&self, steer_rad: f64, bearing: f64) -> ParkingCommand {
@@ -261,14 +298,27 @@ impl ParkingController {
             if goal_distance_m > goal_threshold_m {
                 return self.approach.command(pose);
             }
+            // The slot is offered once a plan into it exists: until then
+            // the approach goes on, trying again every HANDOVER_RETRY_TICKS.
+            if self.wait > 0 {
+                self.wait -= 1;
+                return self.approach_guarded(pose, world, steer_rad);
+            }
             self.hand_over(pose, world, seen);
+            if self.failure == Some(ManoeuvreFailure::NoPlan) && self.plans < HANDOVER_TRIES {
+                self.failure = None;
+                self.phase = Phase::Approach;
+                self.wait = HANDOVER_RETRY_TICKS;
+                return self.approach_guarded(pose, world, steer_rad);
+            }
         } else if self.failure.is_none() && self.supervisor.learn(world, seen) {
             // A body the plan did not know: does the rest still clear it?
             let clear = self.supervisor.clearance(world, &self.vehicle);
             let margin = self.planner.margin_m().min(clear.distance(pose) - 0.005);
-            let free = self.tracker.as_ref().is_none_or(|t| {
-                margin > 0.0 && clear.samples_clear(t.remaining_samples(), margin)
-            });
+            let free = self
+                .tracker
+                .as_ref()
+                .is_none_or(|t| margin > 0.0 && clear.samples_clear(t.remaining_samples(), margin));
             if !free {
                 self.plan(pose, world);
             }
@@ -281,10 +331,7 @@ impl ParkingController {
         let Some(tracker) = self.tracker.as_mut() else {
             return self.stop(steer_rad, 0.0);
         };
-        if self
-            .supervisor
-            .moving_in_the_way(world, seen, &v, tracker)
-        {
+        if self.supervisor.moving_in_the_way(world, seen, &v, tracker) {
             self.supervisor.waited += 1;
             if self.supervisor.waited > super::supervisor::MAX_WAIT_TICKS {
                 self.failure = Some(ManoeuvreFailure::Blocked);

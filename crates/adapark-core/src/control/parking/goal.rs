@@ -156,7 +156,8 @@ mod tests {
             let v = crate::vehicle::preset(name).unwrap();
             let g = ParkingGoal::new(&sc, &v, false);
             let half = [0.5 * v.length_m, 0.5 * v.width_m];
-            let aligned = |p: Pose| aligned_in_slot(p, g.heading, &sc.slot, v.center_offset_m(), half);
+            let aligned =
+                |p: Pose| aligned_in_slot(p, g.heading, &sc.slot, v.center_offset_m(), half);
             let at = |dy: f64, heading: f64| Pose {
                 x: g.axle_x,
                 y: g.center_y + dy,

@@ -195,9 +195,9 @@ impl Path {
 }
 #[cfg(test)]
 mod tests {
-    use crate::vehicle::wrap_angle;
     use super::*;
     use crate::vehicle::advance;
+    use crate::vehicle::wrap_angle;
 
     #[test]
     fn samples_follow_the_segments_and_moves_split_at_gear_changes() {

@@ -205,10 +205,7 @@ impl ManeuverPlanner {
         } else {
             (self.slot.kerb_y_m - self.slot.depth_m, self.slot.kerb_y_m)
         };
-        x >= self.slot.x_min_m
-            && x <= self.slot.x_max_m
-            && y >= y0
-            && y <= y1
+        x >= self.slot.x_min_m && x <= self.slot.x_max_m && y >= y0 && y <= y1
     }
 
     /// The parked poses: the goal, then poses [`ROOT_STEP_M`] apart towards
@@ -222,8 +219,7 @@ impl ManeuverPlanner {
         let nearest = self.slot.x_min_m + end + 0.5 * self.length_m;
         let room = (g.center_x - nearest).max(0.0);
         let near = (0..MAX_ROOTS).map(|k| k as f64 * ROOT_STEP_M);
-        let far =
-            (1..).map(|k| (MAX_ROOTS - 1) as f64 * ROOT_STEP_M + k as f64 * FAR_ROOT_STEP_M);
+        let far = (1..).map(|k| (MAX_ROOTS - 1) as f64 * ROOT_STEP_M + k as f64 * FAR_ROOT_STEP_M);
         let stations: Vec<f64> = near
             .chain(far)
             .take_while(|d| *d <= room + 1e-9 || *d == 0.0)
@@ -454,7 +450,9 @@ impl ManeuverPlanner {
         candidates
             .into_iter()
             .take(checks)
-            .find(|(_, _, segs)| segs.is_empty() || clear.segments_clear(start, segs, margin_m).is_some())
+            .find(|(_, _, segs)| {
+                segs.is_empty() || clear.segments_clear(start, segs, margin_m).is_some()
+            })
             .map(|(cost, i, segs)| {
                 let mut all = segs;
                 all.extend(roots[i].tail.iter().copied());

@@ -251,11 +251,19 @@ fn all_words(x: f64, y: f64, phi: f64) -> Vec<Word> {
     // The goal seen backwards (for the families read from their end).
     let b = (x * c + y * s, x * s - y * c, phi);
     // CSC
-    symmetric(&mut out, g, lp_sp_lp, (14, 15), |[t, u, v]| [t, u, v, 0.0, 0.0]);
-    symmetric(&mut out, g, lp_sp_rp, (12, 13), |[t, u, v]| [t, u, v, 0.0, 0.0]);
+    symmetric(&mut out, g, lp_sp_lp, (14, 15), |[t, u, v]| {
+        [t, u, v, 0.0, 0.0]
+    });
+    symmetric(&mut out, g, lp_sp_rp, (12, 13), |[t, u, v]| {
+        [t, u, v, 0.0, 0.0]
+    });
     // CCC
-    symmetric(&mut out, g, lp_rm_l, (0, 1), |[t, u, v]| [t, u, v, 0.0, 0.0]);
-    symmetric(&mut out, b, lp_rm_l, (0, 1), |[t, u, v]| [v, u, t, 0.0, 0.0]);
+    symmetric(&mut out, g, lp_rm_l, (0, 1), |[t, u, v]| {
+        [t, u, v, 0.0, 0.0]
+    });
+    symmetric(&mut out, b, lp_rm_l, (0, 1), |[t, u, v]| {
+        [v, u, t, 0.0, 0.0]
+    });
     // CCCC
     symmetric(&mut out, g, lp_rup_lum_rm, (2, 3), |[t, u, v]| {
         [t, u, -u, v, 0.0]

@@ -46,10 +46,7 @@ impl Supervisor {
     pub fn measure_slot(&mut self, world: &World, slot: &ParkingSlot) {
         self.known.resize(world.bodies.len(), false);
         let (x0, x1) = (slot.x_min_m - SLOT_REACH_M, slot.x_max_m + SLOT_REACH_M);
-        let (y0, y1) = (
-            slot.kerb_y_m - SLOT_REACH_M,
-            slot.kerb_y_m + slot.depth_m,
-        );
+        let (y0, y1) = (slot.kerb_y_m - SLOT_REACH_M, slot.kerb_y_m + slot.depth_m);
         for (k, b) in self.known.iter_mut().zip(&world.bodies) {
             if b.active && !b.moving {
                 let [bx0, by0, bx1, by1] = body_box(b);

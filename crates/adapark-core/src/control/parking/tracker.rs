@@ -3,7 +3,6 @@
 use super::moves::{Move, Path, PathSample, SAMPLE_STEP_M};
 use crate::vehicle::{wrap_angle, Pose, VehicleSpec};
 
-
 /// Gain on the lateral error of the tracking law, 1/metres².
 pub const TRACK_LATERAL_GAIN: f64 = 1.2;
 /// Gain on the heading error of the tracking law, 1/metres.
@@ -171,10 +170,9 @@ impl PathTracker {
 
 #[cfg(test)]
 mod tests {
+    use super::super::moves::Segment;
     use super::*;
     use crate::vehicle::advance;
-    use super::super::moves::Segment;
-
 
     #[test]
     fn the_tracker_brings_the_car_back_onto_the_path_in_either_gear() {
@@ -217,4 +215,3 @@ mod tests {
         }
     }
 }
-

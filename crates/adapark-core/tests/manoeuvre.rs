@@ -1,14 +1,19 @@
-//! The planned manoeuvres: a plan never brings the footprint into a body
+//! The planned manoeuvre: a plan never brings the footprint into a body
 //! (checked by parry on every sample, independently of the planner's own
-//! pruned check), over random slots, cars, start poses and parked cars.
+//! pruned check), over random slots, cars, start poses and parked cars;
+//! every preset parks between parked cars; the supervisor stops for a body
+//! the plan did not know; old configurations naming the removed reactive
+//! controller get a clear error.
+
+mod common;
 
 use std::sync::Arc;
 
-use adapark_core::control::{
-    Clearance, ManeuverPlanner, ParkingGoal, Path, Segment, SAMPLE_STEP_M,
-};
-use adapark_core::vehicle::{Pose, VehicleSpec};
-use adapark_core::world::{embedded, Obstacle, ShapeSpec, World};
+use adapark_core::control::parking::{Clearance, SAMPLE_STEP_M};
+use adapark_core::control::{ManeuverPlanner, ParkingGoal, Path, Phase, PlannerConfig, Segment};
+use adapark_core::sim::{Episode, EpisodeConfig, Outcome};
+use adapark_core::vehicle::{all_presets, Pose, VehicleSpec};
+use adapark_core::world::{embedded, Appearance, GeneratorConfig, Obstacle, ShapeSpec, World};
 use parry2d_f64::math::{Pose as PPose, Vector};
 use parry2d_f64::query;
 use parry2d_f64::shape::Cuboid;
@@ -109,9 +114,10 @@ proptest! {
         };
         prop_assume!(!touches(start));
         let goal = ParkingGoal::new(&sc, &v, c.reverse);
-        let planner = ManeuverPlanner::new(goal, sc.slot, &v, c.reverse);
+        let planner = ManeuverPlanner::new(goal, sc.slot, &v, sc.lane_y_m);
         let clear = Clearance::new(&world, &v);
-        if let Some(path) = planner.plan(start, &clear, &|_: &Path| true) {
+        if let Some(plan) = planner.plan(start, &clear) {
+            let path = plan.path;
             for m in &path.moves {
                 for w in m.samples.windows(2) {
                     prop_assert!(w[1].s_m - w[0].s_m <= SAMPLE_STEP_M + 1e-9);
@@ -121,7 +127,7 @@ proptest! {
                 }
             }
             // Every plan ends parked: along the slot, the footprint inside
-            // it (on the goal line but for the tight-slot manoeuvre).
+            // it.
             let end = path.end().unwrap();
             let e = (end.heading - goal.heading).sin().abs();
             prop_assert!(e < 1e-3, "{:?} {:?}", c, end);
@@ -176,5 +182,147 @@ proptest! {
         let path = Path::from_segments(pose, &segments);
         let expected = clear.path_clear(&path, margin).then(|| path.end());
         prop_assert_eq!(clear.segments_clear(pose, &segments, margin), expected);
+    }
+}
+
+fn bounded(extra_share: f64, v: &VehicleSpec, seed: u64) -> adapark_core::world::Scenario {
+    // A slot of exactly (1 + extra_share) L between two parked cars.
+    let g = GeneratorConfig {
+        obstacle_count: [0, 0],
+        parked_cars_probability: 1.0,
+        bounded_slot_tight_m: extra_share * v.length_m,
+        bounded_slot_roomy_factor: 1.0,
+        ..Default::default()
+    };
+    g.generate_for(seed, v.length_m).unwrap()
+}
+
+/// Cars wider than this (metres) are not required to park in every slot of
+/// 1.4 L: the Range Rover (2.22 m) and the pickup.
+const WIDE_M: f64 = 2.025;
+
+#[test]
+fn every_preset_parks_between_parked_cars_in_a_slot_of_1_4_l_both_ways() {
+    for v in all_presets() {
+        for reverse in [false, true] {
+            for seed in 0..3 {
+                let sc = Arc::new(bounded(0.4, &v, seed));
+                assert!((sc.slot.length_m() - 1.4 * v.length_m).abs() < 1e-9);
+                let config = EpisodeConfig {
+                    reverse,
+                    ..Default::default()
+                };
+                let mut ep = Episode::new(sc, v.clone(), config, seed).unwrap();
+                ep.run_to_end().unwrap();
+                if v.width_m > WIDE_M {
+                    // The widest cars turn out of a 2.5 m slot only as far
+                    // as the kerb lets the rear corner swing: some such
+                    // slots have no plan (docs/parking.md).
+                    assert_ne!(
+                        ep.outcome,
+                        Outcome::Collision,
+                        "{}: {:?}",
+                        v.name,
+                        ep.metrics
+                    );
+                    continue;
+                }
+                assert_eq!(
+                    ep.outcome,
+                    Outcome::Parked,
+                    "{} reverse={reverse} seed {seed}: {:?}",
+                    v.name,
+                    ep.metrics
+                );
+                assert!(ep.metrics.gear_changes <= 8, "{}: {:?}", v.name, ep.metrics);
+                assert!(ep.metrics.min_clearance_m > 0.0);
+            }
+        }
+    }
+}
+
+#[test]
+fn the_supervisor_stops_for_a_body_the_plan_did_not_know() {
+    // Reversing into the empty road's slot, a box appears in the slot once
+    // the manoeuvre has begun: the plan made at the hand-over did not know
+    // it. The sensors find it, the car stops and plans again, and it never
+    // touches it.
+    let v = adapark_core::vehicle::preset("i20").unwrap();
+    let mut sc = embedded("empty").unwrap();
+    let config = EpisodeConfig {
+        reverse: true,
+        ..Default::default()
+    };
+    // Where the hand-over happens without the box.
+    let mut probe = Episode::new(Arc::new(sc.clone()), v.clone(), config.clone(), 0).unwrap();
+    while probe.planner.parking.phase == Phase::Approach {
+        probe
+            .tick(adapark_core::sim::Control::Planner(Default::default()))
+            .unwrap();
+    }
+    let handover_x = probe.center()[0];
+    let goal = probe.planner.parking.goal;
+    sc.obstacles.push(Obstacle {
+        name: "a bin".into(),
+        shape: ShapeSpec::Box {
+            center: [goal.center_x - 0.3, goal.center_y + 0.2],
+            size: [0.5, 0.5],
+            angle_rad: 0.0,
+        },
+        appear: Appearance::WhenCarPasses {
+            x_m: handover_x + 0.5,
+        },
+        motion: None,
+    });
+    let mut ep = Episode::new(Arc::new(sc), v, config, 0).unwrap();
+    ep.run_to_end().unwrap();
+    assert_ne!(ep.outcome, Outcome::Collision, "{:?}", ep.metrics);
+    assert!(ep.metrics.plans >= 2, "{:?}", ep.metrics);
+    assert_eq!(ep.metrics.handover_s.is_some(), true);
+    if ep.outcome != Outcome::Parked {
+        assert_eq!(ep.metrics.failure_phase.as_deref(), Some("manoeuvre"));
+        assert_eq!(ep.metrics.failure_cause.as_deref(), Some("no_plan"));
+    }
+}
+
+#[test]
+fn the_removed_reactive_controller_gets_a_clear_error() {
+    let c: PlannerConfig = serde_json::from_str(r#"{"parking": "planned"}"#).unwrap();
+    assert!(c.validate().is_ok());
+    let c: PlannerConfig = serde_json::from_str(r#"{"parking": "reactive"}"#).unwrap();
+    let err = c.validate().unwrap_err();
+    assert!(
+        err.contains("planner.parking") && err.contains("removed"),
+        "{err}"
+    );
+    let c: PlannerConfig = serde_json::from_str(r#"{"parking": "plan"}"#).unwrap();
+    assert!(c.validate().unwrap_err().contains("planner.parking"));
+    assert!(PlannerConfig::default().validate().is_ok());
+}
+
+#[test]
+fn every_preset_parks_on_the_open_road_in_a_few_moves_both_ways() {
+    for v in all_presets() {
+        for reverse in [false, true] {
+            let ep = common::run_with(
+                "empty",
+                &v.name,
+                EpisodeConfig {
+                    reverse,
+                    ..Default::default()
+                },
+                0,
+            );
+            assert_eq!(
+                ep.outcome,
+                Outcome::Parked,
+                "{} {reverse}: {:?}",
+                v.name,
+                ep.metrics
+            );
+            assert!(ep.metrics.gear_changes <= 3, "{}: {:?}", v.name, ep.metrics);
+            assert!(ep.metrics.time_to_park_s.is_some_and(|t| t <= 30.0));
+            assert_eq!(ep.metrics.failure_cause, None);
+        }
     }
 }
