@@ -278,7 +278,7 @@ fn the_supervisor_stops_for_a_body_the_plan_did_not_know() {
     ep.run_to_end().unwrap();
     assert_ne!(ep.outcome, Outcome::Collision, "{:?}", ep.metrics);
     assert!(ep.metrics.plans >= 2, "{:?}", ep.metrics);
-    assert_eq!(ep.metrics.handover_s.is_some(), true);
+    assert!(ep.metrics.handover_s.is_some());
     if ep.outcome != Outcome::Parked {
         assert_eq!(ep.metrics.failure_phase.as_deref(), Some("manoeuvre"));
         assert_eq!(ep.metrics.failure_cause.as_deref(), Some("no_plan"));
