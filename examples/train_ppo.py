@@ -72,7 +72,7 @@ def main() -> None:
     model.save(f"{stem}.zip")
     venv.save(f"{stem}.vecnormalize.pkl")
     meta = {
-        "format": "adapark-model/1",
+        "format": "adapark-model/2",
         "name": args.name,
         "kind": "eta",
         "algo": "ppo",

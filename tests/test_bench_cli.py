@@ -35,20 +35,24 @@ def test_cli_bench_json(tmp_path, capsys):
     assert report["episodes"] == 2 * 2 * len(bench.presets()) * 5
 
 
+#: The bench's note on a model trained before v0.2.0 with the reactive parking controller.
+REACTIVE_NOTE = "{} was trained with the reactive parking controller (removed in v0.2.0)"
+
+
 @pytest.mark.parametrize(
-    ("planner", "kind", "stem", "parking"),
+    ("planner", "kind", "stem", "noted"),
     [
-        ("learned-delta-k", "delta_k", "learned_delta_k_sizes", "reactive"),
-        ("rl-steer", "steer", "rl_steer_ppo", "reactive"),
-        ("learned-delta-k-planned", "delta_k", "learned_delta_k_planned_sizes_notime", "planned"),
+        ("learned-delta-k", "delta_k", "learned_delta_k_sizes", True),
+        ("rl-steer", "steer", "rl_steer_ppo", False),
+        ("learned-delta-k-planned", "delta_k", "learned_delta_k_planned_sizes_notime", False),
     ],
 )
 def test_shipped_delta_k_and_steer_models_round_trip_through_planners(
-    planner, kind, stem, parking, tmp_path, capsys
+    planner, kind, stem, noted, tmp_path, capsys
 ):
     """The shipped ΔK and steer models are bench planners by name, described by their own
-    training record, and their rows repeat bit for bit (on the controller they were trained
-    with: no note)."""
+    training record, and their rows repeat bit for bit; the one trained on the reactive
+    controller is noted."""
     from adapark import policy
 
     path = policy.shipped_model(planner)
@@ -62,8 +66,6 @@ def test_shipped_delta_k_and_steer_models_round_trip_through_planners(
         "held-out",
         "--random-vehicles",
         "2",
-        "--parking",
-        parking,
         "--no-plots",
         "--no-progress",
         "--json",
@@ -73,7 +75,8 @@ def test_shipped_delta_k_and_steer_models_round_trip_through_planners(
         assert main([*args, "--out", str(tmp_path / run)]) == 0
         reports.append(json.loads(capsys.readouterr().out))
     report = reports[0]
-    assert report["skipped"] == [] and report["notes"] == []
+    assert report["skipped"] == []
+    assert report["notes"] == ([REACTIVE_NOTE.format(planner)] if noted else [])
     (learned,) = [p for p in report["planners"] if p["name"] == planner]
     assert learned["kind"] == kind and learned["model"].endswith(f"{stem}.zip")
     meta = json.loads(path.with_suffix(".json").read_text())
@@ -85,23 +88,26 @@ def test_shipped_delta_k_and_steer_models_round_trip_through_planners(
     assert rows == [r for r in reports[1]["rows"] if r["planner"] == planner]
 
 
-def test_planned_bench_notes_the_models_trained_on_the_reactive_controller(tmp_path, capsys):
-    """``--parking planned`` with the shipped ΔK model (trained with the reactive controller)
-    says so; the steering policy runs no parking controller, so nothing is said of it."""
+def test_bench_notes_the_models_trained_on_the_reactive_controller(tmp_path, capsys):
+    """The models trained before v0.2.0 with the reactive parking controller (their JSON says
+    ``"parking": "reactive"`` or names none) run on the planned manoeuvre, the only one: the
+    report says so, for those only. The steering policy runs no parking controller, and
+    learned-delta-k-planned was trained with the planned one. No ``--parking`` to choose."""
     from adapark import policy
 
-    if policy.shipped_model("learned-delta-k") is None or policy.shipped_model("rl-steer") is None:
-        pytest.skip("the shipped ΔK and steer models are not in this checkout")
-    args = ["bench", "--planners", "learned-delta-k,rl-steer", "--suites", "held-out"]
-    args += ["--random-vehicles", "1", "--parking", "planned", "--no-plots", "--no-progress"]
+    names = ("learned-eta", "learned-delta-k", "rl-steer", "learned-delta-k-planned")
+    if any(policy.shipped_model(n) is None for n in names):
+        pytest.skip("the shipped models are not all in this checkout")
+    args = ["bench", "--planners", ",".join(names), "--suites", "held-out"]
+    args += ["--random-vehicles", "1", "--no-plots", "--no-progress"]
     assert main([*args, "--out", str(tmp_path), "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
-    assert report["config"]["parking"] == "planned"
-    assert report["notes"] == [
-        "learned-delta-k was trained with the reactive parking controller and runs here with "
-        "the planned one"
-    ]
+    assert "parking" not in report["config"]
+    assert report["notes"] == [REACTIVE_NOTE.format(n) for n in ("learned-eta", "learned-delta-k")]
+    described = {p["name"]: p.get("trained_parking") for p in report["planners"]}
+    assert described == dict(zip(names, ("reactive", "reactive", None, None), strict=True))
+    assert REACTIVE_NOTE.format("learned-eta") in (tmp_path / "bench.md").read_text()
     with pytest.raises(SystemExit) as bad:
-        main(["bench", "--parking", "valet", "--out", str(tmp_path)])
+        main(["bench", "--parking", "planned", "--out", str(tmp_path)])
     assert bad.value.code == 2
-    assert "--parking: invalid choice: 'valet'" in capsys.readouterr().err
+    assert "unrecognized arguments: --parking planned" in capsys.readouterr().err

@@ -3,6 +3,7 @@
 from typing import ClassVar
 
 import numpy as np
+import pytest
 from adapark import DEFAULT_ETA
 from adapark.bench import BenchConfig, Planner, episodes, suites
 
@@ -85,17 +86,26 @@ def test_stacked_policy_state_goes_through_the_blocks_lane_by_lane(stacked_delta
     assert episodes.predict_blocks(ConstantEta(), first)[1] is None
 
 
-def test_the_parking_controller_is_the_groups_choice():
-    """``parking="planned"`` runs the planned manoeuvre: on paper-static the Range Rover parks
-    forward in a few gear changes, where the reactive controller's corrections take many
-    more; the default is the reactive controller."""
-    g = suites.Group(
-        "t", "paper-static", "paper-static", False, ("range-rover",), ("range-rover",), (0,)
-    )
+def test_every_episode_runs_the_planned_manoeuvre():
+    """One parking controller, nothing to choose (``run_group`` takes no ``parking``): every
+    parked episode handed over from the approach to the manoeuvre and planned before its
+    parked stop, and every other one says in which phase and why it ended unparked."""
+    presets = ("city", "i20", "camry", "range-rover")
     static = Planner("static", "static")
-    reactive, m_reactive, _ = episodes.run_group(g, static)
-    again, m_again, _ = episodes.run_group(g, static, parking="reactive")
-    planned, m_planned, _ = episodes.run_group(g, static, parking="planned")
-    assert (reactive, m_reactive) == (again, m_again)
-    assert planned == ["parked"] == reactive
-    assert m_planned[0]["gear_changes"] <= 4 < m_reactive[0]["gear_changes"]
+    for reverse in (False, True):
+        g = suites.Group(
+            "t", "paper-static", "paper-static", reverse, presets, presets, (0,) * len(presets)
+        )
+        outcomes, metrics, _ = episodes.run_group(g, static)
+        assert "parked" in outcomes, (reverse, outcomes)
+        for o, m in zip(outcomes, metrics, strict=True):
+            if o == "parked":
+                assert m["plans"] >= 1 and 0 < m["handover_s"] < m["time_to_park_s"], m
+                assert (m["failure_phase"], m["failure_cause"]) == (None, None), m
+            else:
+                assert m["failure_phase"] in ("approach", "manoeuvre"), m
+                assert m["failure_cause"] is not None, m
+                # Only the manoeuvre plans.
+                assert m["plans"] == 0 or m["handover_s"] is not None, m
+    with pytest.raises(TypeError, match="parking"):
+        episodes.run_group(g, static, parking="planned")

@@ -100,23 +100,38 @@ def test_tuned_baselines_never_see_an_evaluation_seed(tmp_path):
     )
 
 
-def test_a_planned_bench_plans_in_every_job(tmp_path):
-    """``parking="planned"``: the tuning, every row and the oracle's settings all run on the
-    planned controller, and the report says so."""
+def test_every_job_of_a_bench_runs_the_planned_manoeuvre(tmp_path):
+    """The tuning, every row and the oracle's settings all run the one parking controller,
+    the planned manoeuvre: every parked episode of every job made a plan after its hand-over.
+    Nothing is chosen, so neither the jobs, the config nor the report name a controller."""
+
+    class Metrics(RecordingExecutor):
+        def __init__(self):
+            super().__init__()
+            self.episodes = []
+
+        def map(self, fn, jobs, context, tick=None):
+            results = super().map(fn, jobs, context, tick)
+            self.episodes += [(o, m) for os, ms in results for o, m in zip(os, ms, strict=True)]
+            return results
+
     config = BenchConfig(
         planners=("static", "tuned-adaptive", "oracle"),
         suites=("random",),
         episodes=1,
         random_vehicles=1,
         tuning_episodes=1,
-        parking="planned",
         out_dir=str(tmp_path / "out"),
         plots=False,
         progress=False,
     )
-    executor = RecordingExecutor()
+    assert not hasattr(config, "parking")
+    executor = Metrics()
     report = bench.run(config, executor=executor)
     assert {j.group.suite for j in executor.jobs} == {"tuning", "random"}
-    assert {j.parking for j in executor.jobs} == {"planned"}
-    assert report["config"]["parking"] == "planned" and report["notes"] == []
-    assert "Parking controller: `planned`" in (tmp_path / "out" / "bench.md").read_text()
+    assert not any(hasattr(j, "parking") for j in executor.jobs)
+    assert "parking" not in report["config"] and report["notes"] == []
+    assert "Parking controller" not in (tmp_path / "out" / "bench.md").read_text()
+    parked = [m for o, m in executor.episodes if o == "parked"]
+    assert len(executor.episodes) > len(parked) > 0
+    assert all(m["plans"] >= 1 and m["handover_s"] is not None for m in parked)

@@ -110,16 +110,21 @@ def test_paper_narrow_adaptive_takes_the_range_rover_through(capsys):
     assert out["outcome"] == "parked", out
 
 
-def test_simulate_with_the_planned_manoeuvre_parks_forward_in_few_moves(capsys):
-    """``--parking planned``: paper Figs. 6-7 in the paper's direction (forward), the Range
-    Rover around the road works and into the slot in at most four gear changes; the reactive
-    default needs more (the summary says which controller drove)."""
+@pytest.mark.parametrize("reverse", [False, True], ids=["forward", "reverse"])
+def test_the_manoeuvre_parks_the_range_rover_in_few_moves(capsys, reverse):
+    """Paper Figs. 6-7: the Range Rover around the road works and into the slot in at most
+    four gear changes."""
     args = ["--scenario", "paper-static", "--vehicle", "range-rover", "--planner", "adaptive"]
-    planned = run_json(capsys, *args, "--parking", "planned")
-    assert planned["parking"] == "planned"
-    assert planned["outcome"] == "parked", planned
-    assert planned["gear_changes"] <= 4 and planned["time_to_park_s"] > 0, planned
-    reactive = run_json(capsys, *args)
-    assert reactive["parking"] == "reactive"
-    assert reactive["gear_changes"] > planned["gear_changes"], (reactive, planned)
-    assert reactive["steps"] > planned["steps"], (reactive, planned)
+    out = run_json(capsys, *args, *(["--reverse"] if reverse else []))
+    assert out["outcome"] == "parked", out
+    assert out["gear_changes"] <= 4 and out["time_to_park_s"] > 0, out
+
+
+def test_simulate_has_no_parking_controller_to_choose(capsys):
+    """One parking controller (the planned manoeuvre): no ``--parking``, nothing in the
+    summary about it."""
+    with pytest.raises(SystemExit) as exit_info:
+        main(["simulate", "--parking", "planned"])
+    assert exit_info.value.code == 2
+    assert "unrecognized arguments: --parking planned" in capsys.readouterr().err
+    assert "parking" not in run_json(capsys, "--scenario", "empty")

@@ -281,18 +281,20 @@ def test_paper_outcomes_through_gymnasium():
     assert outcome("adaptive", adapark.DEFAULT_ETA) == "parked"
 
 
-def test_the_planned_manoeuvre_through_the_config_and_a_bad_mode_named():
-    """``config={"planner": {"parking": "planned"}}`` swaps the parking controller; the metrics
-    carry ``gear_changes`` and ``time_to_park_s``; a mode that does not exist is an error that
-    names it."""
+def test_the_planned_manoeuvre_is_the_parking_controller_and_reactive_is_refused():
+    """The planned manoeuvre parks the pickup on an empty road in at most two gear changes
+    (the metrics carry ``gear_changes``, ``time_to_park_s``, ``plans``, ``handover_s`` and no
+    failure); ``config={"planner": {"parking": "planned"}}`` of configs from before v0.2.0
+    changes nothing, and the removed reactive controller, or a controller that never existed,
+    is an error that names the key."""
 
-    def run(parking):
+    def run(config=None):
         env = gym.make(
             "adapark/Parking-v0",
             scenario="empty",
             vehicle="pickup",
             planner="adaptive",
-            config={"planner": {"parking": parking}},
+            **({} if config is None else {"config": config}),
         )
         env.reset(seed=0)
         done = False
@@ -304,10 +306,15 @@ def test_the_planned_manoeuvre_through_the_config_and_a_bad_mode_named():
         env.close()
         return info
 
-    planned, reactive = run("planned"), run("reactive")
-    assert planned["outcome"] == reactive["outcome"] == "parked"
-    assert planned["metrics"]["gear_changes"] <= 2
-    assert planned["metrics"]["time_to_park_s"] <= 30.0
-    assert reactive["metrics"]["gear_changes"] >= 0
-    with pytest.raises(adapark.InvalidConfigError, match="plan"):
-        run("plan")
+    info = run()
+    assert info["outcome"] == "parked", info
+    m = info["metrics"]
+    assert m["gear_changes"] <= 2 and m["time_to_park_s"] <= 30.0, m
+    assert m["plans"] >= 1 and 0 < m["handover_s"] < m["time_to_park_s"], m
+    assert (m["failure_phase"], m["failure_cause"]) == (None, None), m
+    assert run({"planner": {"parking": "planned"}})["metrics"] == m
+    removed = r"planner\.parking: the reactive parking controller was removed in v0\.2\.0"
+    with pytest.raises(adapark.InvalidConfigError, match=removed):
+        run({"planner": {"parking": "reactive"}})
+    with pytest.raises(adapark.InvalidConfigError, match=r"planner\.parking must be \"planned\""):
+        run({"planner": {"parking": "plan"}})

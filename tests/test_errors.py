@@ -159,6 +159,8 @@ def test_bad_settings(kwargs):
     ("config", "field"),
     [
         ({"planner": {"parking": "plan"}}, "planner.parking"),
+        # The controller removed in v0.2.0.
+        ({"planner": {"parking": "reactive"}}, "planner.parking"),
         ({"planner": {"update_policy": "sometimes"}}, "planner.update_policy"),
         ({"sensors": {"max_range_m": "far"}}, "sensors.max_range_m"),
         ({"reward": {"success": [1]}}, "reward.success"),

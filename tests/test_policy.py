@@ -2,6 +2,7 @@
 
 import json
 
+import gymnasium as gym
 import numpy as np
 import pytest
 from adapark import InvalidActionError, InvalidConfigError, policy
@@ -45,6 +46,75 @@ def test_shipped_models_load_and_act_in_bounds(planner):
     assert np.all(a >= pol.action_low) and np.all(a <= pol.action_high)
     with pytest.raises(Exception, match="shape"):
         pol.predict(np.zeros(5))
+    # Its env runs as its JSON says, with no parking controller named (the core refuses the
+    # reactive one since v0.2.0; learned-delta-k-planned's JSON names the planned one).
+    assert "parking" not in json.dumps(pol.env_kwargs)
+    env = gym.make(pol.env_id, **pol.env_kwargs, scenario="paper-static")
+    obs, _ = env.reset(seed=0)
+    env.step(pol.predict(obs)[0])
+    env.close()
+    # Every shipped model but learned-delta-k-planned was trained before v0.2.0, on the
+    # reactive controller; rl-steer ran none (it steers itself).
+    assert pol.trained_on_reactive == (planner not in ("learned-delta-k-planned", "rl-steer"))
+
+
+@pytest.mark.parametrize(
+    ("meta", "reactive"),
+    [
+        ({}, True),  # no JSON: a model from before v0.2.0
+        ({"format": "adapark-model/1", "config": {"kind": "eta"}}, True),
+        ({"format": "adapark-model/1", "config": {"parking": "reactive"}}, True),
+        ({"format": "adapark-model/1", "config": {"parking": "planned"}}, False),
+        (
+            {
+                "format": "adapark-model/1",
+                "env_kwargs": {"config": {"planner": {"parking": "planned"}}},
+            },
+            False,
+        ),
+        ({"format": "adapark-model/2", "config": {"kind": "eta"}}, False),
+        ({"format": "adapark-model/2", "config": {"parking": "reactive"}}, True),
+    ],
+)
+def test_trained_on_reactive_reads_the_models_json(meta, reactive):
+    assert policy.trained_on_reactive(meta) is reactive
+
+
+def test_a_models_parking_controller_never_reaches_its_env(tmp_path):
+    """A JSON from before v0.2.0 that names the parking controller in its env keywords
+    (``config.planner.parking``, ``"reactive"`` refused by the core now): loading drops that
+    key and only that, so its env runs; the JSON still says what it was trained with."""
+    import shutil
+
+    path = policy.shipped_model("learned-delta-k")
+    if path is None:
+        pytest.skip("no learned-delta-k model ships in this checkout")
+    for suffix in (".zip", ".vecnormalize.pkl"):
+        shutil.copy(policy.sidecar(path, suffix), tmp_path / f"m{suffix}")
+    meta = json.loads(policy.sidecar(path, ".json").read_text())
+    meta["env_kwargs"]["config"] = {
+        "planner": {"parking": "reactive", "avoid_threshold_factor": 1.5},
+        "max_ticks": 600,
+    }
+    (tmp_path / "m.json").write_text(json.dumps(meta))
+    pol = policy.load_policy(tmp_path / "m.zip")
+    assert pol.env_kwargs["config"] == {
+        "planner": {"avoid_threshold_factor": 1.5},
+        "max_ticks": 600,
+    }
+    assert pol.trained_on_reactive
+    env = gym.make(pol.env_id, **pol.env_kwargs)
+    env.reset(seed=0)
+    assert env.spec.kwargs["config"]["planner"] == {"avoid_threshold_factor": 1.5}
+    env.close()
+    with pytest.raises(InvalidConfigError, match=r"planner\.parking: the reactive parking"):
+        gym.make(pol.env_id, **meta["env_kwargs"]).reset(seed=0)
+    # Nothing left but the parking controller: no config at all. (Its training config, which
+    # says "reactive", still tells what it was trained with.)
+    meta["env_kwargs"]["config"] = {"planner": {"parking": "planned"}}
+    (tmp_path / "m.json").write_text(json.dumps(meta))
+    pol = policy.load_policy(tmp_path / "m.zip")
+    assert "config" not in pol.env_kwargs and pol.trained_on_reactive
 
 
 def test_stacked_observations_at_inference_are_vecframestacks(stacked_delta_k_model):

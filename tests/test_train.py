@@ -1,16 +1,24 @@
 """``adapark train``: configs, vehicle draws, and a run end to end."""
 
+import dataclasses
 import json
 import pickle
+import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
 from adapark import InvalidConfigError, policy, train
+from adapark._files import read_table
 from adapark._sizes import random_sizes
 from adapark.cli import main
-from adapark.sb3 import ParkingVecEnv
 
 PNG = b"\x89PNG\r\n\x1a\n"
+TRAINING = Path(__file__).resolve().parents[1] / "training"
+#: The training configs (the sweep file is not one).
+TRAINING_FILES = sorted(
+    f.name for f in TRAINING.iterdir() if f.suffix in (".json", ".toml") and "sweep" not in f.name
+)
 
 
 def test_config_from_json_and_toml_with_overrides(tmp_path):
@@ -208,6 +216,7 @@ def test_reward_field_defaults_to_the_envs_and_reaches_the_env_kwargs():
     assert train.env_kwargs(cfg)["reward"] == {"success": 1.0, "collision": 0.1}
 
 
+@pytest.mark.filterwarnings("ignore:train config. parking is deprecated:DeprecationWarning")
 def test_shipped_configs_evaluate_on_at_least_500_episodes():
     from pathlib import Path
 
@@ -311,29 +320,65 @@ def test_frame_stacked_delta_k_trains_saves_and_benches(tmp_path, capsys, tiny_d
     assert {r["planner"] for r in report["rows"]} == {"static", "stacked"}
 
 
-def test_parking_is_checked_recorded_and_reaches_the_envs(tmp_path, capsys, tiny_delta_k):
-    """``parking``: the default keeps the env keywords of every earlier run; ``"planned"``
-    reaches the episode config of the training env, the model's record says so, and a bench
-    on the other controller says that the model was trained with this one."""
-    assert train.load_config(None, {}).parking == "reactive"
-    assert "config" not in train.env_kwargs(train.load_config(None, {}))
-    with pytest.raises(InvalidConfigError, match="train config: parking must be one of"):
+def test_parking_of_old_configs_is_accepted_as_planned_and_refused_as_reactive():
+    """``parking`` (the parking controller of configs from before v0.2.0): ``"planned"``, the
+    only controller now, is deprecated and ignored; ``"reactive"``, the removed one, and
+    anything else are refused naming the key. No TrainConfig field, no env keyword."""
+    assert "parking" not in {f.name for f in dataclasses.fields(train.TrainConfig)}
+    with pytest.warns(DeprecationWarning, match="train config: parking is deprecated"):
+        config = train.load_config(None, {"parking": "planned", "kind": "delta_k"})
+    assert config == train.load_config(None, {"kind": "delta_k"})
+    assert "config" not in train.env_kwargs(config)
+    with pytest.raises(
+        InvalidConfigError,
+        match=r"train config: parking: the reactive parking controller was removed in v0\.2\.0",
+    ):
+        train.load_config(None, {"parking": "reactive"})
+    with pytest.raises(InvalidConfigError, match='train config: parking must be "planned"'):
         train.load_config(None, {"parking": "valet"})
-    config = tiny_delta_k(tmp_path, parking="planned")
-    env = ParkingVecEnv(2, scenario="paper-static", **train.env_kwargs(config))
-    assert env.venv._spec.episode_config["planner"]["parking"] == "planned"
-    env.close()
-    meta = train.train(config)
-    assert meta["config"]["parking"] == "planned"
-    assert meta["env_kwargs"]["config"] == {"planner": {"parking": "planned"}}
-    args = ["bench", "--suites", "held-out", "--random-vehicles", "2", "--no-plots"]
-    args += ["--planners", f"mine={tmp_path / 'm.zip'}", "--out", str(tmp_path / "b")]
-    assert main([*args, "--no-progress", "--json"]) == 0
+
+
+def test_parking_option_of_adapark_train_is_gone(capsys):
+    with pytest.raises(SystemExit) as exit_info:
+        main(["train", "--parking", "planned"])
+    assert exit_info.value.code == 2
+    assert "unrecognized arguments: --parking planned" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("name", TRAINING_FILES)
+def test_every_training_config_loads_and_its_envs_run(name):
+    """``adapark train --config training/NAME`` up to the training: every file loads (those
+    with ``"parking": "planned"`` with a deprecation warning) and its env steps."""
+    from adapark.train.loop import build_vec_env
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        config = train.load_config(TRAINING / name)
+    says_planned = read_table(TRAINING / name, name).get("parking") == "planned"
+    assert [w.category for w in caught] == ([DeprecationWarning] if says_planned else [])
+    venv = build_vec_env(config, len(config.scenarios) * len(config.directions), 0)
+    venv.reset()
+    venv.step(np.zeros((venv.num_envs, *venv.action_space.shape), dtype=np.float32))
+    venv.close()
+
+
+def test_train_cli_runs_a_config_that_names_the_planned_controller(tmp_path, capsys):
+    """A shipped config with ``"parking": "planned"`` trains through ``adapark train`` (tiny
+    budget); its model's record names no parking controller and the bench notes nothing."""
+    args = ["train", "--config", str(TRAINING / "delta_k_ppo_planned.json"), "--name", "m"]
+    args += ["--timesteps", "64", "--num-envs", "8", "--eval-freq", "0"]
+    args += ["--checkpoint-freq", "0", "--out", str(tmp_path), "--no-progress"]
+    with pytest.warns(DeprecationWarning, match="parking is deprecated"):
+        assert main(args) == 0
+    assert "trained ppo (delta_k)" in capsys.readouterr().out
+    meta = json.loads((tmp_path / "m.json").read_text())
+    assert meta["format"] == policy.MODEL_FORMAT == "adapark-model/2"
+    assert "parking" not in meta["config"] and "config" not in meta["env_kwargs"]
+    assert not policy.load_policy(tmp_path / "m.zip").trained_on_reactive
+    bench = ["bench", "--suites", "held-out", "--random-vehicles", "1", "--no-plots"]
+    bench += ["--planners", f"mine={tmp_path / 'm.zip'}", "--out", str(tmp_path / "b")]
+    assert main([*bench, "--no-progress", "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
-    assert report["notes"] == [
-        "mine was trained with the planned parking controller and runs here with the reactive one"
-    ]
+    assert report["notes"] == [] and "parking" not in report["config"]
     (described,) = report["planners"]
-    assert described["trained_parking"] == "planned"
-    assert main([*args, "--parking", "planned", "--no-progress", "--json"]) == 0
-    assert json.loads(capsys.readouterr().out)["notes"] == []
+    assert "trained_parking" not in described

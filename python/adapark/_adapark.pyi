@@ -99,7 +99,9 @@ class NativeBatch:
     ``scenario``: an embedded name, a path to a JSON file or scenario JSON text; ``generator``:
     GeneratorConfig JSON text (a fresh scenario per reset from the lane's seed), overriding
     ``scenario``. ``vehicle``: a preset name, ``(L, W)`` or VehicleSpec JSON text.
-    ``config_json``: EpisodeConfig JSON (missing fields default). ``action_mode``: ``"eta"``,
+    ``config_json``: EpisodeConfig JSON (missing fields default; ``planner.parking``, the parking
+    controller of configs written before v0.2.0, may be ``"planned"``, the only one, and
+    ``"reactive"`` raises ``InvalidConfigError``). ``action_mode``: ``"eta"``,
     ``"delta_k"``, ``"steer"``, ``"initial_k"`` or ``"planner"`` (no action). Actions are
     clipped into ``[action_low, action_high]`` (empty: no clipping). Output arrays are owned by
     the batch and overwritten by every ``reset``/``step``.

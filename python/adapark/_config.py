@@ -16,9 +16,6 @@ from adapark._adapark import InvalidConfigError, InvalidScenarioError, InvalidVe
 
 #: Planner variants of the paper's experiments, as the ``planner`` keyword spells them.
 PLANNER_VARIANTS = ("adaptive", "dimension-aware", "static")
-#: Parking controllers (``planner.parking`` of the episode config): the reactive one (the
-#: default, every published figure) or the planned manoeuvre (issue 13, docs/planned-parking.md).
-PARKING_MODES = ("reactive", "planned")
 
 #: Scenario generator of the training suite (and of ``adapark bench``'s "random" suite):
 #: the core's GeneratorConfig defaults (solvable by construction: a 3 m corridor past every

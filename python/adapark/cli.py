@@ -37,7 +37,6 @@ def simulate_summary(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str
     )
     if args.eta is not None:
         config["planner"]["eta"] = [args.eta] * 3
-    config["planner"]["parking"] = args.parking
     scenario = _config.resolve_scenario(args.scenario)
     result = _adapark.simulate(
         scenario.scenario,
@@ -65,7 +64,6 @@ def simulate_summary(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str
         "scenario": result["scenario"]["name"],
         "vehicle": {"name": v["name"], "length_m": v["length_m"], "width_m": v["width_m"]},
         "planner": args.planner,
-        "parking": args.parking,
         "eta": config["planner"]["eta"],
         "reverse": args.reverse,
         "seed": args.seed,
@@ -190,12 +188,6 @@ def parser() -> argparse.ArgumentParser:
         help="preset name or L,W in metres (other dimensions from the nearest preset)",
     )
     s.add_argument("--planner", choices=_config.PLANNER_VARIANTS, default="adaptive")
-    s.add_argument(
-        "--parking",
-        choices=_config.PARKING_MODES,
-        default="reactive",
-        help="parking controller: reactive (default) or the planned manoeuvre",
-    )
     s.add_argument("--eta", type=float, default=None, help="η of eq. (12), m² (all groups)")
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("--reverse", action="store_true", help="reverse parking")
@@ -255,11 +247,6 @@ def _train_arguments(p: argparse.ArgumentParser) -> None:
         type=int,
         dest="frame_stack",
         help="observations the agent sees at once, the current one last (default 1)",
-    )
-    p.add_argument(
-        "--parking",
-        choices=_config.PARKING_MODES,
-        help="parking controller after the hand-over (default reactive)",
     )
     p.add_argument("--checkpoint-freq", type=int, dest="checkpoint_freq")
     p.add_argument("--out", dest="out_dir", help="directory of the run's files")

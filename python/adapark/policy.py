@@ -14,9 +14,15 @@ The package ships five such models, :data:`SHIPPED_MODELS`: ``learned-eta`` (η 
 ``learned-initial-k`` (Ki and η once per episode), ``learned-delta-k`` (ΔK every tick, trained
 on random car sizes),
 ``rl-steer`` (steering and speed directly, no fuzzy planner: the pure-RL baseline), all trained
-with the reactive parking controller, and ``learned-delta-k-planned`` (ΔK every tick, trained
-with the planned parking controller on random car sizes and a reward without the time penalty,
-the seed chosen on ``docs/suites/validation.json``: bench it with ``--parking planned``).
+before v0.2.0 with the reactive parking controller (removed in v0.2.0: they run on the planned
+manoeuvre now, which they never saw in training), and ``learned-delta-k-planned`` (ΔK every
+tick, trained with the planned manoeuvre on random car sizes and a reward without the time
+penalty, the seed chosen on ``docs/suites/validation.json``).
+
+Since v0.2.0 there is one parking controller, the planned manoeuvre: a model's JSON written
+before then may name the controller in ``env_kwargs`` (``config={"planner": {"parking": ...}}``),
+which :func:`load_policy` drops, and :func:`trained_on_reactive` tells the models trained on the
+removed reactive controller.
 
 A model trained with ``frame_stack`` N > 1 (``NAME.json``) sees its last N normalised
 observations, as SB3's ``VecFrameStack`` built them in training. Its ``predict`` takes and
@@ -55,7 +61,7 @@ SHIPPED_MODELS: dict[str, str] = {
     "learned-eta": "learned_eta",
     "learned-initial-k": "learned_initial_k",
     "learned-delta-k": "learned_delta_k_sizes",
-    # Trained with the planned parking controller: bench it with ``--parking planned``.
+    # Trained with the planned manoeuvre (the only parking controller since v0.2.0).
     "learned-delta-k-planned": "learned_delta_k_planned_sizes_notime",
     "rl-steer": "rl_steer_ppo",
 }
@@ -67,6 +73,48 @@ KINDS: dict[str, tuple[str, str]] = {
     for name, mode in ACTION_MODES.items()
     if mode["agent"]
 }
+
+
+#: The format of the ``NAME.json`` that ``adapark train`` writes. ``"adapark-model/2"`` (v0.2.0):
+#: trained with the one parking controller, the planned manoeuvre. ``"adapark-model/1"``:
+#: trained with the controller its ``config["parking"]`` names, the reactive one (removed in
+#: v0.2.0) when it names none.
+MODEL_FORMAT = "adapark-model/2"
+
+
+def trained_on_reactive(meta: dict[str, Any]) -> bool:
+    """Whether the model whose ``NAME.json`` is ``meta`` was trained with the reactive parking
+    controller, removed in v0.2.0: its JSON says ``"parking": "reactive"`` (training config or
+    env keywords), or it comes from before v0.2.0 (format ``"adapark-model/1"``, or no JSON)
+    and names no parking controller."""
+    parking = _mapping(meta.get("config")).get("parking")
+    if parking is None:
+        env_config = _mapping(_mapping(meta.get("env_kwargs")).get("config"))
+        parking = _mapping(env_config.get("planner")).get("parking")
+    if parking is not None:
+        return parking == "reactive"
+    return meta.get("format", "adapark-model/1") == "adapark-model/1"
+
+
+def _mapping(value: Any) -> dict[str, Any]:
+    return value if isinstance(value, dict) else {}
+
+
+def _without_parking(env_kwargs: dict[str, Any]) -> dict[str, Any]:
+    """``env_kwargs`` without ``config["planner"]["parking"]`` (the parking controller of
+    models from before v0.2.0; the core refuses ``"reactive"`` now), and without the tables
+    that leaves empty."""
+    planner = _mapping(_mapping(env_kwargs.get("config")).get("planner"))
+    if "parking" not in planner:
+        return env_kwargs
+    planner = {k: v for k, v in planner.items() if k != "parking"}
+    config = {k: v for k, v in env_kwargs["config"].items() if k != "planner"}
+    if planner:
+        config["planner"] = planner
+    out = {k: v for k, v in env_kwargs.items() if k != "config"}
+    if config:
+        out["config"] = config
+    return out
 
 
 def sidecar(model_path: Path, suffix: str) -> Path:
@@ -118,6 +166,13 @@ class LearnedPolicy:
     @property
     def action_mode(self) -> str:
         return KINDS[self.kind][1]
+
+    @property
+    def trained_on_reactive(self) -> bool:
+        """Trained with the reactive parking controller, removed in v0.2.0 (its JSON, see
+        :func:`trained_on_reactive`): it runs on the planned manoeuvre now. Never for a
+        ``steer`` model, which steers the car itself and runs no parking controller."""
+        return self.action_mode != "steer" and trained_on_reactive(self.provenance)
 
     def normalize(self, obs: np.ndarray) -> np.ndarray:
         """Observations as the model saw them in training (VecNormalize's statistics)."""
@@ -206,7 +261,7 @@ def load_policy(path: str | Path, device: str = "cpu") -> LearnedPolicy:
     kind = meta.get("kind") or _kind_from_space(model.action_space)
     if kind not in KINDS:
         raise InvalidConfigError(f"{meta_path}: kind must be one of {sorted(KINDS)}, got {kind!r}")
-    env_kwargs = dict(meta.get("env_kwargs", {}))
+    env_kwargs = _without_parking(dict(meta.get("env_kwargs", {})))
     low, high = _env_action_bounds(kind, env_kwargs)
     rescale = bool(meta.get("rescale_actions", False))
     if not rescale and model.action_space.shape != low.shape:

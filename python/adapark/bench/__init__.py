@@ -14,9 +14,9 @@ Planners (any can also be a path to an SB3 zip saved by ``adapark train``):
 - ``learned-eta``, ``learned-initial-k``, ``learned-delta-k``: the models shipped in
   ``adapark/models`` that learn the fuzzy planner's adaptation (η, the initial Ki, ΔK);
 - ``rl-steer``: the shipped pure-RL baseline, a policy that steers the car itself (``steer``);
-- ``learned-delta-k-planned``: the shipped ΔK model trained with the planned parking controller
-  (over random car sizes of the ``random`` suite's range, no time penalty in the reward): for
-  ``--parking planned``;
+- ``learned-delta-k-planned``: the shipped ΔK model trained with the planned manoeuvre, the
+  parking controller every episode runs (over random car sizes of the ``random`` suite's range,
+  no time penalty in the reward);
 - others: a model given as a path or ``NAME=PATH.zip``;
 - ``oracle``: not a planner but an upper bound: per episode, in hindsight, the best of the
   :data:`GRID` settings and the heuristic rows (:mod:`~adapark.bench.oracle`); the report
@@ -28,9 +28,9 @@ plus random sizes from the training range) and ``held-out`` (a generator and veh
 used in training: :data:`HELD_OUT_GENERATOR`, :data:`HELD_OUT_SIZES`); and suites of one's own
 from files (``--suite-file``, :mod:`~adapark.bench.suite_file`).
 
-``parking`` (``--parking``) chooses the parking controller of every episode, the tuning's and
-the oracle's included: ``"reactive"`` (the default) or ``"planned"``; the report's ``notes``
-name the learned models trained with the other one.
+Every episode, the tuning's and the oracle's included, runs the one parking controller, the
+planned manoeuvre (the reactive controller was removed in v0.2.0); the report's ``notes`` name
+the learned models trained with the reactive one, which see the planned manoeuvre only here.
 
 Heuristic planners run every episode to its end in Rust (``run_to_end``); learned ones step
 the native batch from Python with the policy's ``predict``. Every episode has a fixed seed:

@@ -8,7 +8,6 @@ import sys
 from typing import Any
 
 from adapark._adapark import InvalidConfigError
-from adapark._config import PARKING_MODES
 from adapark.bench.config import BenchConfig
 from adapark.bench.planners import DEFAULT_PLANNERS
 from adapark.bench.report import terminal_table
@@ -53,13 +52,6 @@ def add_arguments(p: Any) -> None:
     )
     p.add_argument("--seed", type=int, default=0, help="seed of the random vehicle sizes")
     p.add_argument("--sensor-noise", type=float, default=0.0, dest="sensor_noise")
-    p.add_argument(
-        "--parking",
-        choices=PARKING_MODES,
-        default="reactive",
-        help="parking controller of every planner's episodes (default reactive; tuning and "
-        "the oracle run on it too)",
-    )
     p.add_argument("--quick", action="store_true", help="a small version (under a minute)")
     p.add_argument("--out", default="bench-results", help="output directory")
     p.add_argument("--no-plots", action="store_true")
@@ -104,7 +96,6 @@ def config_from_args(args: Any) -> BenchConfig:
         "suite_files": tuple(args.suite_files),
         "seed": args.seed,
         "sensor_noise": args.sensor_noise,
-        "parking": args.parking,
         "out_dir": args.out,
         "plots": not args.no_plots,
         "progress": not args.no_progress,

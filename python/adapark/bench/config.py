@@ -26,8 +26,6 @@ class BenchConfig:
     #: Seed of the random vehicle sizes.
     seed: int = 0
     sensor_noise: float = 0.0
-    #: The parking controller of every episode: ``"reactive"`` or ``"planned"``.
-    parking: str = "reactive"
     out_dir: str = "bench-results"
     plots: bool = True
     progress: bool = True

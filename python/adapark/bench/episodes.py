@@ -31,7 +31,6 @@ def _batch(
     sensor_noise: float,
     trace: bool = False,
     setting: tuple[float, ...] = (1.0, 1.0, 1.0, 0.0, 0.0, 0.0),
-    parking: str = "reactive",
 ) -> Any:
     scen = _config.resolve_scenario(group.scenario)
     cfg = _config.episode_config(
@@ -41,7 +40,6 @@ def _batch(
         record_trace=trace,
         config=None,
     )
-    cfg["planner"]["parking"] = parking
     if not planner.learned:
         # A heuristic's initial K and η go in the episode config, so it runs to its end in Rust.
         cfg["planner"]["initial_k"] = list(setting[:3])
@@ -109,10 +107,8 @@ def run_group(
     planner: Planner,
     sensor_noise: float = 0.0,
     trace: bool = False,
-    parking: str = "reactive",
 ) -> tuple[list[str], list[dict[str, Any]], Any]:
-    """Runs the group's episodes under ``planner`` with the parking controller ``parking``
-    (``planner.parking`` of the episode config): outcomes, metrics per lane, the batch."""
+    """Runs the group's episodes under ``planner``: outcomes, metrics per lane, the batch."""
     seeds, vehicles = list(group.seeds), list(group.vehicles)
     n = len(seeds)
     if not planner.learned:
@@ -122,7 +118,7 @@ def run_group(
         batch = None
         for setting in sorted(set(settings)):
             lanes = [i for i in range(n) if settings[i] == setting]
-            batch = _batch(_subgroup(group, lanes), planner, sensor_noise, trace, setting, parking)
+            batch = _batch(_subgroup(group, lanes), planner, sensor_noise, trace, setting)
             batch.reset([seeds[i] for i in lanes], vehicles=[vehicles[i] for i in lanes])
             batch.run_to_end()
             names = batch.outcomes()
@@ -130,7 +126,7 @@ def run_group(
                 outcomes[i] = names[j]
                 metrics[i] = batch.metrics(j)
         return [str(o) for o in outcomes], [m for m in metrics if m is not None], batch
-    batch = _batch(group, planner, sensor_noise, trace, parking=parking)
+    batch = _batch(group, planner, sensor_noise, trace)
     obs = batch.reset(seeds, vehicles=vehicles)
     policy = planner.policy
     if policy.action_mode == "initial_k":

@@ -38,8 +38,6 @@ class Job:
     lanes: tuple[int, ...]
     planner: int
     sensor_noise: float
-    #: The parking controller of every episode (``planner.parking``).
-    parking: str = "reactive"
 
 
 @dataclass
@@ -137,7 +135,6 @@ def make_jobs(
     learned: Sequence[bool],
     sensor_noise: float,
     size: int | None = None,
-    parking: str = "reactive",
 ) -> list[Job]:
     """Every planner (by index into ``learned``) on every group, planner-major, each group in
     chunks of at most ``size`` lanes (default :data:`LANES_PER_JOB`).
@@ -155,7 +152,7 @@ def make_jobs(
         step = max(1, size // block) * block if is_learned else size
         for g in groups:
             for lanes in chunks(len(g.seeds), step):
-                out.append(Job(g, lanes, p, sensor_noise, parking))
+                out.append(Job(g, lanes, p, sensor_noise))
     return out
 
 
@@ -163,7 +160,5 @@ def run_job(job: Job, planners: list[PortablePlanner]) -> tuple[list[str], list[
     """Outcomes and metrics of the job's lanes, in lane order."""
     _one_torch_thread()
     planner = planners[job.planner].planner()
-    outcomes, metrics, _ = run_group(
-        _subgroup(job.group, job.lanes), planner, job.sensor_noise, parking=job.parking
-    )
+    outcomes, metrics, _ = run_group(_subgroup(job.group, job.lanes), planner, job.sensor_noise)
     return outcomes, metrics

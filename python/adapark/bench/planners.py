@@ -64,11 +64,11 @@ class Planner:
         return self.policy is not None
 
     @property
-    def trained_parking(self) -> str:
-        """The parking controller a learned planner was trained with (``TrainConfig.parking``;
-        models from before the option: ``"reactive"``)."""
-        config = (self.policy.provenance.get("config") or {}) if self.learned else {}
-        return str(config.get("parking", "reactive"))
+    def trained_on_reactive(self) -> bool:
+        """A learned planner trained with the reactive parking controller, removed in v0.2.0
+        (:attr:`adapark.policy.LearnedPolicy.trained_on_reactive`): it runs on the planned
+        manoeuvre here."""
+        return self.learned and bool(getattr(self.policy, "trained_on_reactive", False))
 
     def eta_for(self, vehicle: Any) -> float:
         """The η this heuristic uses for ``vehicle`` (a preset name or (L, W))."""
@@ -97,8 +97,8 @@ class Planner:
             frame_stack = getattr(self.policy, "frame_stack", 1)
             if frame_stack > 1:
                 row["frame_stack"] = frame_stack
-            if self.trained_parking != "reactive":
-                row["trained_parking"] = self.trained_parking
+            if self.trained_on_reactive:
+                row["trained_parking"] = "reactive"
             return row
         if self.setting_by_vehicle:
             return {

@@ -47,9 +47,7 @@ def write_plots(
         traces = []
         for p in planners:
             g = Group("plot", scenario, scenario, reverse, (vehicle,), (vehicle,), (0,))
-            outcomes, metrics, batch = run_group(
-                g, p, config.sensor_noise, trace=True, parking=config.parking
-            )
+            outcomes, metrics, batch = run_group(g, p, config.sensor_noise, trace=True)
             traces.append(
                 {
                     "planner": p.name,

@@ -168,9 +168,6 @@ def markdown_report(report: dict[str, Any]) -> str:
     """The report as Markdown: summary, η sweep, one table per suite, the plots."""
     parts = ["# adapark bench", ""]
     parts += [f"{report['episodes']} episodes in {report['wall_time_s']} s.", ""]
-    parking = (report.get("config") or {}).get("parking", "reactive")
-    if parking != "reactive":
-        parts += [f"Parking controller: `{parking}` (every row, the tuning and the oracle).", ""]
     for note in [*report["skipped"], *report.get("notes", [])]:
         parts.append(f"- {note}")
     parts += ["## Success rate (%, 95% Wilson interval)", "", summary_table(report["rows"]), ""]

@@ -57,22 +57,18 @@ def run(
     with_oracle = ORACLE in config.planners
     runnable = replace(config, planners=tuple(p for p in config.planners if p != ORACLE))
     planners, notes = resolve_planners(runnable, tuning)
-    # Not an error (how a policy transfers is a fair question), but worth saying. A policy
-    # that steers the car itself runs no parking controller.
+    # Not an error (how a policy transfers is a fair question), but worth saying.
     transfers = [
-        f"{p.name} was trained with the {p.trained_parking} parking controller and runs here "
-        f"with the {config.parking} one"
+        f"{p.name} was trained with the reactive parking controller (removed in v0.2.0)"
         for p in planners
-        if p.learned and p.policy.action_mode != "steer" and p.trained_parking != config.parking
+        if p.trained_on_reactive
     ]
     for note in notes + transfers:
         if log:
             log(note)
     # The oracle's settings run as hidden planners after the rows: the rows' jobs stay the same.
     grid = oracle.grid_planners() if with_oracle else []
-    jobs = make_jobs(
-        groups, [p.learned for p in planners + grid], config.sensor_noise, parking=config.parking
-    )
+    jobs = make_jobs(groups, [p.learned for p in planners + grid], config.sensor_noise)
     portable = [PortablePlanner.of(p) for p in planners + grid]
     bar.reset(total=len(jobs), desc="episodes")
     results = executor.map(run_job, jobs, portable, bar.tick)

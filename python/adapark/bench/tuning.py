@@ -78,10 +78,8 @@ def tuning_groups(config: BenchConfig) -> list[Group]:
 
 def _jobs(config: BenchConfig, settings: int) -> list[Job]:
     """The tuning episodes' jobs for ``settings`` heuristic settings, in the bench's world
-    (its sensor noise and parking controller)."""
-    return make_jobs(
-        tuning_groups(config), [False] * settings, config.sensor_noise, parking=config.parking
-    )
+    (its sensor noise)."""
+    return make_jobs(tuning_groups(config), [False] * settings, config.sensor_noise)
 
 
 def tuning_jobs(config: BenchConfig) -> tuple[list[Job], list[PortablePlanner]]:

@@ -151,9 +151,10 @@ class ParkingEnv(NativeEnv):
     - ``eta_max``: upper bound of the ``"eta"`` actions, m².
     - ``reward``: ``"shaped"`` (default), ``"success"`` or a dict of weights (see Rewards).
     - ``config``: overrides of the core's episode configuration (``dt_s``, ``max_ticks``,
-      ``sensors``, ``planner``, ``reward``...); ``config={"planner": {"parking": "planned"}}``
-      swaps the reactive parking controller (the default) for the planned manoeuvre (issue 13,
-      ``docs/planned-parking.md``).
+      ``sensors``, ``planner``, ``reward``...). The parking controller is the planned
+      manoeuvre, the only one (``docs/planned-parking.md``): ``planner.parking`` is accepted as
+      ``"planned"`` for configs written before v0.2.0, and ``"reactive"`` (the controller
+      removed in v0.2.0) raises ``InvalidConfigError``.
     - ``render_mode``: ``None``, ``"rgb_array"`` (a top-down uint8 frame drawn in Rust) or
       ``"human"`` (that frame in a matplotlib window).
 

@@ -42,7 +42,6 @@ def run_cli(args: argparse.Namespace) -> int:
             "n_eval_episodes",
             "reward",
             "frame_stack",
-            "parking",
             "checkpoint_freq",
             "out_dir",
             "progress_bar",

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -78,9 +79,6 @@ class TrainConfig:
     vehicles: Any = "presets"
     #: Standard deviation of the range noise of the sensors, metres.
     sensor_noise: float = 0.0
-    #: The parking controller after the hand-over: ``"reactive"`` (the default) or
-    #: ``"planned"`` (the planned manoeuvre, ``planner.parking`` of the episode config).
-    parking: str = "reactive"
     #: Control ticks of 0.05 s per step (``Parking-v0`` only).
     ticks_per_step: int = 1
     #: Upper bound of η actions, m² (None: the env's default, 5 × DEFAULT_ETA).
@@ -156,8 +154,6 @@ class TrainConfig:
             raise bad("ticks_per_step", "does not apply to initial_k")
         if self.kind == "initial_k" and self.frame_stack != 1:
             raise bad("frame_stack", "does not apply to initial_k (one step per episode)")
-        if self.parking not in _config.PARKING_MODES:
-            raise bad("parking", f"must be one of {_config.PARKING_MODES}, got {self.parking!r}")
         if self.reward is not None:
             _config.reward_weights(self.reward, what="train config: reward")
         if not self.name or "/" in self.name:
@@ -168,9 +164,15 @@ class TrainConfig:
 
 
 def load_config(path: str | Path | None, overrides: dict[str, Any] | None = None) -> TrainConfig:
-    """A :class:`TrainConfig` from a JSON or TOML file (fields default), then ``overrides``."""
+    """A :class:`TrainConfig` from a JSON or TOML file (fields default), then ``overrides``.
+
+    ``parking``, the parking controller of configs written before v0.2.0, is accepted as
+    ``"planned"`` (deprecated and ignored: the planned manoeuvre is the only controller) and
+    refused as ``"reactive"`` (the controller removed in v0.2.0)."""
     data: dict[str, Any] = read_table(path, "train config") if path is not None else {}
     data.update({k: v for k, v in (overrides or {}).items() if v is not None})
+    if "parking" in data:
+        _drop_parking(data.pop("parking"))
     known = {f.name for f in dataclasses.fields(TrainConfig)}
     unknown = sorted(set(data) - known)
     if unknown:
@@ -180,6 +182,27 @@ def load_config(path: str | Path | None, overrides: dict[str, Any] | None = None
         config.out_dir = str(Path("runs") / config.name)
     config.validate()
     return config
+
+
+def _drop_parking(value: Any) -> None:
+    """Checks the ``parking`` of a config written before v0.2.0 (see :func:`load_config`)."""
+    if value == "reactive":
+        raise InvalidConfigError(
+            "train config: parking: the reactive parking controller was removed in v0.2.0 "
+            "(the planned manoeuvre is the only one): leave parking out, or check out v0.1.0 "
+            "to train on the reactive controller"
+        )
+    if value != "planned":
+        raise InvalidConfigError(
+            'train config: parking must be "planned" (deprecated: the only parking controller '
+            f"since v0.2.0) or absent, got {value!r}"
+        )
+    warnings.warn(
+        'train config: parking is deprecated and ignored ("planned" is the only parking '
+        "controller since v0.2.0); leave it out",
+        DeprecationWarning,
+        stacklevel=3,
+    )
 
 
 def vehicle_choices(spec: Any, seed: int) -> Any:
@@ -210,9 +233,6 @@ def env_kwargs(config: TrainConfig) -> dict[str, Any]:
         kw["eta_max"] = float(config.eta_max)
     if config.reward is not None:
         kw["reward"] = config.reward
-    if config.parking != "reactive":
-        # Only when it differs, so the env keywords of the default runs stay as they were.
-        kw["config"] = {"planner": {"parking": config.parking}}
     if config.kind != "initial_k":
         kw["action_mode"] = config.kind
         kw["ticks_per_step"] = config.ticks_per_step

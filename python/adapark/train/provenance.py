@@ -17,6 +17,7 @@ import stable_baselines3
 import torch
 
 from adapark import _adapark
+from adapark.policy import MODEL_FORMAT
 from adapark.train.config import TrainConfig, env_id, env_kwargs
 
 
@@ -55,7 +56,7 @@ def provenance(
 ) -> dict[str, Any]:
     """The record of a finished run (``NAME.json``)."""
     return {
-        "format": "adapark-model/1",
+        "format": MODEL_FORMAT,
         "name": config.name,
         "kind": config.kind,
         "algo": config.algo,
