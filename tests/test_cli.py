@@ -113,11 +113,12 @@ def test_paper_narrow_adaptive_takes_the_range_rover_through(capsys):
 @pytest.mark.parametrize("reverse", [False, True], ids=["forward", "reverse"])
 def test_the_manoeuvre_parks_the_range_rover_in_few_moves(capsys, reverse):
     """Paper Figs. 6-7: the Range Rover around the road works and into the slot in at most
-    four gear changes."""
+    four gear changes, the manoeuvre's plans made after the hand-over from the approach."""
     args = ["--scenario", "paper-static", "--vehicle", "range-rover", "--planner", "adaptive"]
     out = run_json(capsys, *args, *(["--reverse"] if reverse else []))
     assert out["outcome"] == "parked", out
-    assert out["gear_changes"] <= 4 and out["time_to_park_s"] > 0, out
+    assert out["gear_changes"] <= 4 and out["plans"] >= 1, out
+    assert 0 < out["handover_s"] < out["time_to_park_s"], out
 
 
 def test_simulate_has_no_parking_controller_to_choose(capsys):
@@ -128,3 +129,44 @@ def test_simulate_has_no_parking_controller_to_choose(capsys):
     assert exit_info.value.code == 2
     assert "unrecognized arguments: --parking planned" in capsys.readouterr().err
     assert "parking" not in run_json(capsys, "--scenario", "empty")
+
+
+FAILURE_CAUSES = {
+    "obstacle",
+    "parked_car",
+    "moving_obstacle",
+    "wall",
+    "kerb",
+    "no_plan",
+    "blocked",
+    "stalled",
+    "timeout",
+}
+
+
+def test_simulate_json_says_where_and_why_an_episode_failed(capsys):
+    """``failure_phase`` and ``failure_cause`` of the metrics: on u-shape the i20 hits the U
+    before any hand-over (the approach; plans 0); a parked episode has neither, and its
+    hand-over came before the parked stop."""
+    failed = run_json(capsys, "--scenario", "u-shape", "--vehicle", "i20")
+    assert failed["outcome"] == "collision", failed
+    assert (failed["failure_phase"], failed["failure_cause"]) == ("approach", "obstacle")
+    assert failed["collided_with"] and failed["plans"] == 0 and failed["handover_s"] is None
+    parked = run_json(capsys, "--scenario", "paper-static", "--vehicle", "i20", "--reverse")
+    assert parked["outcome"] == "parked", parked
+    assert parked["failure_phase"] is None and parked["failure_cause"] is None
+    assert parked["plans"] >= 1 and 0 < parked["handover_s"] < parked["time_to_park_s"]
+    # Whatever the episode, a failure has a phase and a known cause, a park neither.
+    for scenario in ("paper-narrow", "valet-oncoming"):
+        for direction in ((), ("--reverse",)):
+            out = run_json(capsys, "--scenario", scenario, *direction)
+            if out["outcome"] == "parked":
+                assert (out["failure_phase"], out["failure_cause"]) == (None, None), out
+            else:
+                assert out["failure_phase"] in ("approach", "manoeuvre"), out
+                assert out["failure_cause"] in FAILURE_CAUSES, out
+
+
+def test_simulate_text_names_the_failure(capsys):
+    assert main(["simulate", "--scenario", "u-shape", "--vehicle", "i20"]) == 0
+    assert ": collision (obstacle in the approach) after " in capsys.readouterr().out

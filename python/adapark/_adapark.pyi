@@ -202,7 +202,13 @@ class NativeBatch:
         """The core's metrics of the lane's episode so far: ``steps``, ``path_length_m``,
         ``min_clearance_m``, ``final_position_error_m``, ``final_heading_error_rad``,
         ``steering_effort_rad``, ``avoiding_ticks``, ``final_k``, ``stalled``, ``collided_with``,
-        ``gear_changes`` (direction changes) and ``time_to_park_s`` (``None`` unless parked)."""
+        ``gear_changes`` (direction changes), ``time_to_park_s`` (``None`` unless parked),
+        ``plans`` (plans the parking manoeuvre made, found or not), ``handover_s`` (time of the
+        hand-over from the approach to the manoeuvre, s; ``None`` while the approach lasts),
+        ``failure_phase`` (``"approach"`` or ``"manoeuvre"``) and ``failure_cause``
+        (``"obstacle"``, ``"parked_car"``, ``"moving_obstacle"``, ``"wall"`` or ``"kerb"`` on a
+        collision; ``"no_plan"``, ``"blocked"``, ``"stalled"`` or ``"timeout"``): where and why
+        the episode ended unparked, both ``None`` when parked or running."""
         ...
     def lane_info(self, lane: int) -> dict[str, Any]: ...
     def trace(self, lane: int) -> dict[str, npt.NDArray[Any]]: ...
@@ -243,8 +249,9 @@ def simulate(
     generator: str | None = None,
     frame_size: tuple[int, int] | None = None,
 ) -> dict[str, Any]:
-    """Runs one episode under the planner: outcome, metrics, trace, vehicle, config, scenario,
-    bodies, goal, corners, k_bounds, seed (and frame when ``frame_size`` is given)."""
+    """Runs one episode under the planner: outcome, metrics (as ``NativeBatch.metrics``), trace,
+    vehicle, config, scenario, bodies, goal, corners, k_bounds, seed (and frame when
+    ``frame_size`` is given)."""
 
 def vehicle_presets() -> list[dict[str, Any]]: ...
 def scenario_names() -> list[str]: ...

@@ -60,6 +60,10 @@ def simulate_summary(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str
         "collided_with": m["collided_with"],
         "gear_changes": m["gear_changes"],
         "time_to_park_s": m["time_to_park_s"],
+        "plans": m["plans"],
+        "handover_s": m["handover_s"],
+        "failure_phase": m["failure_phase"],
+        "failure_cause": m["failure_cause"],
         "time_s": m["steps"] * config["dt_s"],
         "scenario": result["scenario"]["name"],
         "vehicle": {"name": v["name"], "length_m": v["length_m"], "width_m": v["width_m"]},
@@ -81,9 +85,14 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         print(json.dumps(summary))
     else:
         k = ", ".join(f"{x:.3f}" for x in summary["final_k"])
+        failure = (
+            f" ({summary['failure_cause']} in the {summary['failure_phase']})"
+            if summary["failure_phase"]
+            else ""
+        )
         print(
             f"{summary['scenario']} · {summary['vehicle']['name']} · {args.planner}"
-            f"{' · reverse' if args.reverse else ''}: {summary['outcome']} after "
+            f"{' · reverse' if args.reverse else ''}: {summary['outcome']}{failure} after "
             f"{summary['steps']} ticks ({summary['time_s']:.2f} s), path "
             f"{summary['path_length_m']:.2f} m, min clearance {summary['min_clearance_m']:.3f} m, "
             f"final K [{k}]"

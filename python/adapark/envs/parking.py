@@ -118,14 +118,19 @@ class ParkingEnv(NativeEnv):
     - Termination: the car is parked (footprint inside the slot, aligned within 5°, stopped) or
       it touched a wall or an obstacle.
     - Truncation: the episode's ``max_ticks`` (2400 ticks of 0.05 s by default) elapse, or the
-      planner stopped at the goal's station without a valid pose (``metrics["stalled"]``). The
-      registration's ``max_episode_steps`` is 2400.
+      parking manoeuvre has nothing more to try and the car is not parked (outcome
+      ``"timeout"``, ``metrics["failure_cause"]`` ``"no_plan"``, ``"blocked"`` or ``"stalled"``).
+      The registration's ``max_episode_steps`` is 2400.
 
     ``info`` holds ``reward_terms`` and ``outcome`` (``"running"``, ``"parked"``, ``"collision"``,
     ``"timeout"``) at every step, and the core's ``metrics`` and ``is_success`` (parked) at the
     end: among the metrics ``gear_changes`` (direction changes of the car, each stop between a
-    forward and a reverse move) and ``time_to_park_s`` (seconds from the start to the parked
-    stop, ``None`` unless parked).
+    forward and a reverse move), ``time_to_park_s`` (seconds from the start to the parked
+    stop, ``None`` unless parked), ``plans`` (plans the parking manoeuvre made), ``handover_s``
+    (when the approach handed over to the manoeuvre, ``None`` if it never did), and
+    ``failure_phase`` (``"approach"`` or ``"manoeuvre"``) and ``failure_cause`` (``"obstacle"``,
+    ``"parked_car"``, ``"moving_obstacle"``, ``"wall"``, ``"kerb"``, ``"no_plan"``,
+    ``"blocked"``, ``"stalled"`` or ``"timeout"``), both ``None`` when parked.
 
     ## Arguments
 
