@@ -148,7 +148,10 @@ def compare_with_sync(env_id, mode, n, steps, **kwargs):
 
 @pytest.mark.parametrize("mode", [AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP])
 def test_every_lane_equals_a_single_env_bit_for_bit(mode):
-    resets, ends = compare_with_sync(PARKING, mode, n=5, steps=260, max_episode_steps=90, **VARIED)
+    # Long enough for some lanes to park (the planned manoeuvre takes some 330 ticks here) and
+    # others to be truncated (the manoeuvre giving up, or the time limit), every lane ending at
+    # least twice. (With 90 steps, the old limit, no episode terminated any more.)
+    resets, ends = compare_with_sync(PARKING, mode, n=5, steps=800, max_episode_steps=350, **VARIED)
     assert resets.sum() >= 10 and (resets >= 2).all(), resets
     assert ends["terminated"] > 0 and ends["truncated"] > 0, ends
 
