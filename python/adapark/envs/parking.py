@@ -118,14 +118,19 @@ class ParkingEnv(NativeEnv):
     - Termination: the car is parked (footprint inside the slot, aligned within 5°, stopped) or
       it touched a wall or an obstacle.
     - Truncation: the episode's ``max_ticks`` (2400 ticks of 0.05 s by default) elapse, or the
-      planner stopped at the goal's station without a valid pose (``metrics["stalled"]``). The
-      registration's ``max_episode_steps`` is 2400.
+      parking manoeuvre has nothing more to try and the car is not parked (outcome
+      ``"timeout"``, ``metrics["failure_cause"]`` ``"no_plan"``, ``"blocked"`` or ``"stalled"``).
+      The registration's ``max_episode_steps`` is 2400.
 
     ``info`` holds ``reward_terms`` and ``outcome`` (``"running"``, ``"parked"``, ``"collision"``,
     ``"timeout"``) at every step, and the core's ``metrics`` and ``is_success`` (parked) at the
     end: among the metrics ``gear_changes`` (direction changes of the car, each stop between a
-    forward and a reverse move) and ``time_to_park_s`` (seconds from the start to the parked
-    stop, ``None`` unless parked).
+    forward and a reverse move), ``time_to_park_s`` (seconds from the start to the parked
+    stop, ``None`` unless parked), ``plans`` (plans the parking manoeuvre made), ``handover_s``
+    (when the approach handed over to the manoeuvre, ``None`` if it never did), and
+    ``failure_phase`` (``"approach"`` or ``"manoeuvre"``) and ``failure_cause`` (``"obstacle"``,
+    ``"parked_car"``, ``"moving_obstacle"``, ``"wall"``, ``"kerb"``, ``"no_plan"``,
+    ``"blocked"``, ``"stalled"`` or ``"timeout"``), both ``None`` when parked.
 
     ## Arguments
 
@@ -151,9 +156,10 @@ class ParkingEnv(NativeEnv):
     - ``eta_max``: upper bound of the ``"eta"`` actions, m².
     - ``reward``: ``"shaped"`` (default), ``"success"`` or a dict of weights (see Rewards).
     - ``config``: overrides of the core's episode configuration (``dt_s``, ``max_ticks``,
-      ``sensors``, ``planner``, ``reward``...); ``config={"planner": {"parking": "planned"}}``
-      swaps the reactive parking controller (the default) for the planned manoeuvre (issue 13,
-      ``docs/planned-parking.md``).
+      ``sensors``, ``planner``, ``reward``...). The parking controller is the planned
+      manoeuvre, the only one (``docs/planned-parking.md``): ``planner.parking`` is accepted as
+      ``"planned"`` for configs written before v0.2.0, and ``"reactive"`` (the controller
+      removed in v0.2.0) raises ``InvalidConfigError``.
     - ``render_mode``: ``None``, ``"rgb_array"`` (a top-down uint8 frame drawn in Rust) or
       ``"human"`` (that frame in a matplotlib window).
 
