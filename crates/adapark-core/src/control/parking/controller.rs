@@ -19,7 +19,8 @@ use super::approach::Approach;
 use super::clearance::pose_clear_in;
 use super::goal::{aligned_in_slot, ManoeuvreFailure, ParkingCommand, ParkingGoal};
 use super::moves::{Path, Segment};
-use super::planner::{ManeuverPlanner, Plan};
+use super::planner::{ManeuverPlanner, Plan, Root};
+use super::search::{HANDOVER_NODES, MAX_NODES};
 use super::supervisor::Supervisor;
 use super::tracker::{PathTracker, STEER_READY_RAD};
 use crate::vehicle::{drive, wrap_angle, Pose, VehicleSpec};
@@ -35,6 +36,8 @@ pub const STOP_DISTANCE_M: f64 = 0.03;
 /// Pursuit distance of the bearing given to the avoidance controller, as a
 /// multiple of the smallest turning radius.
 pub const LOOKAHEAD_FACTOR: f64 = 0.3;
+/// Joins checked for a repair at a stop.
+pub const REPAIR_CHECKS: usize = 30;
 /// Share of the planning margin the rest of a plan must keep when it is
 /// driven from where the car stopped.
 pub const REANCHOR_MARGIN_SHARE: f64 = 0.5;
@@ -109,6 +112,10 @@ pub struct ParkingController {
     lookahead_m: f64,
     /// Ticks to the next try at the hand-over.
     wait: u32,
+    /// The roots of the planner among the bodies known then.
+    roots: Option<(Vec<bool>, Vec<Root>)>,
+    /// A plan has been found since the hand-over.
+    handed_over: bool,
 }
 
 /// Segments grouped into moves (runs of one gear), leaving out those
@@ -145,6 +152,8 @@ impl ParkingController {
             stopped: true,
             lookahead_m: LOOKAHEAD_FACTOR * vehicle.min_turn_radius_m(),
             wait: 0,
+            roots: None,
+            handed_over: false,
         }
     }
 
@@ -174,10 +183,23 @@ impl ParkingController {
             None
         } else {
             let clear = self.supervisor.clearance(world, &self.vehicle);
-            self.planner.plan(pose, &clear)
+            let known = &self.supervisor.known;
+            if self.roots.as_ref().is_none_or(|(k, _)| k != known) {
+                let margin = self.planner.margin_m();
+                self.roots = Some((known.clone(), self.planner.all_roots(&clear, margin)));
+            }
+            let roots = self.roots.as_ref().map_or(&[][..], |(_, r)| r.as_slice());
+            // While the approach could still go on, a short search.
+            let nodes = if self.handed_over || self.plans >= HANDOVER_TRIES {
+                MAX_NODES
+            } else {
+                HANDOVER_NODES
+            };
+            self.planner.plan_from(pose, &clear, roots, nodes)
         };
         match plan {
             Some(Plan { segments, .. }) => {
+                self.handed_over = true;
                 self.follow(pose, &segments);
                 self.stopped = true;
             }
@@ -227,8 +249,47 @@ impl ParkingController {
         {
             self.moves = by_move(&rest);
             self.tracker = Some(PathTracker::new(path));
-        } else {
-            self.plan(pose, world);
+            return;
+        }
+        // A repair: a join from here to where a later move of the plan
+        // starts, then the plan's moves from there.
+        let moves = self.moves.clone();
+        let Some(t) = self.tracker.as_ref() else {
+            return;
+        };
+        let repair: Vec<Root> = (next..moves.len())
+            .filter_map(|j| {
+                let from = t.path.moves.get(j)?.samples.first()?.pose;
+                let tail: Vec<Segment> = moves[j..].iter().flatten().copied().collect();
+                Some(Root {
+                    pose: from,
+                    cost: 0.0,
+                    next_gear: tail.first().map_or(0.0, |s| s.gear),
+                    tail,
+                })
+            })
+            .collect();
+        let margin = self.planner.margin_m().min(clear.distance(pose) - 0.005);
+        let joined = (margin > 0.0)
+            .then(|| {
+                self.planner
+                    .join(pose, &repair, &clear, margin, REPAIR_CHECKS)
+            })
+            .flatten()
+            .map(|(segments, _)| {
+                let path = Path::from_segments(pose, &segments);
+                (segments, path)
+            });
+        match joined {
+            Some((segments, path))
+                if clear.path_clear(&path, margin - 1e-6)
+                    && path.end().is_some_and(|e| self.aligned(e)) =>
+            {
+                self.plans += 1;
+                self.moves = by_move(&segments);
+                self.tracker = Some(PathTracker::new(path));
+            }
+            _ => self.plan(pose, world),
         }
     }
 

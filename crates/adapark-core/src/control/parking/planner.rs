@@ -26,6 +26,8 @@
 //! Arcs are planned at [`PLAN_LOCK`] of the steering limit, so that the
 //! tracker keeps some steering to correct with.
 
+use std::collections::BinaryHeap;
+
 use super::clearance::Clearance;
 use super::goal::ParkingGoal;
 use super::moves::{Path, Segment};
@@ -90,6 +92,40 @@ pub const DIRECT_CHECKS: usize = 250;
 pub const WORDS_PER_ROOT: usize = 3;
 /// Step of the free-run check along an arc, metres.
 const RUN_STEP_M: f64 = 0.1;
+
+/// A join waiting to be checked: its cost, the order it was made in (ties),
+/// its root and its segments.
+#[derive(Debug)]
+struct Candidate {
+    cost: f64,
+    serial: usize,
+    root: usize,
+    segments: Vec<Segment>,
+}
+
+impl PartialEq for Candidate {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == std::cmp::Ordering::Equal
+    }
+}
+
+impl Eq for Candidate {}
+
+impl Ord for Candidate {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        // The cheapest first from BinaryHeap, a max-heap; ties by the older.
+        other
+            .cost
+            .total_cmp(&self.cost)
+            .then(other.serial.cmp(&self.serial))
+    }
+}
+
+impl PartialOrd for Candidate {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
 
 /// A pose from which a plan's tail, already checked, leads into the slot.
 #[derive(Debug, Clone, PartialEq)]
@@ -408,9 +444,18 @@ impl ManeuverPlanner {
     pub fn all_roots(&self, clear: &Clearance, margin_m: f64) -> Vec<Root> {
         let parked = self.roots(clear, margin_m);
         let mut all = parked.clone();
+        let mut exits = 0;
         for gear in [1.0, -1.0] {
             for r in &parked {
-                all.extend(self.escape(r, gear, clear, margin_m));
+                // Out of the slot the other way (in forward: nose first)
+                // only when no escape the first way exists.
+                if gear > 0.0 || exits == 0 {
+                    let e = self.escape(r, gear, clear, margin_m);
+                    if gear > 0.0 {
+                        exits += e.len();
+                    }
+                    all.extend(e);
+                }
                 all.extend(self.lifts(r, gear, clear, margin_m));
             }
         }
@@ -428,53 +473,90 @@ impl ManeuverPlanner {
         margin_m: f64,
         checks: usize,
     ) -> Option<(Vec<Segment>, f64)> {
-        let mut candidates: Vec<(f64, usize, Vec<Segment>)> = Vec::new();
-        for (i, root) in roots.iter().enumerate() {
-            let mut words: Vec<(f64, usize, Vec<Segment>)> =
-                reeds_shepp::words(start, root.pose, self.radius_m)
-                    .into_iter()
-                    .map(|w| {
-                        let cost = segments_cost(&w.segments, 0.0, root.next_gear) + root.cost;
-                        (cost, i, w.segments)
-                    })
-                    .collect();
-            if root.cost < 1e-12 && (start.x - root.pose.x).hypot(start.y - root.pose.y) < 1e-9 {
-                words.push((0.0, i, Vec::new()));
+        // Roots in order of a bound of any join's cost (the root's cost
+        // plus the straight-line distance: no path is shorter); a root's
+        // words are made only once no candidate waiting is cheaper than
+        // its bound, so most roots' words are never made.
+        let mut order: Vec<(f64, usize)> = roots
+            .iter()
+            .enumerate()
+            .map(|(i, r)| (r.cost + (start.x - r.pose.x).hypot(start.y - r.pose.y), i))
+            .collect();
+        order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut waiting: BinaryHeap<Candidate> = BinaryHeap::new();
+        let mut next = 0;
+        let mut serial = 0;
+        for _ in 0..checks {
+            while next < order.len() && waiting.peek().is_none_or(|c| order[next].0 <= c.cost) {
+                let i = order[next].1;
+                let root = &roots[i];
+                let mut words: Vec<(f64, Vec<Segment>)> =
+                    reeds_shepp::words(start, root.pose, self.radius_m)
+                        .into_iter()
+                        .map(|w| {
+                            let cost = segments_cost(&w.segments, 0.0, root.next_gear) + root.cost;
+                            (cost, w.segments)
+                        })
+                        .collect();
+                if (start.x - root.pose.x).hypot(start.y - root.pose.y) < 1e-9
+                    && (start.heading - root.pose.heading).abs() < 1e-9
+                {
+                    words.push((root.cost, Vec::new()));
+                }
+                // The cheapest few of each root, so that no one root's words
+                // crowd out the others.
+                words.sort_by(|a, b| a.0.total_cmp(&b.0));
+                for (cost, segments) in words.into_iter().take(WORDS_PER_ROOT) {
+                    serial += 1;
+                    waiting.push(Candidate {
+                        cost,
+                        serial,
+                        root: i,
+                        segments,
+                    });
+                }
+                next += 1;
             }
-            // The cheapest few of each root, so that no one root's words
-            // crowd out the others.
-            words.sort_by(|a, b| a.0.total_cmp(&b.0));
-            candidates.extend(words.into_iter().take(WORDS_PER_ROOT));
+            let c = waiting.pop()?;
+            if c.segments.is_empty() || clear.segments_clear(start, &c.segments, margin_m).is_some()
+            {
+                let mut all = c.segments;
+                all.extend(roots[c.root].tail.iter().copied());
+                return Some((all, c.cost));
+            }
         }
-        candidates.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        candidates
-            .into_iter()
-            .take(checks)
-            .find(|(_, _, segs)| {
-                segs.is_empty() || clear.segments_clear(start, segs, margin_m).is_some()
-            })
-            .map(|(cost, i, segs)| {
-                let mut all = segs;
-                all.extend(roots[i].tail.iter().copied());
-                (all, cost)
-            })
+        None
     }
 
     /// A plan from the rear-axle pose `start` among the bodies of `clear`,
     /// or `None` when neither a join nor the search finds one.
     pub fn plan(&self, start: Pose, clear: &Clearance) -> Option<Plan> {
+        let roots = self.all_roots(clear, self.margin_m());
+        self.plan_from(start, clear, &roots, search::MAX_NODES)
+    }
+
+    /// [`plan`](Self::plan) with the roots [`all_roots`](Self::all_roots)
+    /// gave for the same bodies and [`margin_m`](Self::margin_m) (kept
+    /// between plans while the bodies known are the same), the search
+    /// expanding at most `max_nodes` nodes.
+    pub fn plan_from(
+        &self,
+        start: Pose,
+        clear: &Clearance,
+        roots: &[Root],
+        max_nodes: usize,
+    ) -> Option<Plan> {
         // A car already nearer a body than the margin plans with what it has.
         let margin = self
             .margin_m()
             .min(clear.distance(start) - 0.005)
             .max(MIN_PLAN_MARGIN_M);
-        let roots = self.all_roots(clear, margin);
         if roots.is_empty() {
             return None;
         }
         let found = self
-            .join(start, &roots, clear, margin, DIRECT_CHECKS)
-            .or_else(|| search::search(self, start, &roots, clear, margin));
+            .join(start, roots, clear, margin, DIRECT_CHECKS)
+            .or_else(|| search::search(self, start, roots, clear, margin, max_nodes));
         let (segments, cost) = found?;
         let path = Path::from_segments(start, &segments);
         // The whole plan once more, as it will be driven.

@@ -8,8 +8,9 @@
 //! [`CELL_M`] × [`CELL_M`] × [`CELL_RAD`] keeps the cheapest node that
 //! reached it. The cost is the planner's (metres plus
 //! [`CUSP_COST_M`](super::planner::CUSP_COST_M) a gear change), the
-//! heuristic the straight-line distance to the car. Every
-//! [`JOIN_EVERY`]-th node tries the Reeds-Shepp words from the car to it;
+//! heuristic the straight-line distance to the car. A node nearer the car
+//! than every node that tried before (by [`JOIN_STEP_M`]), and every
+//! [`JOIN_EVERY`]-th node, tries the Reeds-Shepp words from the car to it;
 //! the first free one ends the search. At most [`MAX_NODES`] nodes.
 
 use std::cmp::Ordering;
@@ -33,10 +34,16 @@ pub const SLOT_STEP_M: f64 = 0.2;
 pub const SLOT_CELL_M: f64 = 0.08;
 /// Cell side in heading near the slot, radians (2.5°).
 pub const SLOT_CELL_RAD: f64 = 2.5 * std::f64::consts::PI / 180.0;
-/// Most nodes expanded.
+/// Most nodes expanded by a search of the manoeuvre.
 pub const MAX_NODES: usize = 2500;
-/// Nodes between two join attempts.
-pub const JOIN_EVERY: usize = 3;
+/// Most nodes expanded by a search at the hand-over, while the approach
+/// could still go on and try again.
+pub const HANDOVER_NODES: usize = 500;
+/// Nodes between two join attempts that are not nearer the car.
+pub const JOIN_EVERY: usize = 25;
+/// How much nearer the car than every join before a node must be for a
+/// join at it, metres.
+pub const JOIN_STEP_M: f64 = 0.1;
 /// Joins checked against the bodies at a node.
 pub const JOIN_CHECKS: usize = 3;
 /// Weight of the heuristic (above 1: greedier, faster, not optimal).
@@ -111,13 +118,14 @@ fn way_in(nodes: &[Node], roots: &[Root], mut i: usize) -> Vec<Segment> {
 }
 
 /// A plan from `start` into one of `roots` through the search, with its
-/// cost; `None` when none is found within [`MAX_NODES`].
+/// cost; `None` when none is found within `max_nodes` nodes.
 pub fn search(
     planner: &ManeuverPlanner,
     start: Pose,
     roots: &[Root],
     clear: &Clearance,
     margin_m: f64,
+    max_nodes: usize,
 ) -> Option<(Vec<Segment>, f64)> {
     let kappa = 1.0 / planner.radius_m;
     let h = |p: Pose| HEURISTIC_WEIGHT * (p.x - start.x).hypot(p.y - start.y);
@@ -139,6 +147,7 @@ pub fn search(
         });
     }
     let mut expanded = 0;
+    let mut nearest = f64::INFINITY;
     while let Some(Open { index, .. }) = open.pop() {
         let node = nodes[index].clone();
         let near = planner.near_slot(node.pose);
@@ -147,10 +156,15 @@ pub fn search(
             continue;
         }
         expanded += 1;
-        if expanded > MAX_NODES {
+        if expanded > max_nodes {
             return None;
         }
-        if expanded % JOIN_EVERY == 1 && node.parent.is_some() {
+        // A join where the search has come nearer the car than at any join
+        // before (by JOIN_STEP_M), else every JOIN_EVERY-th node.
+        let d = (node.pose.x - start.x).hypot(node.pose.y - start.y);
+        let nearer = d < nearest - JOIN_STEP_M;
+        if node.parent.is_some() && (nearer || expanded % JOIN_EVERY == 0) {
+            nearest = nearest.min(d);
             let here = Root {
                 pose: node.pose,
                 cost: node.cost,
