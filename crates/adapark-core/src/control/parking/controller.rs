@@ -116,6 +116,8 @@ pub struct ParkingController {
     roots: Option<(Vec<bool>, Vec<Root>)>,
     /// A plan has been found since the hand-over.
     handed_over: bool,
+    /// The plan driven is a repair of the last one.
+    repaired: bool,
 }
 
 /// Segments grouped into moves (runs of one gear), leaving out those
@@ -154,6 +156,7 @@ impl ParkingController {
             wait: 0,
             roots: None,
             handed_over: false,
+            repaired: false,
         }
     }
 
@@ -200,6 +203,7 @@ impl ParkingController {
         match plan {
             Some(Plan { segments, .. }) => {
                 self.handed_over = true;
+                self.repaired = false;
                 self.follow(pose, &segments);
                 self.stopped = true;
             }
@@ -270,7 +274,9 @@ impl ParkingController {
             })
             .collect();
         let margin = self.planner.margin_m().min(clear.distance(pose) - 0.005);
-        let joined = (margin > 0.0)
+        // One repair a plan, within the episode's plans.
+        let allowed = !self.repaired && self.plans < MAX_PLANS;
+        let joined = (allowed && margin > 0.0)
             .then(|| {
                 self.planner
                     .join(pose, &repair, &clear, margin, REPAIR_CHECKS)
@@ -286,6 +292,7 @@ impl ParkingController {
                     && path.end().is_some_and(|e| self.aligned(e)) =>
             {
                 self.plans += 1;
+                self.repaired = true;
                 self.moves = by_move(&segments);
                 self.tracker = Some(PathTracker::new(path));
             }
