@@ -157,7 +157,7 @@ class ParkingEnv(NativeEnv):
     - ``reward``: ``"shaped"`` (default), ``"success"`` or a dict of weights (see Rewards).
     - ``config``: overrides of the core's episode configuration (``dt_s``, ``max_ticks``,
       ``sensors``, ``planner``, ``reward``...). The parking controller is the planned
-      manoeuvre, the only one (``docs/planned-parking.md``): ``planner.parking`` is accepted as
+      manoeuvre, the only one (``docs/parking.md``): ``planner.parking`` is accepted as
       ``"planned"`` for configs written before v0.2.0, and ``"reactive"`` (the controller
       removed in v0.2.0) raises ``InvalidConfigError``.
     - ``render_mode``: ``None``, ``"rgb_array"`` (a top-down uint8 frame drawn in Rust) or

@@ -36,8 +36,6 @@ pub const STOP_DISTANCE_M: f64 = 0.03;
 /// Pursuit distance of the bearing given to the avoidance controller, as a
 /// multiple of the smallest turning radius.
 pub const LOOKAHEAD_FACTOR: f64 = 0.3;
-/// Joins checked for a repair at a stop.
-pub const REPAIR_CHECKS: usize = 30;
 /// Share of the planning margin the rest of a plan must keep when it is
 /// driven from where the car stopped.
 pub const REANCHOR_MARGIN_SHARE: f64 = 0.5;
@@ -116,8 +114,6 @@ pub struct ParkingController {
     roots: Option<(Vec<bool>, Vec<Root>)>,
     /// A plan has been found since the hand-over.
     handed_over: bool,
-    /// The plan driven is a repair of the last one.
-    repaired: bool,
 }
 
 /// Segments grouped into moves (runs of one gear), leaving out those
@@ -156,7 +152,6 @@ impl ParkingController {
             wait: 0,
             roots: None,
             handed_over: false,
-            repaired: false,
         }
     }
 
@@ -203,7 +198,6 @@ impl ParkingController {
         match plan {
             Some(Plan { segments, .. }) => {
                 self.handed_over = true;
-                self.repaired = false;
                 self.follow(pose, &segments);
                 self.stopped = true;
             }
@@ -253,50 +247,8 @@ impl ParkingController {
         {
             self.moves = by_move(&rest);
             self.tracker = Some(PathTracker::new(path));
-            return;
-        }
-        // A repair: a join from here to where a later move of the plan
-        // starts, then the plan's moves from there.
-        let moves = self.moves.clone();
-        let Some(t) = self.tracker.as_ref() else {
-            return;
-        };
-        let repair: Vec<Root> = (next..moves.len())
-            .filter_map(|j| {
-                let from = t.path.moves.get(j)?.samples.first()?.pose;
-                let tail: Vec<Segment> = moves[j..].iter().flatten().copied().collect();
-                Some(Root {
-                    pose: from,
-                    cost: 0.0,
-                    next_gear: tail.first().map_or(0.0, |s| s.gear),
-                    tail,
-                })
-            })
-            .collect();
-        let margin = self.planner.margin_m().min(clear.distance(pose) - 0.005);
-        // One repair a plan, within the episode's plans.
-        let allowed = !self.repaired && self.plans < MAX_PLANS;
-        let joined = (allowed && margin > 0.0)
-            .then(|| {
-                self.planner
-                    .join(pose, &repair, &clear, margin, REPAIR_CHECKS)
-            })
-            .flatten()
-            .map(|(segments, _)| {
-                let path = Path::from_segments(pose, &segments);
-                (segments, path)
-            });
-        match joined {
-            Some((segments, path))
-                if clear.path_clear(&path, margin - 1e-6)
-                    && path.end().is_some_and(|e| self.aligned(e)) =>
-            {
-                self.plans += 1;
-                self.repaired = true;
-                self.moves = by_move(&segments);
-                self.tracker = Some(PathTracker::new(path));
-            }
-            _ => self.plan(pose, world),
+        } else {
+            self.plan(pose, world);
         }
     }
 

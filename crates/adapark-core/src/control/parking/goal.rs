@@ -14,7 +14,7 @@ pub const ALIGN_TOLERANCE_RAD: f64 = 0.07;
 /// Least margin between the footprint and the slot's sides in the
 /// controller's own alignment test, metres: a pose passes only when every
 /// corner of the body lies at least this far inside the slot rectangle.
-pub const ALIGN_MARGIN_M: f64 = 0.02;
+pub const ALIGN_MARGIN_M: f64 = 0.005;
 
 /// The goal of a vehicle in a slot: where the decision module measures the
 /// distance G from, and the manoeuvre's preferred end.
