@@ -5,7 +5,7 @@
 //! approach's lane pursuit ([`approach`]), moves and paths ([`moves`]),
 //! the tracker ([`tracker`]), the clearance check of planned footprints
 //! ([`clearance`]), Reeds-Shepp words ([`reeds_shepp`]), the planner
-//! ([`planner`]) and its search ([`search`]), what the plan knows and the
+//! ([`planner`]), its roots ([`roots`]) and its search ([`search`]), what the plan knows and the
 //! supervision ([`supervisor`]), and the controller that runs the two
 //! phases ([`controller`]). docs/parking.md describes them for users.
 
@@ -16,6 +16,7 @@ pub mod goal;
 pub mod moves;
 pub mod planner;
 pub mod reeds_shepp;
+pub mod roots;
 pub mod search;
 pub mod supervisor;
 pub mod tracker;
@@ -28,6 +29,7 @@ pub use goal::{
     ALIGN_TOLERANCE_RAD, END_GAP_M, KERB_GAP_M,
 };
 pub use moves::{Move, Path, PathSample, Segment, SAMPLE_STEP_M};
-pub use planner::{ManeuverPlanner, Plan, Root, PLAN_LOCK, PLAN_MARGIN_M};
+pub use planner::{ManeuverPlanner, Plan, PLAN_LOCK, PLAN_MARGIN_M};
+pub use roots::Root;
 pub use supervisor::Supervisor;
 pub use tracker::{PathTracker, TrackCommand};

@@ -32,6 +32,7 @@ use super::clearance::Clearance;
 use super::goal::ParkingGoal;
 use super::moves::{Path, Segment};
 use super::reeds_shepp;
+pub use super::roots::{reversed, segments_cost, Root, CUSP_COST_M};
 use super::search;
 use crate::vehicle::{drive, Pose, VehicleSpec};
 use crate::world::ParkingSlot;
@@ -44,8 +45,6 @@ pub const PLAN_LOCK: f64 = 0.9;
 pub const PLAN_MARGIN_M: f64 = 0.1;
 /// Smallest margin a plan is made with, metres.
 pub const MIN_PLAN_MARGIN_M: f64 = 0.01;
-/// Cost of a gear change in a plan, metres of driving.
-pub const CUSP_COST_M: f64 = 3.0;
 /// Spacing of the parked poses along the slot, metres.
 pub const ROOT_STEP_M: f64 = 0.35;
 /// Parked poses [`ROOT_STEP_M`] apart from the goal; the rest of the slot
@@ -127,20 +126,6 @@ impl PartialOrd for Candidate {
     }
 }
 
-/// A pose from which a plan's tail, already checked, leads into the slot.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Root {
-    /// Rear-axle pose.
-    pub pose: Pose,
-    /// Cost of the tail, metres.
-    pub cost: f64,
-    /// The tail, in driving order from `pose`.
-    pub tail: Vec<Segment>,
-    /// Gear the plan drives on in from `pose` (0: none, the car is parked
-    /// there), for the cost of a gear change at the join.
-    pub next_gear: f64,
-}
-
 /// A plan: its segments from the start and the path they make.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plan {
@@ -153,37 +138,6 @@ pub struct Plan {
     pub cost: f64,
     /// The sampled path.
     pub path: Path,
-}
-
-/// Cost of `segments` with a gear change before them from `gear_before`
-/// (0: none) and after them into `gear_after` (0: none), metres.
-pub fn segments_cost(segments: &[Segment], gear_before: f64, gear_after: f64) -> f64 {
-    let mut cost = 0.0;
-    let mut gear = gear_before;
-    for s in segments.iter().filter(|s| s.length_m > 1e-9) {
-        if gear != 0.0 && s.gear != gear {
-            cost += CUSP_COST_M;
-        }
-        gear = s.gear;
-        cost += s.length_m;
-    }
-    if gear != 0.0 && gear_after != 0.0 && gear != gear_after {
-        cost += CUSP_COST_M;
-    }
-    cost
-}
-
-/// `segments` driven backwards: in reverse order, each in the other gear
-/// (the same arcs, so from the end of `segments` they lead to its start).
-pub fn reversed(segments: &[Segment]) -> Vec<Segment> {
-    segments
-        .iter()
-        .rev()
-        .map(|s| Segment {
-            gear: -s.gear,
-            ..*s
-        })
-        .collect()
 }
 
 /// The manoeuvre planner of one car and slot.
@@ -566,5 +520,26 @@ impl ManeuverPlanner {
             cost,
             path,
         })
+    }
+}
+
+impl search::Space for ManeuverPlanner {
+    fn radius_m(&self) -> f64 {
+        self.radius_m
+    }
+
+    fn near_slot(&self, pose: Pose) -> bool {
+        ManeuverPlanner::near_slot(self, pose)
+    }
+
+    fn join(
+        &self,
+        start: Pose,
+        roots: &[Root],
+        clear: &Clearance,
+        margin_m: f64,
+        checks: usize,
+    ) -> Option<(Vec<Segment>, f64)> {
+        ManeuverPlanner::join(self, start, roots, clear, margin_m, checks)
     }
 }

@@ -18,7 +18,7 @@ use std::collections::{BinaryHeap, HashMap};
 
 use super::clearance::Clearance;
 use super::moves::Segment;
-use super::planner::{reversed, ManeuverPlanner, Root, CUSP_COST_M};
+use super::roots::{reversed, Root, CUSP_COST_M};
 use crate::vehicle::{wrap_angle, Pose};
 
 /// Length of one expansion, metres.
@@ -27,7 +27,7 @@ pub const STEP_M: f64 = 0.6;
 pub const CELL_M: f64 = 0.3;
 /// Cell side in heading, radians (7.5°).
 pub const CELL_RAD: f64 = 7.5 * std::f64::consts::PI / 180.0;
-/// Length of one expansion near the slot (see [`ManeuverPlanner::near_slot`]),
+/// Length of one expansion near the slot (see [`Space::near_slot`]),
 /// metres.
 pub const SLOT_STEP_M: f64 = 0.2;
 /// Cell side in x and y near the slot, metres.
@@ -117,17 +117,35 @@ fn way_in(nodes: &[Node], roots: &[Root], mut i: usize) -> Vec<Segment> {
     out
 }
 
+/// What the search asks of the planner.
+pub trait Space {
+    /// Radius of the arcs, metres.
+    fn radius_m(&self) -> f64;
+    /// True where the search takes short steps on the fine grid.
+    fn near_slot(&self, pose: Pose) -> bool;
+    /// The cheapest free join from `start` to one of `roots`, checking at
+    /// most `checks` words: its segments and cost (metres).
+    fn join(
+        &self,
+        start: Pose,
+        roots: &[Root],
+        clear: &Clearance,
+        margin_m: f64,
+        checks: usize,
+    ) -> Option<(Vec<Segment>, f64)>;
+}
+
 /// A plan from `start` into one of `roots` through the search, with its
 /// cost; `None` when none is found within `max_nodes` nodes.
 pub fn search(
-    planner: &ManeuverPlanner,
+    planner: &impl Space,
     start: Pose,
     roots: &[Root],
     clear: &Clearance,
     margin_m: f64,
     max_nodes: usize,
 ) -> Option<(Vec<Segment>, f64)> {
-    let kappa = 1.0 / planner.radius_m;
+    let kappa = 1.0 / planner.radius_m();
     let h = |p: Pose| HEURISTIC_WEIGHT * (p.x - start.x).hypot(p.y - start.y);
     let mut nodes: Vec<Node> = Vec::new();
     let mut open = BinaryHeap::new();

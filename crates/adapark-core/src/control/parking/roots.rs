@@ -1,0 +1,54 @@
+//! Roots of the plan: poses from which a way into the slot is known and
+//! checked, and the arithmetic of plans (their cost, driving them
+//! backwards).
+
+use super::moves::Segment;
+use crate::vehicle::Pose;
+
+/// Cost of a gear change in a plan, metres of driving.
+pub const CUSP_COST_M: f64 = 3.0;
+
+/// A pose from which a plan's tail, already checked, leads into the slot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Root {
+    /// Rear-axle pose.
+    pub pose: Pose,
+    /// Cost of the tail, metres.
+    pub cost: f64,
+    /// The tail, in driving order from `pose`.
+    pub tail: Vec<Segment>,
+    /// Gear the plan drives on in from `pose` (0: none, the car is parked
+    /// there), for the cost of a gear change at the join.
+    pub next_gear: f64,
+}
+
+/// Cost of `segments` with a gear change before them from `gear_before`
+/// (0: none) and after them into `gear_after` (0: none), metres.
+pub fn segments_cost(segments: &[Segment], gear_before: f64, gear_after: f64) -> f64 {
+    let mut cost = 0.0;
+    let mut gear = gear_before;
+    for s in segments.iter().filter(|s| s.length_m > 1e-9) {
+        if gear != 0.0 && s.gear != gear {
+            cost += CUSP_COST_M;
+        }
+        gear = s.gear;
+        cost += s.length_m;
+    }
+    if gear != 0.0 && gear_after != 0.0 && gear != gear_after {
+        cost += CUSP_COST_M;
+    }
+    cost
+}
+
+/// `segments` driven backwards: in reverse order, each in the other gear
+/// (the same arcs, so from the end of `segments` they lead to its start).
+pub fn reversed(segments: &[Segment]) -> Vec<Segment> {
+    segments
+        .iter()
+        .rev()
+        .map(|s| Segment {
+            gear: -s.gear,
+            ..*s
+        })
+        .collect()
+}
