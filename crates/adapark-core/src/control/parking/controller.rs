@@ -47,6 +47,8 @@ pub const MIN_ARC_M: f64 = 0.02;
 pub const MAX_CORRECTIONS: u32 = 2;
 /// Most plans in one episode.
 pub const MAX_PLANS: u32 = 12;
+/// Search nodes all the plans of one episode may expand together.
+pub const EPISODE_NODES: usize = 4000;
 /// Plans tried at the hand-over, one every [`HANDOVER_RETRY_TICKS`] while
 /// the approach goes on, before the episode ends with no plan.
 pub const HANDOVER_TRIES: u32 = 4;
@@ -114,6 +116,8 @@ pub struct ParkingController {
     roots: Option<(Vec<bool>, Vec<Root>)>,
     /// A plan has been found since the hand-over.
     handed_over: bool,
+    /// Search nodes left to the episode's plans.
+    nodes_left: usize,
 }
 
 /// Segments grouped into moves (runs of one gear), leaving out those
@@ -152,6 +156,7 @@ impl ParkingController {
             wait: 0,
             roots: None,
             handed_over: false,
+            nodes_left: EPISODE_NODES,
         }
     }
 
@@ -193,7 +198,11 @@ impl ParkingController {
             } else {
                 HANDOVER_NODES
             };
-            self.planner.plan_from(pose, &clear, roots, nodes)
+            let (plan, used) =
+                self.planner
+                    .plan_from(pose, &clear, roots, nodes.min(self.nodes_left));
+            self.nodes_left = self.nodes_left.saturating_sub(used);
+            plan
         };
         match plan {
             Some(Plan { segments, .. }) => {

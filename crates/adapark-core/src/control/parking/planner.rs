@@ -486,40 +486,47 @@ impl ManeuverPlanner {
     /// or `None` when neither a join nor the search finds one.
     pub fn plan(&self, start: Pose, clear: &Clearance) -> Option<Plan> {
         let roots = self.all_roots(clear, self.margin_m());
-        self.plan_from(start, clear, &roots, search::MAX_NODES)
+        self.plan_from(start, clear, &roots, search::MAX_NODES).0
     }
 
     /// [`plan`](Self::plan) with the roots [`all_roots`](Self::all_roots)
     /// gave for the same bodies and [`margin_m`](Self::margin_m) (kept
     /// between plans while the bodies known are the same), the search
-    /// expanding at most `max_nodes` nodes.
+    /// expanding at most `max_nodes` nodes; with the nodes it expanded.
     pub fn plan_from(
         &self,
         start: Pose,
         clear: &Clearance,
         roots: &[Root],
         max_nodes: usize,
-    ) -> Option<Plan> {
+    ) -> (Option<Plan>, usize) {
         // A car already nearer a body than the margin plans with what it has.
         let margin = self
             .margin_m()
             .min(clear.distance(start) - 0.005)
             .max(MIN_PLAN_MARGIN_M);
         if roots.is_empty() {
-            return None;
+            return (None, 0);
         }
+        let mut nodes = 0;
         let found = self
             .join(start, roots, clear, margin, DIRECT_CHECKS)
-            .or_else(|| search::search(self, start, roots, clear, margin, max_nodes));
-        let (segments, cost) = found?;
-        let path = Path::from_segments(start, &segments);
-        // The whole plan once more, as it will be driven.
-        clear.path_clear(&path, margin - 1e-6).then_some(Plan {
-            start,
-            segments,
-            cost,
-            path,
-        })
+            .or_else(|| {
+                let (found, n) = search::search(self, start, roots, clear, margin, max_nodes);
+                nodes = n;
+                found
+            });
+        let plan = found.and_then(|(segments, cost)| {
+            let path = Path::from_segments(start, &segments);
+            // The whole plan once more, as it will be driven.
+            clear.path_clear(&path, margin - 1e-6).then_some(Plan {
+                start,
+                segments,
+                cost,
+                path,
+            })
+        });
+        (plan, nodes)
     }
 }
 

@@ -47,7 +47,7 @@ pub const JOIN_STEP_M: f64 = 0.1;
 /// Joins checked against the bodies at a node.
 pub const JOIN_CHECKS: usize = 3;
 /// Weight of the heuristic (above 1: greedier, faster, not optimal).
-pub const HEURISTIC_WEIGHT: f64 = 1.5;
+pub const HEURISTIC_WEIGHT: f64 = 3.0;
 
 #[derive(Debug, Clone)]
 struct Node {
@@ -136,7 +136,8 @@ pub trait Space {
 }
 
 /// A plan from `start` into one of `roots` through the search, with its
-/// cost; `None` when none is found within `max_nodes` nodes.
+/// cost (`None` when none is found within `max_nodes` nodes), and the
+/// nodes it expanded.
 pub fn search(
     planner: &impl Space,
     start: Pose,
@@ -144,7 +145,7 @@ pub fn search(
     clear: &Clearance,
     margin_m: f64,
     max_nodes: usize,
-) -> Option<(Vec<Segment>, f64)> {
+) -> (Option<(Vec<Segment>, f64)>, usize) {
     let kappa = 1.0 / planner.radius_m();
     let h = |p: Pose| HEURISTIC_WEIGHT * (p.x - start.x).hypot(p.y - start.y);
     let mut nodes: Vec<Node> = Vec::new();
@@ -173,10 +174,10 @@ pub fn search(
         if best.get(&key).is_some_and(|&c| c < node.cost - 1e-12) {
             continue;
         }
-        expanded += 1;
-        if expanded > max_nodes {
-            return None;
+        if expanded >= max_nodes {
+            return (None, expanded);
         }
+        expanded += 1;
         // A join where the search has come nearer the car than at any join
         // before (by JOIN_STEP_M), else every JOIN_EVERY-th node.
         let d = (node.pose.x - start.x).hypot(node.pose.y - start.y);
@@ -198,7 +199,7 @@ pub fn search(
             );
             if let Some((mut segs, cost)) = joined {
                 segs.extend(way_in(&nodes, roots, index));
-                return Some((segs, cost));
+                return (Some((segs, cost)), expanded);
             }
         }
         let step_m = if near { SLOT_STEP_M } else { STEP_M };
@@ -241,5 +242,5 @@ pub fn search(
             }
         }
     }
-    None
+    (None, expanded)
 }
