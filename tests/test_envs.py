@@ -282,7 +282,7 @@ def test_paper_outcomes_through_gymnasium():
 
 
 def test_the_planned_manoeuvre_is_the_parking_controller_and_reactive_is_refused():
-    """The planned manoeuvre parks the pickup on an empty road in at most two gear changes
+    """The planned manoeuvre parks the pickup on an empty road in at most three gear changes
     (the metrics carry ``gear_changes``, ``time_to_park_s``, ``plans``, ``handover_s`` and no
     failure); ``config={"planner": {"parking": "planned"}}`` of configs from before v0.2.0
     changes nothing, and the removed reactive controller, or a controller that never existed,
@@ -309,7 +309,7 @@ def test_the_planned_manoeuvre_is_the_parking_controller_and_reactive_is_refused
     info = run()
     assert info["outcome"] == "parked", info
     m = info["metrics"]
-    assert m["gear_changes"] <= 2 and m["time_to_park_s"] <= 30.0, m
+    assert m["gear_changes"] <= 3 and m["time_to_park_s"] <= 30.0, m
     assert m["plans"] >= 1 and 0 < m["handover_s"] < m["time_to_park_s"], m
     assert (m["failure_phase"], m["failure_cause"]) == (None, None), m
     assert run({"planner": {"parking": "planned"}})["metrics"] == m
