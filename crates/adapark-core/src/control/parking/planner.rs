@@ -444,22 +444,24 @@ impl ManeuverPlanner {
             while next < order.len() && waiting.peek().is_none_or(|c| order[next].0 <= c.cost) {
                 let i = order[next].1;
                 let root = &roots[i];
-                let mut words: Vec<(f64, Vec<Segment>)> =
-                    reeds_shepp::words(start, root.pose, self.radius_m)
-                        .into_iter()
-                        .map(|w| {
-                            let cost = segments_cost(&w.segments, 0.0, root.next_gear) + root.cost;
-                            (cost, w.segments)
-                        })
-                        .collect();
+                // The cheapest few of each root, so that no one root's words
+                // crowd out the others.
+                let mut words: Vec<(f64, Vec<Segment>)> = reeds_shepp::ranked(
+                    start,
+                    root.pose,
+                    self.radius_m,
+                    WORDS_PER_ROOT,
+                    |segments| segments_cost(segments, 0.0, root.next_gear) + root.cost,
+                )
+                .into_iter()
+                .map(|(cost, w)| (cost, w.segments))
+                .collect();
                 if (start.x - root.pose.x).hypot(start.y - root.pose.y) < 1e-9
                     && (start.heading - root.pose.heading).abs() < 1e-9
                 {
                     words.push((root.cost, Vec::new()));
+                    words.sort_by(|a, b| a.0.total_cmp(&b.0));
                 }
-                // The cheapest few of each root, so that no one root's words
-                // crowd out the others.
-                words.sort_by(|a, b| a.0.total_cmp(&b.0));
                 for (cost, segments) in words.into_iter().take(WORDS_PER_ROOT) {
                     serial += 1;
                     waiting.push(Candidate {

@@ -316,7 +316,24 @@ impl ReedsShepp {
 /// order, duplicates possible. Empty for a radius that is not positive and
 /// finite.
 pub fn words(start: Pose, goal: Pose, radius_m: f64) -> Vec<ReedsShepp> {
-    if !(radius_m.is_finite() && radius_m > 0.0) {
+    ranked(start, goal, radius_m, usize::MAX, |_| 0.0)
+        .into_iter()
+        .map(|(_, w)| w)
+        .collect()
+}
+
+/// The `k` cheapest of [`words`] by `cost` (given a word's segments), each
+/// with its cost, cheapest first (ties in the order [`words`] gives them):
+/// only the words kept are driven to verify them, so asking for a few is
+/// much cheaper than making them all.
+pub fn ranked(
+    start: Pose,
+    goal: Pose,
+    radius_m: f64,
+    k: usize,
+    cost: impl Fn(&[Segment]) -> f64,
+) -> Vec<(f64, ReedsShepp)> {
+    if !(radius_m.is_finite() && radius_m > 0.0) || k == 0 {
         return Vec::new();
     }
     let (dx, dy) = (goal.x - start.x, goal.y - start.y);
@@ -325,34 +342,53 @@ pub fn words(start: Pose, goal: Pose, radius_m: f64) -> Vec<ReedsShepp> {
     let y = (-s * dx + c * dy) / radius_m;
     let phi = wrap_angle(goal.heading - start.heading);
     let kappa = 1.0 / radius_m;
-    all_words(x, y, phi)
+    // Every word's segments in a fixed array (no allocation), with its cost.
+    let mut all: Vec<(f64, [Segment; 5], usize)> = all_words(x, y, phi)
         .into_iter()
-        .filter_map(|w| {
-            let segments: Vec<Segment> = FAMILIES[w.family]
-                .iter()
-                .zip(w.lengths)
-                .filter(|(_, l)| l.abs() * radius_m > 1e-9)
-                .map(|(letter, l)| Segment {
-                    gear: l.signum(),
-                    curvature: match letter {
-                        L => kappa,
-                        S => 0.0,
-                        R => -kappa,
-                    },
-                    length_m: l.abs() * radius_m,
-                })
-                .collect();
-            let end = segments.iter().fold(start, |p, seg| {
+        .map(|w| {
+            let mut segments = [Segment {
+                gear: 1.0,
+                curvature: 0.0,
+                length_m: 0.0,
+            }; 5];
+            let mut n = 0;
+            for (letter, l) in FAMILIES[w.family].iter().zip(w.lengths) {
+                if l.abs() * radius_m > 1e-9 {
+                    segments[n] = Segment {
+                        gear: l.signum(),
+                        curvature: match letter {
+                            L => kappa,
+                            S => 0.0,
+                            R => -kappa,
+                        },
+                        length_m: l.abs() * radius_m,
+                    };
+                    n += 1;
+                }
+            }
+            (cost(&segments[..n]), segments, n)
+        })
+        .collect();
+    all.sort_by(|a, b| a.0.total_cmp(&b.0));
+    all.into_iter()
+        .filter(|(_, segments, n)| {
+            let end = segments[..*n].iter().fold(start, |p, seg| {
                 drive(p, seg.gear * seg.length_m, seg.curvature)
             });
             let miss = (end.x - goal.x).hypot(end.y - goal.y);
             let turn = wrap_angle(end.heading - goal.heading).abs();
-            (miss <= END_TOLERANCE_M * (1.0 + radius_m) && turn <= END_TOLERANCE_M).then(|| {
+            miss <= END_TOLERANCE_M * (1.0 + radius_m) && turn <= END_TOLERANCE_M
+        })
+        .take(k)
+        .map(|(c, segments, n)| {
+            let segments = segments[..n].to_vec();
+            (
+                c,
                 ReedsShepp {
                     length_m: segments.iter().map(|s| s.length_m).sum(),
                     segments,
-                }
-            })
+                },
+            )
         })
         .collect()
 }
