@@ -565,33 +565,6 @@ impl Episode {
         }
     }
 
-    /// What body `i` is for the failure tables: `"moving_obstacle"`,
-    /// `"parked_car"` (obstacles named so by the generator), `"obstacle"`,
-    /// `"kerb"` (a wall along the slot's kerb line) or `"wall"`.
-    fn body_kind(&self, i: usize) -> &'static str {
-        let body = &self.world.bodies[i];
-        match body.obstacle {
-            Some(_) if body.moving => "moving_obstacle",
-            Some(k)
-                if self.world.scenario.obstacles[k]
-                    .name
-                    .starts_with("parked car") =>
-            {
-                "parked_car"
-            }
-            Some(_) => "obstacle",
-            None => {
-                let s = &self.world.scenario.slot;
-                let [_, y0, _, y1] = crate::control::parking::clearance::body_box(body);
-                if y0 <= s.kerb_y_m + 1e-6 && y1 >= s.kerb_y_m - 0.5 && y1 <= s.kerb_y_m + 0.3 {
-                    "kerb"
-                } else {
-                    "wall"
-                }
-            }
-        }
-    }
-
     fn inside_slot(&self) -> bool {
         let s = &self.world.scenario.slot;
         self.corners().iter().all(|p| {
@@ -752,7 +725,7 @@ impl Episode {
         if let Some(i) = collided {
             self.outcome = Outcome::Collision;
             self.metrics.collided_with = Some(self.body_name(i));
-            cause = Some(self.body_kind(i));
+            cause = Some(self.world.body_kind(i));
             terms.collision = -w.collision;
         } else {
             let stopped = match control {

@@ -275,6 +275,35 @@ impl ConvexShape {
         })
     }
 
+    /// The axis-aligned box that bounds the shape: x min, y min, x max,
+    /// y max, metres.
+    pub fn bounding_box(&self) -> [f64; 4] {
+        match self {
+            ConvexShape::Polygon { vertices, .. } => vertices.iter().fold(
+                [
+                    f64::INFINITY,
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                    f64::NEG_INFINITY,
+                ],
+                |a, v| {
+                    [
+                        a[0].min(v[0]),
+                        a[1].min(v[1]),
+                        a[2].max(v[0]),
+                        a[3].max(v[1]),
+                    ]
+                },
+            ),
+            ConvexShape::Circle { center, radius } => [
+                center[0] - radius,
+                center[1] - radius,
+                center[0] + radius,
+                center[1] + radius,
+            ],
+        }
+    }
+
     /// Centre and radius of a circle that contains the shape, metres.
     #[inline]
     pub fn bounding_circle(&self) -> ([f64; 2], f64) {

@@ -69,6 +69,28 @@ pub struct World {
 }
 
 impl World {
+    /// What body `i` is, for tables of failures: `"moving_obstacle"`,
+    /// `"parked_car"` (obstacles named so, as the generator names them),
+    /// `"obstacle"`, `"kerb"` (a wall along the slot's kerb line) or
+    /// `"wall"`.
+    pub fn body_kind(&self, i: usize) -> &'static str {
+        let body = &self.bodies[i];
+        match body.obstacle {
+            Some(_) if body.moving => "moving_obstacle",
+            Some(k) if self.scenario.obstacles[k].name.starts_with("parked car") => "parked_car",
+            Some(_) => "obstacle",
+            None => {
+                let s = &self.scenario.slot;
+                let [_, y0, _, y1] = body.shape.bounding_box();
+                if y0 <= s.kerb_y_m + 1e-6 && y1 >= s.kerb_y_m - 0.5 && y1 <= s.kerb_y_m + 0.3 {
+                    "kerb"
+                } else {
+                    "wall"
+                }
+            }
+        }
+    }
+
     /// Builds the world of a validated scenario.
     pub fn new(scenario: Arc<Scenario>) -> World {
         let (w, h, t) = (

@@ -7,7 +7,7 @@ use parry2d_f64::shape::Cuboid;
 
 use super::moves::{Path, PathSample, Segment, SAMPLE_STEP_M};
 use crate::vehicle::{drive_with, Pose, VehicleSpec};
-use crate::world::{Body, ConvexShape, World};
+use crate::world::{Body, World};
 
 /// The static bodies of the world that a planned footprint must keep clear
 /// of, with the footprint.
@@ -56,30 +56,7 @@ pub fn pose_clear_in(
 
 /// The bounding box of `body` now: x min, y min, x max, y max, metres.
 pub fn body_box(body: &Body) -> [f64; 4] {
-    match &body.shape {
-        ConvexShape::Polygon { vertices, .. } => vertices.iter().fold(
-            [
-                f64::INFINITY,
-                f64::INFINITY,
-                f64::NEG_INFINITY,
-                f64::NEG_INFINITY,
-            ],
-            |a, v| {
-                [
-                    a[0].min(v[0]),
-                    a[1].min(v[1]),
-                    a[2].max(v[0]),
-                    a[3].max(v[1]),
-                ]
-            },
-        ),
-        ConvexShape::Circle { center, radius } => [
-            center[0] - radius,
-            center[1] - radius,
-            center[0] + radius,
-            center[1] + radius,
-        ],
-    }
+    body.shape.bounding_box()
 }
 
 /// Slack kept when a clearance bound lets samples go unchecked, metres
