@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from adapark import DEFAULT_ETA
 from adapark.bench import BenchConfig, Planner, episodes, suites
+from adapark.bench.groups import build_suites
 
 
 def small(**kw):
@@ -35,7 +36,7 @@ class ConstantEta:
 def test_stepped_constant_eta_policy_is_the_adaptive_planner_bit_for_bit():
     """The Python stepping loop of learned planners adds nothing: with a constant η every
     step it gives the episodes run_to_end gives the adaptive planner with that η."""
-    groups = [g for g in suites.build_suites(small(suites=("random",)))]
+    groups = [g for g in build_suites(small(suites=("random",)))]
     for g in groups:
         o1, m1, _ = episodes.run_group(g, Planner("paper", "adaptive", EXACT_ETA))
         o2, m2, _ = episodes.run_group(g, Planner("const", policy=ConstantEta()))

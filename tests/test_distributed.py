@@ -92,10 +92,7 @@ def test_chunked_jobs_give_the_report_of_whole_groups(
 
 
 def test_a_learned_planner_travels_as_bytes_and_loads_once(tmp_path: Path) -> None:
-    planners, _ = bench.resolve_planners(
-        _small_config(tmp_path, planners=("static",), extra={"eta": str(_shipped("learned-eta"))}),
-        None,
-    )
+    planners, _ = bench.resolve_planners(("static",), None, {"eta": str(_shipped("learned-eta"))})
     portable = [jobs.PortablePlanner.of(p) for p in planners]
     assert portable[0].model_files is None
     assert set(portable[1].model_files or {}) == {".zip", ".json", ".vecnormalize.pkl"}

@@ -49,6 +49,7 @@ here.
 from adapark.bench.cli import add_arguments, config_from_args, run_cli
 from adapark.bench.config import BenchConfig
 from adapark.bench.episodes import METRIC_FIELDS, episode_rows, run_group
+from adapark.bench.groups import build_suites
 from adapark.bench.oracle import grid_planners, headroom
 from adapark.bench.planners import DEFAULT_PLANNERS, HEURISTICS, ORACLE, Planner, resolve_planners
 from adapark.bench.plots import TRAJECTORY_CASES, write_plots
@@ -76,7 +77,6 @@ from adapark.bench.suites import (
     TUNING_SEED0,
     TUNING_SEED_SPAN,
     Group,
-    build_suites,
     preset_lengths,
     presets,
     random_sizes,

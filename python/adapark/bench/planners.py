@@ -5,16 +5,14 @@ Any planner can also be a path to an SB3 zip saved by ``adapark train``, or ``NA
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from adapark import _adapark
 from adapark._adapark import DEFAULT_ETA, InvalidConfigError
 from adapark.bench.suites import preset_lengths
-
-if TYPE_CHECKING:
-    from adapark.bench.config import BenchConfig
 
 #: Default planners, in table order.
 DEFAULT_PLANNERS = (
@@ -130,13 +128,18 @@ def _nearest(table: dict[str, Any], vehicle: Any) -> Any:
 
 
 def resolve_planners(
-    config: BenchConfig, tuning: dict[str, Any] | None
+    names: Sequence[str],
+    tuning: Mapping[str, Any] | None,
+    extra: Mapping[str, str] | None = None,
 ) -> tuple[list[Planner], list[str]]:
-    """The planners to run and notes on those skipped (a shipped model that is missing)."""
+    """The planners named (``names``, then the models of ``extra``, NAME → PATH.zip) and notes
+    on those skipped (a shipped model that is missing). ``tuning`` holds the tuned heuristics'
+    settings (:mod:`adapark.bench.tuning`), needed when they are named."""
     from adapark import policy as policy_mod
 
     planners, notes = [], []
-    entries = [(p, None) for p in config.planners] + list(config.extra.items())
+    entries: list[tuple[str, str | None]] = [(p, None) for p in names]
+    entries += list((extra or {}).items())
     for name, path in entries:
         if path is None and (name.endswith(".zip") or "/" in name):
             name, path = Path(name).stem, name

@@ -7,7 +7,6 @@ import json
 import sys
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -15,13 +14,14 @@ from adapark import _adapark
 from adapark.bench import oracle
 from adapark.bench.config import BenchConfig
 from adapark.bench.episodes import episode_rows
+from adapark.bench.groups import build_suites
 from adapark.bench.jobs import Job, PortablePlanner, make_jobs, run_job
 from adapark.bench.planners import ORACLE, Planner, resolve_planners
 from adapark.bench.plots import write_plots
 from adapark.bench.report import write_episodes_csv, write_outputs
 from adapark.bench.statistics import aggregate
 from adapark.bench.suite_file import read_suite_file
-from adapark.bench.suites import Group, build_suites, vehicle_order
+from adapark.bench.suites import Group, vehicle_order
 from adapark.bench.tuning import tune_eta, tune_initial_k, tuning_job_count
 from adapark.distributed.executor import Executor, LocalExecutor
 
@@ -55,8 +55,8 @@ def run(
         if "tuned-adaptive" in config.planners:
             tuning["tuned-adaptive"] = tune_initial_k(config, bar.tick, executor=executor)
     with_oracle = ORACLE in config.planners
-    runnable = replace(config, planners=tuple(p for p in config.planners if p != ORACLE))
-    planners, notes = resolve_planners(runnable, tuning)
+    names = tuple(p for p in config.planners if p != ORACLE)
+    planners, notes = resolve_planners(names, tuning, config.extra)
     # Not an error (how a policy transfers is a fair question), but worth saying.
     transfers = [
         f"{p.name} was trained with the reactive parking controller (removed in v0.2.0)"

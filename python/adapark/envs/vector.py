@@ -46,7 +46,14 @@ def _autoreset_mode(mode: Any) -> AutoresetMode:
 
 
 class NativeVectorEnv(VectorEnv):
-    """A Gymnasium vector env over a native batch (see the subclasses for the keywords).
+    """A Gymnasium vector env over a native batch; built through its subclasses, one per env id.
+
+    The keywords of a vector env, the same for both (the rest go to every lane, as to the
+    single env): ``num_envs`` (1 to ``adapark.MAX_LANES``), ``max_episode_steps`` (None or a
+    positive int, counted per lane as ``TimeLimit`` does), ``autoreset_mode`` (``"NextStep"``,
+    Gymnasium's default, ``"SameStep"`` or ``"Disabled"``), ``copy`` (return fresh arrays,
+    default True), ``render_mode`` (None or ``"rgb_array"``), ``frame_size`` (pixels, default
+    600 × 600) and ``eta_max`` (the upper bound of the η actions).
 
     Lane ``i`` keeps its own generator, seeded like a single env's: ``reset(seed=s)`` seeds lane
     ``i`` with ``s + i`` (or takes a list of seeds, one per lane), and every later episode of
@@ -81,13 +88,14 @@ class NativeVectorEnv(VectorEnv):
     def __init__(
         self,
         num_envs: int,
-        spec_kwargs: dict[str, Any],
         *,
+        eta_max: float = _config.DEFAULT_ETA_MAX,
         max_episode_steps: int | None = None,
         autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
         copy: bool = True,
         render_mode: str | None = None,
         frame_size: tuple[int, int] = (600, 600),
+        **kwargs: Any,
     ) -> None:
         if not isinstance(num_envs, int | np.integer) or not 1 <= num_envs <= MAX_LANES:
             raise InvalidConfigError(
@@ -111,7 +119,7 @@ class NativeVectorEnv(VectorEnv):
         self.copy = bool(copy)
         self._frame_size = (int(frame_size[0]), int(frame_size[1]))
         self._guard = ExclusiveGuard("vector environment")
-        self._spec_kwargs = dict(spec_kwargs)
+        self._spec_kwargs = self._lane_spec(eta_max, kwargs)
         self._pending_spec: NativeSpec | None = None
         self._build(self._native_spec(self._spec_kwargs))
         n = self.num_envs
@@ -143,6 +151,11 @@ class NativeVectorEnv(VectorEnv):
         return self._guard
 
     # -- construction ------------------------------------------------------------------------
+
+    def _lane_spec(self, eta_max: float, kwargs: dict[str, Any]) -> dict[str, Any]:
+        """The keywords of every lane's native spec: the env's keywords with its action mode
+        and action bounds (each subclass is one env id)."""
+        raise NotImplementedError("NativeVectorEnv is built through one of its subclasses")
 
     def _native_spec(self, kwargs: dict[str, Any]) -> NativeSpec:
         return native_spec(record_trace=self.render_mode is not None, **kwargs)
@@ -505,67 +518,32 @@ class ParkingVectorEnv(NativeVectorEnv):
 
     Takes the keywords of ``ParkingEnv`` (``action_mode``, ``scenario``, ``vehicle``,
     ``reverse``, ``sensor_noise``, ``ticks_per_step``, ``planner``, ``eta_max``, ``config``,
-    ``render_mode`` — ``"rgb_array"`` only — and ``frame_size``) and those of a vector env:
-    ``max_episode_steps`` (the registration's 2400 through ``make_vec``; counted per lane, as
-    ``TimeLimit`` does), ``autoreset_mode`` (``"NextStep"``, Gymnasium's default,
-    ``"SameStep"`` or ``"Disabled"``) and ``copy`` (return fresh arrays, default True).
+    ``render_mode`` — ``"rgb_array"`` only — and ``frame_size``) and those of a vector env
+    (:class:`NativeVectorEnv`): ``max_episode_steps`` (the registration's 2400 through
+    ``make_vec``; counted per lane, as ``TimeLimit`` does), ``autoreset_mode`` (``"NextStep"``,
+    Gymnasium's default, ``"SameStep"`` or ``"Disabled"``) and ``copy`` (return fresh arrays,
+    default True).
     """
 
-    def __init__(
-        self,
-        num_envs: int = 1,
-        action_mode: str = "eta",
-        *,
-        eta_max: float = _config.DEFAULT_ETA_MAX,
-        max_episode_steps: int | None = None,
-        autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
-        copy: bool = True,
-        render_mode: str | None = None,
-        frame_size: tuple[int, int] = (600, 600),
-        **kwargs: Any,
-    ) -> None:
-        low, high = parking.action_bounds(action_mode, eta_max)
+    def __init__(self, num_envs: int = 1, action_mode: str = "eta", **kwargs: Any) -> None:
         self.action_mode = action_mode
-        super().__init__(
-            num_envs,
-            {"action_mode": action_mode, "action_low": low, "action_high": high, **kwargs},
-            max_episode_steps=max_episode_steps,
-            autoreset_mode=autoreset_mode,
-            copy=copy,
-            render_mode=render_mode,
-            frame_size=frame_size,
-        )
+        super().__init__(num_envs, **kwargs)
+
+    def _lane_spec(self, eta_max: float, kwargs: dict[str, Any]) -> dict[str, Any]:
+        low, high = parking.action_bounds(self.action_mode, eta_max)
+        return {"action_mode": self.action_mode, "action_low": low, "action_high": high, **kwargs}
 
 
 class InitialKVectorEnv(NativeVectorEnv):
     """``adapark/InitialK-v0`` as a native vector env: each step runs every lane's episode to
     its end in Rust (one episode per step and lane).
 
-    Takes the keywords of ``InitialKEnv`` and ``max_episode_steps`` (None through
-    ``make_vec``), ``autoreset_mode`` and ``copy``. Under ``NEXT_STEP`` every other step only
-    resets (Gymnasium's semantics, with every episode one step long); ``SAME_STEP`` runs an
-    episode per lane at every step.
+    Takes the keywords of ``InitialKEnv`` and those of a vector env (:class:`NativeVectorEnv`):
+    ``max_episode_steps`` (None through ``make_vec``), ``autoreset_mode`` and ``copy``. Under
+    ``NEXT_STEP`` every other step only resets (Gymnasium's semantics, with every episode one
+    step long); ``SAME_STEP`` runs an episode per lane at every step.
     """
 
-    def __init__(
-        self,
-        num_envs: int = 1,
-        *,
-        eta_max: float = _config.DEFAULT_ETA_MAX,
-        max_episode_steps: int | None = None,
-        autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
-        copy: bool = True,
-        render_mode: str | None = None,
-        frame_size: tuple[int, int] = (600, 600),
-        **kwargs: Any,
-    ) -> None:
+    def _lane_spec(self, eta_max: float, kwargs: dict[str, Any]) -> dict[str, Any]:
         low, high = initial_k.action_bounds(eta_max, kwargs)
-        super().__init__(
-            num_envs,
-            {"action_mode": "initial_k", "action_low": low, "action_high": high, **kwargs},
-            max_episode_steps=max_episode_steps,
-            autoreset_mode=autoreset_mode,
-            copy=copy,
-            render_mode=render_mode,
-            frame_size=frame_size,
-        )
+        return {"action_mode": "initial_k", "action_low": low, "action_high": high, **kwargs}
