@@ -31,6 +31,7 @@ __all__ = [
     "NativeBatch",
     "__version__",
     "default_config_json",
+    "default_generator_json",
     "generate_scenario",
     "generator_world_size",
     "membership_degrees",
@@ -264,4 +265,6 @@ def generator_world_size(
 ) -> tuple[float, float]: ...
 def validate_scenario(text: str, source: str = "scenario JSON") -> str: ...
 def default_config_json() -> str: ...
+def default_generator_json() -> str:
+    """The scenario generator's fields with their defaults, as JSON."""
 def vehicle_spec(vehicle: _VehicleLike) -> dict[str, Any]: ...

@@ -21,6 +21,14 @@ use adapark_core::sim::{
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+/// The scenario generator's default configuration
+/// (`adapark_core::world::GeneratorConfig`) as JSON: the fields a generator
+/// dict may set, each with its default (metres, probabilities).
+#[pyfunction]
+fn default_generator_json() -> String {
+    serde_json::to_string(&adapark_core::world::GeneratorConfig::default()).unwrap_or_default()
+}
+
 /// Lower and upper bounds of the observations (see `OBS_NAMES`):
 /// `adapark_core::sim::observation_bounds`.
 #[pyfunction]
@@ -88,6 +96,7 @@ fn _adapark(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("OBS_SIZE", OBS_SIZE)?;
     m.add("OBS_NAMES", OBS_NAMES.to_vec())?;
     m.add_function(wrap_pyfunction!(observation_bounds, m)?)?;
+    m.add_function(wrap_pyfunction!(default_generator_json, m)?)?;
     m.add("REWARD_TERM_NAMES", REWARD_TERM_NAMES.to_vec())?;
     m.add("OUTCOME_NAMES", OUTCOME_NAMES.to_vec())?;
     m.add("DEFAULT_ETA", DEFAULT_ETA)?;
