@@ -233,7 +233,10 @@ class LearnedPolicy:
 
 
 def load_policy(path: str | Path, device: str = "cpu") -> LearnedPolicy:
-    """Loads ``NAME.zip`` with its ``NAME.json`` and ``NAME.vecnormalize.pkl`` (if present)."""
+    """Loads ``NAME.zip`` with its ``NAME.json`` and ``NAME.vecnormalize.pkl`` (if present).
+
+    Load only files you trust: an SB3 zip and a VecNormalize pickle can run code when they are
+    loaded (they are unpickled), as any pickle can."""
     model_path = Path(path)
     if not model_path.is_file():
         raise InvalidConfigError(f"model {str(model_path)!r}: no such file")

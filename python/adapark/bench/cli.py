@@ -21,7 +21,8 @@ def add_arguments(p: Any) -> None:
         "--planners",
         default=",".join(DEFAULT_PLANNERS),
         help="comma-separated planners: names, paths to SB3 zips, NAME=PATH.zip "
-        f"(default {','.join(DEFAULT_PLANNERS)})",
+        f"(default {','.join(DEFAULT_PLANNERS)}); a model's zip and VecNormalize pickle can run "
+        "code when loaded: give only trusted files",
     )
     p.add_argument(
         "--suites",

@@ -71,7 +71,7 @@ pub struct PlannerConfig {
 }
 
 /// η of the paper's adaptive planner as this project calibrated it (the
-/// paper gives none; see the sweep in docs/rates.md), square metres.
+/// paper gives none; see the sweep in docs/experiments/rates-v0.1.md), square metres.
 pub const DEFAULT_ETA: f64 = 0.002;
 
 impl Default for PlannerConfig {
