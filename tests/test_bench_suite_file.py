@@ -168,3 +168,86 @@ def test_cli_runs_a_suite_file_as_a_suite_of_the_report(tmp_path, capsys):
     bad = write(tmp_path, {**SMALL, "seeds": [1, -2]}, "bad.json")
     assert main(["bench", "--suite-file", str(bad), "--out", str(tmp_path / "o2")]) == 2
     assert "`seeds[1]`" in capsys.readouterr().err
+
+
+#: A user's own car by its data sheet (the fields left out from the nearest preset).
+OWN_CAR = {
+    "wheelbase_m": 2.8,
+    "front_overhang_m": 0.96,
+    "rear_overhang_m": 0.929,
+    "width_m": 1.942,
+    "max_steer_rad": 0.75,
+}
+
+
+def test_vehicles_given_by_their_fields(tmp_path):
+    named = {"length_m": 4.5, "width_m": 1.8, "name": "mine"}
+    data = {**SMALL, "vehicles": ["i20", OWN_CAR, named]}
+    (group,) = suite_file.read_suite_file(write(tmp_path, data)).groups
+    assert group.labels == (
+        "i20",
+        "i20",
+        "custom-4.689x1.942",
+        "custom-4.689x1.942",
+        "mine",
+        "mine",
+    )
+    assert json.loads(group.vehicles[2]) == OWN_CAR and json.loads(group.vehicles[4]) == named
+    # (A TOML inline table is one line.)
+    toml = (
+        'seeds = [7, 8]\nvehicles = ["i20", '
+        "{wheelbase_m = 2.8, front_overhang_m = 0.96, rear_overhang_m = 0.929, width_m = 1.942, "
+        'max_steer_rad = 0.75}, {length_m = 4.5, width_m = 1.8, name = "mine"}]\n'
+        'directions = ["reverse"]\n'
+        "[generator]\nobstacle_count = [2, 3]\ncorridor_width_m = 2.9\n"
+    )
+    path = tmp_path / "mine.toml"
+    path.write_text(toml)
+    assert suite_file.read_suite_file(path).groups == (group,)
+
+
+@pytest.mark.parametrize(
+    ("vehicles", "field"),
+    [
+        (
+            [{"width_m": 1.9}],
+            "`vehicles[0]` is not a vehicle: invalid vehicle: length_m is missing",
+        ),
+        (
+            [{"length_m": 4.5}],
+            "`vehicles[0]` is not a vehicle: invalid vehicle: width_m is missing",
+        ),
+        ([{"length_m": 4.5, "width_m": 1.8, "colour": 1}], "colour is not a vehicle field"),
+        ([{"length_m": 4.5, "width_m": "wide"}], "width_m must be a number"),
+        ([{**OWN_CAR, "max_steer_rad": 2.0}], "max_steer_rad must be between"),
+        ([{"length_m": 4.5, "width_m": 1.8, "name": "golf"}], "`vehicles[0].name`"),
+        ([OWN_CAR, dict(reversed(list(OWN_CAR.items())))], "`vehicles[1]` repeats"),
+        (
+            [
+                {"length_m": 4.5, "width_m": 1.8, "name": "a"},
+                {"length_m": 4.6, "width_m": 1.8, "name": "a"},
+            ],
+            "`vehicles[1]` has the label 'a'",
+        ),
+        ([{"length_m": [4, 5], "width_m": 1.8}], "`vehicles[0].width_m` must be [lo, hi]"),
+    ],
+)
+def test_bad_vehicle_fields_name_the_entry_and_the_field(tmp_path, vehicles, field):
+    path = write(tmp_path, {**SMALL, "vehicles": vehicles})
+    with pytest.raises(InvalidConfigError) as e:
+        suite_file.read_suite_file(path)
+    assert str(path) in str(e.value) and field in str(e.value)
+
+
+def test_a_bench_of_an_own_car_labels_its_rows(tmp_path, capsys):
+    data = {"name": "own", "seeds": [7], "vehicles": [OWN_CAR], "directions": ["forward"]}
+    path = write(tmp_path, data)
+    args = ["bench", "--planners", "static", "--suites", "none", "--suite-file", str(path)]
+    args += ["--out", str(tmp_path / "out"), "--no-plots", "--no-progress", "--json"]
+    assert main(args) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["episodes"] == 1
+    assert {r["vehicle"] for r in report["rows"]} >= {"custom-4.689x1.942"}
+    episodes = (tmp_path / "out").glob("*episodes*")
+    text = "".join(p.read_text() for p in episodes if p.is_file())
+    assert "custom-4.689x1.942" in text and "wheelbase_m" not in text

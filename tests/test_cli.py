@@ -58,6 +58,40 @@ def test_custom_dimensions(capsys):
     assert out["vehicle"]["length_m"] == 4.5 and out["vehicle"]["width_m"] == 1.8
 
 
+OWN_CAR = (
+    '{"width_m": 1.942, "wheelbase_m": 2.8, "rear_overhang_m": 0.929, '
+    '"front_overhang_m": 0.96, "max_steer_rad": 0.75}'
+)
+
+
+def test_a_vehicle_given_by_its_fields_as_json(capsys):
+    out = run_json(capsys, "--scenario", "empty", "--vehicle", OWN_CAR, "--seed", "3")
+    assert out["vehicle"] == {"name": "custom-4.689x1.942", "length_m": 4.689, "width_m": 1.942}
+    assert out["outcome"] == "parked"
+    ref = adapark.simulate("empty", json.loads(OWN_CAR), "{}", 3)
+    assert out["steps"] == ref["metrics"]["steps"]
+    assert out["final_k"] == ref["metrics"]["final_k"]
+    assert main(["simulate", "--scenario", "empty", "--vehicle", OWN_CAR]) == 0
+    assert "empty · custom-4.689x1.942 · adaptive" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    ("vehicle", "message"),
+    [
+        ('{"width_m": 1.942, "wheel_base": 2.8}', "wheel_base is not a vehicle field"),
+        ('{"length_m": 4.5}', "width_m is missing"),
+        ('{"length_m": 4.5, "width_m": "1.8"}', "width_m must be a number"),
+        ('{"length_m": 4.5, "width_m": 1.8, "max_steer_rad": 3}', "max_steer_rad must be between"),
+        ('{"length_m": 4.5,', "not valid JSON"),
+        ("[4.5, 1.8]", "give a preset name"),
+    ],
+)
+def test_a_bad_vehicle_json_names_the_field(capsys, vehicle, message):
+    assert main(["simulate", "--vehicle", vehicle]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("adapark: error:") and message in err, err
+
+
 def test_plot_writes_a_png(tmp_path, capsys):
     path = tmp_path / "episode.png"
     assert main(["simulate", "--vehicle", "range-rover", "--plot", str(path)]) == 0

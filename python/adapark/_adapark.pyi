@@ -1,5 +1,6 @@
 """Native module of adapark (Rust, pyo3). Private: use the package ``adapark``."""
 
+from collections.abc import Mapping
 from typing import Any, Final, Self, final
 
 import numpy as np
@@ -40,6 +41,7 @@ __all__ = [
     "scenario_names",
     "simulate",
     "validate_scenario",
+    "vehicle_fields_json",
     "vehicle_presets",
     "vehicle_spec",
 ]
@@ -73,7 +75,11 @@ ACTION_MODES: Final[dict[str, dict[str, Any]]]
 #: (``progress``, ``clearance``, ``time``, ``success``, ``collision``; floats).
 REWARD_PRESETS: Final[dict[str, dict[str, float]]]
 
-_VehicleLike = str | tuple[float, float]
+#: A vehicle: a preset name, ``(L, W)`` in metres, a mapping of vehicle fields (``name``,
+#: ``length_m``, ``width_m``, ``wheelbase_m``, ``rear_overhang_m``, ``front_overhang_m``,
+#: ``max_steer_rad``, ``max_steer_rate_rad_s``, ``cruise_speed_m_s``; those left out from the
+#: nearest preset) or the JSON text of one (starting with ``{``; a complete VehicleSpec too).
+_VehicleLike = str | tuple[float, float] | Mapping[str, Any]
 
 class AdaparkError(Exception):
     """Base class of every error raised by adapark."""
@@ -99,10 +105,10 @@ class NativeBatch:
 
     ``scenario``: an embedded name, a path to a JSON file or scenario JSON text; ``generator``:
     GeneratorConfig JSON text (a fresh scenario per reset from the lane's seed), overriding
-    ``scenario``. ``vehicle``: a preset name, ``(L, W)`` or VehicleSpec JSON text.
-    ``config_json``: EpisodeConfig JSON (missing fields default; ``planner.parking``, the parking
-    controller of configs written before v0.2.0, may be ``"planned"``, the only one, and
-    ``"reactive"`` raises ``InvalidConfigError``). ``action_mode``: ``"eta"``,
+    ``scenario``. ``vehicle``: a preset name, ``(L, W)``, a mapping of vehicle fields or their
+    JSON text. ``config_json``: EpisodeConfig JSON (missing fields default; ``planner.parking``,
+    the parking controller of configs written before v0.2.0, may be ``"planned"``, the only one,
+    and ``"reactive"`` raises ``InvalidConfigError``). ``action_mode``: ``"eta"``,
     ``"delta_k"``, ``"steer"``, ``"initial_k"`` or ``"planner"`` (no action). Actions are
     clipped into ``[action_low, action_high]`` (empty: no clipping). Output arrays are owned by
     the batch and overwritten by every ``reset``/``step``.
@@ -267,4 +273,12 @@ def validate_scenario(text: str, source: str = "scenario JSON") -> str: ...
 def default_config_json() -> str: ...
 def default_generator_json() -> str:
     """The scenario generator's fields with their defaults, as JSON."""
-def vehicle_spec(vehicle: _VehicleLike) -> dict[str, Any]: ...
+
+def vehicle_spec(vehicle: _VehicleLike) -> dict[str, Any]:
+    """The complete specification of a vehicle (the fields left out of a mapping or JSON text
+    filled from the nearest preset); ``InvalidVehicleError`` naming the field if it is bad."""
+
+def vehicle_fields_json(fields: Mapping[str, Any]) -> str:
+    """The JSON text (keys sorted) of a vehicle given by a mapping of its fields, which every
+    vehicle argument takes as it takes the mapping. Checks the types only (``InvalidVehicleError``
+    naming the field); ``vehicle_spec`` checks the rest."""

@@ -136,26 +136,61 @@ class VehicleArg:
 
 
 def resolve_vehicle(vehicle: Any) -> VehicleArg:
-    """A preset name, ``(L, W)`` in metres, ``"random"`` or a sequence of those."""
+    """A preset name, ``(L, W)`` in metres, a mapping of vehicle fields (or its JSON text),
+    ``"random"`` or a sequence of those.
+
+    A mapping gives some of the fields ``name``, ``length_m``, ``width_m``, ``wheelbase_m``,
+    ``rear_overhang_m``, ``front_overhang_m``, ``max_steer_rad``, ``max_steer_rate_rad_s``,
+    ``cruise_speed_m_s`` (``width_m`` and the length, as ``length_m`` or as the wheelbase and
+    both overhangs, required), the others taken from the nearest preset as for ``(L, W)``; it
+    becomes its JSON text (keys sorted), which every vehicle argument takes.
+    """
     if isinstance(vehicle, str) and vehicle == "random":
         names = tuple(v["name"] for v in _adapark.vehicle_presets())
         return _vehicles(names, random=True)
     if isinstance(vehicle, str):
         return _vehicles((vehicle,), random=False)
+    if isinstance(vehicle, Mapping):
+        return _vehicles((_adapark.vehicle_fields_json(vehicle),), random=False)
     if isinstance(vehicle, Sequence) and len(vehicle) == 2 and all(_is_number(v) for v in vehicle):
         return _vehicles(((float(vehicle[0]), float(vehicle[1])),), random=False)
     if isinstance(vehicle, Sequence) and len(vehicle) > 0:
-        choices = tuple(
-            v if isinstance(v, str) else (float(v[0]), float(v[1]))
-            for v in vehicle
-            if isinstance(v, str) or (isinstance(v, Sequence) and len(v) == 2)
-        )
+        choices = tuple(_choice(v) for v in vehicle if _is_choice(v))
         if len(choices) == len(vehicle):
             return _vehicles(choices, random=True)
     raise InvalidVehicleError(
-        'vehicle must be a preset name, (length_m, width_m), "random" or a list of those, '
-        f"got {vehicle!r}"
+        'vehicle must be a preset name, (length_m, width_m), a dict of vehicle fields, "random" '
+        f"or a list of those, got {vehicle!r}"
     )
+
+
+def _is_choice(v: Any) -> bool:
+    return isinstance(v, str | Mapping) or (isinstance(v, Sequence) and len(v) == 2)
+
+
+def _choice(v: Any) -> str | tuple[float, float]:
+    """One entry of a list of vehicles as the native batch takes it."""
+    if isinstance(v, str):
+        return v
+    if isinstance(v, Mapping):
+        return _adapark.vehicle_fields_json(v)
+    try:
+        return (float(v[0]), float(v[1]))
+    except (TypeError, ValueError):
+        raise InvalidVehicleError(
+            f"vehicle (length_m, width_m) must be two numbers, got {v!r}"
+        ) from None
+
+
+def vehicle_label(vehicle: str | tuple[float, float]) -> str:
+    """A short name of a resolved vehicle choice for tables: the preset, ``"LxW m"`` or the
+    name of a vehicle given by its fields (``"custom-LxW"`` unless it has one)."""
+    if isinstance(vehicle, tuple):
+        return f"{vehicle[0]:g}x{vehicle[1]:g} m"
+    if not vehicle.lstrip().startswith("{"):
+        return vehicle
+    spec = _adapark.vehicle_spec(vehicle)
+    return str(spec["name"]) or f"custom-{spec['length_m']:g}x{spec['width_m']:g}"
 
 
 def _is_number(v: Any) -> bool:

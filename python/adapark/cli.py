@@ -14,7 +14,15 @@ from adapark._adapark import AdaparkError, InvalidVehicleError
 
 
 def _vehicle(text: str) -> str | tuple[float, float]:
-    """A preset name, or ``L,W`` in metres."""
+    """A preset name, ``L,W`` in metres, or a JSON object of vehicle fields."""
+    if text.lstrip().startswith("{"):
+        try:
+            fields = json.loads(text)
+        except json.JSONDecodeError as e:
+            raise InvalidVehicleError(f"--vehicle {text!r}: not valid JSON: {e}") from None
+        if not isinstance(fields, dict):
+            raise InvalidVehicleError(f"--vehicle {text!r}: give a JSON object of vehicle fields")
+        return _config.resolve_vehicle(fields).first
     if "," in text:
         parts = text.split(",")
         try:
@@ -22,7 +30,9 @@ def _vehicle(text: str) -> str | tuple[float, float]:
                 return float(parts[0]), float(parts[1])
         except ValueError:
             pass
-        raise InvalidVehicleError(f"--vehicle {text!r}: give a preset name or L,W in metres")
+        raise InvalidVehicleError(
+            f"--vehicle {text!r}: give a preset name, L,W in metres or a JSON object of fields"
+        )
     return text
 
 
@@ -194,7 +204,9 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument(
         "--vehicle",
         default="i20",
-        help="preset name or L,W in metres (other dimensions from the nearest preset)",
+        help="preset name, L,W in metres, or a JSON object of vehicle fields, e.g. "
+        """'{"width_m": 1.942, "wheelbase_m": 2.8, "rear_overhang_m": 0.929, """
+        """"front_overhang_m": 0.96}' (fields left out from the nearest preset)""",
     )
     s.add_argument("--planner", choices=_config.PLANNER_VARIANTS, default="adaptive")
     s.add_argument("--eta", type=float, default=None, help="η of eq. (12), m² (all groups)")

@@ -3,22 +3,87 @@
 use adapark_core::batch::{VehicleChoice, MAX_LANES, MAX_TICKS_PER_STEP};
 use adapark_core::render::episode_frame;
 use adapark_core::sim::{Episode, EpisodeConfig, TraceColumns};
-use adapark_core::vehicle::VehicleSpec;
+use adapark_core::vehicle::{VehicleError, VehicleSpec};
 use numpy::prelude::*;
 use numpy::{PyArray1, PyArray3};
+use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyBytes, PyDict, PyList, PyString};
+use pyo3::types::{PyBool, PyBytes, PyDict, PyList, PyMapping, PyString, PyTuple};
 
 use crate::errors::{Error, ErrorKind, Result};
 
-/// A vehicle as Python gives it: a preset name, `(L, W)` in metres, or a
-/// full specification as JSON text.
-#[derive(Debug, Clone, PartialEq, FromPyObject, IntoPyObject)]
+/// A vehicle as Python gives it: a preset name, `(L, W)` in metres, a
+/// mapping of its fields (held as their JSON text, `fields_json`), or
+/// that JSON text (a complete specification or some of its fields).
+#[derive(Debug, Clone, PartialEq, IntoPyObject)]
 pub enum VehicleArg {
-    /// Preset name, or JSON text of a `VehicleSpec` (starting with `{`).
+    /// Preset name, or JSON text of vehicle fields (starting with `{`).
     Name(String),
     /// Length and width, metres.
     Dimensions(f64, f64),
+}
+
+impl<'a, 'py> FromPyObject<'a, 'py> for VehicleArg {
+    type Error = PyErr;
+
+    fn extract(obj: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        if let Ok(name) = obj.cast::<PyString>() {
+            return Ok(VehicleArg::Name(name.to_str()?.to_owned()));
+        }
+        if let Ok(fields) = obj.cast::<PyMapping>() {
+            return Ok(VehicleArg::Name(fields_json(&fields)?));
+        }
+        if obj.is_instance_of::<PyTuple>() {
+            if let Ok((l, w)) = obj.extract::<(f64, f64)>() {
+                return Ok(VehicleArg::Dimensions(l, w));
+            }
+        }
+        Err(PyTypeError::new_err(format!(
+            "vehicle must be a preset name, (length_m, width_m), a dict of vehicle fields \
+             or their JSON text, got {}",
+            short_repr(&obj)
+        )))
+    }
+}
+
+/// The JSON text (keys sorted) of a vehicle given by its `fields`: field
+/// names to numbers, `name` to a string. A key that is not a string or a
+/// value of another type (a bool, None, a list...) or not finite is an
+/// `InvalidVehicleError` naming the field; the core checks the names and
+/// the values (`VehicleFields`).
+pub fn fields_json(fields: &Bound<'_, PyMapping>) -> Result<String> {
+    let mut entries: Vec<(String, serde_json::Value)> = Vec::new();
+    for item in fields.items()?.iter() {
+        let (key, value): (Bound<'_, PyAny>, Bound<'_, PyAny>) = item.extract()?;
+        let Ok(key) = key.cast::<PyString>() else {
+            return Err(VehicleError::new(
+                "fields",
+                format!("must be named by strings, got {}", short_repr(&key)),
+            )
+            .into());
+        };
+        let key = key.to_str()?.to_owned();
+        let bad = |why: &str| -> Error {
+            VehicleError::new(key.clone(), format!("{why}, got {}", short_repr(&value))).into()
+        };
+        let json = if let Ok(text) = value.cast::<PyString>() {
+            serde_json::Value::String(text.to_str()?.to_owned())
+        } else if key == "name" {
+            return Err(bad("must be a string"));
+        } else if value.is_instance_of::<PyBool>() {
+            return Err(bad("must be a number"));
+        } else {
+            let x: f64 = value.extract().map_err(|_| bad("must be a number"))?;
+            serde_json::Number::from_f64(x)
+                .map(serde_json::Value::Number)
+                .ok_or_else(|| bad("must be finite"))?
+        };
+        entries.push((key, json));
+    }
+    entries.sort_by(|a, b| a.0.cmp(&b.0));
+    let map: serde_json::Map<String, serde_json::Value> = entries.into_iter().collect();
+    serde_json::to_string(&map)
+        .map_err(|e| Error::new(ErrorKind::Vehicle, format!("vehicle fields: {e}")))
 }
 
 impl From<VehicleArg> for VehicleChoice {

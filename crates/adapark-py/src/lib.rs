@@ -93,6 +93,7 @@ fn _adapark(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate::validate_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::default_config_json, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::vehicle_spec, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate::vehicle_fields_json, m)?)?;
     m.add("OBS_SIZE", OBS_SIZE)?;
     m.add("OBS_NAMES", OBS_NAMES.to_vec())?;
     m.add_function(wrap_pyfunction!(observation_bounds, m)?)?;

@@ -3,7 +3,7 @@
 use adapark_core::vehicle::{all_presets, preset_source};
 use adapark_core::world::{embedded_names, load, GeneratorConfig, Scenario};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyDict, PyList, PyMapping};
 
 use adapark_core::batch::ScenarioSource;
 
@@ -128,9 +128,17 @@ pub fn default_config_json() -> String {
     serde_json::to_string(&adapark_core::sim::EpisodeConfig::default()).unwrap_or_default()
 }
 
-/// The full specification of a vehicle argument (preset name, `(L, W)` or
-/// JSON text), as a dict.
+/// The full specification of a vehicle argument (preset name, `(L, W)`, a
+/// dict of fields or JSON text), as a dict.
 #[pyfunction]
 pub fn vehicle_spec<'py>(py: Python<'py>, vehicle: VehicleArg) -> Result<Bound<'py, PyAny>> {
     Ok(to_py(py, &vehicle.spec()?)?)
+}
+
+/// The JSON text (keys sorted) of a vehicle given by a mapping of its
+/// fields, which every vehicle argument takes as it takes the mapping
+/// (not resolved: `vehicle_spec` checks it).
+#[pyfunction]
+pub fn vehicle_fields_json(fields: &Bound<'_, PyMapping>) -> Result<String> {
+    crate::convert::fields_json(fields)
 }

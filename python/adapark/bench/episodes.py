@@ -186,7 +186,9 @@ def episode_rows(
             "direction": "reverse" if group.reverse else "forward",
             "planner": planner.name,
             "vehicle": group.labels[i],
-            "vehicle_name": v if isinstance(v, str) else f"{v[0]:.3f}x{v[1]:.3f}",
+            "vehicle_name": _config.vehicle_label(v)
+            if isinstance(v, str)
+            else f"{v[0]:.3f}x{v[1]:.3f}",
             "length_m": spec[0] if spec else None,
             "seed": group.seeds[i],
             "outcome": o,

@@ -13,15 +13,20 @@ like ``random`` and ``held-out``. Fields (all but ``seeds`` optional):
 - ``seeds``: the episode seeds, a list of integers or ``{"start": S, "count": N}``; none in
   the tuning range ``[TUNING_SEED0, TUNING_SEED0 + TUNING_SEED_SPAN)``
   (:mod:`adapark.bench.suites`), so that no tuned heuristic has seen an episode.
-- ``vehicles``: a list of preset names, ``[L, W]`` pairs in metres and random ranges
-  ``{"length_m": [lo, hi], "width_m": [lo, hi], "count": n, "seed": s}``; default every
-  preset.
+- ``vehicles``: a list of preset names, ``[L, W]`` pairs in metres, vehicles given by their
+  fields (a table of ``name``, ``length_m``, ``width_m``, ``wheelbase_m``, ``rear_overhang_m``,
+  ``front_overhang_m``, ``max_steer_rad``, ``max_steer_rate_rad_s``, ``cruise_speed_m_s``;
+  ``width_m`` and the length required, the others from the nearest preset as for ``[L, W]``)
+  and random ranges ``{"length_m": [lo, hi], "width_m": [lo, hi], "count": n, "seed": s}`` (a
+  table with ``count`` or ``seed``, or with a list for ``length_m`` or ``width_m``); default
+  every preset.
 - ``directions``: ``["forward", "reverse"]`` (the default) or one of them.
 
-A preset or ``[L, W]`` runs on every seed; the i-th size drawn from a random range runs once,
-on ``seeds[i % len(seeds)]``. Rows: presets by name, ``[L, W]`` as ``"LxW m"``, random sizes
-by size class. An unknown field or a bad value raises ``InvalidConfigError`` naming the file
-and the field.
+A preset, ``[L, W]`` or vehicle given by its fields runs on every seed; the i-th size drawn
+from a random range runs once, on ``seeds[i % len(seeds)]``. Rows: presets by name, ``[L, W]``
+as ``"LxW m"``, a vehicle given by its fields by its ``name`` (default ``"custom-LxW"``; not a
+preset's or another vehicle's), random sizes by size class. An unknown field or a bad value
+raises ``InvalidConfigError`` naming the file and the field.
 """
 
 from __future__ import annotations
@@ -33,7 +38,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from adapark import _adapark
+from adapark import _adapark, _config
 from adapark._adapark import AdaparkError, InvalidConfigError
 from adapark._files import read_table
 from adapark._sizes import random_sizes
@@ -161,9 +166,10 @@ def _vehicles(
     labels: list[str] = []
     lane_seeds: list[int] = []
     seen: set[Any] = set()
+    labelled: dict[str, Any] = {}
     for i, entry in enumerate(value):
         field = f"vehicles[{i}]"
-        if isinstance(entry, dict):
+        if isinstance(entry, dict) and _is_range(entry):
             sizes = _range(entry, field, bad)
             for j, lw in enumerate(sizes):
                 vehicles.append(lw)
@@ -176,17 +182,46 @@ def _vehicles(
         elif isinstance(entry, list) and len(entry) == 2 and all(_is_num(x) for x in entry):
             vehicle = (float(entry[0]), float(entry[1]))
             label = f"{entry[0]:g}x{entry[1]:g} m"
+        elif isinstance(entry, dict):
+            try:
+                vehicle = _adapark.vehicle_fields_json(entry)
+            except AdaparkError as e:
+                raise bad(field, f"is not a vehicle: {e}") from None
+            label = ""
         else:
-            raise bad(field, f"must be a preset name, [L, W] or a random range, got {entry!r}")
+            raise bad(
+                field,
+                "must be a preset name, [L, W], a table of vehicle fields or a random range, "
+                f"got {entry!r}",
+            )
         _check_vehicle(vehicle, field, bad)
+        if isinstance(entry, dict):
+            label = _config.vehicle_label(vehicle)
+            if label in _presets():
+                raise bad(f"{field}.name", f"{label!r} is a preset's; give the vehicle its own")
         if vehicle in seen:
             raise bad(field, f"repeats {entry!r}")
         seen.add(vehicle)
+        if labelled.setdefault(label, vehicle) != vehicle:
+            raise bad(field, f"has the label {label!r} of another vehicle; name it apart")
         for s in seeds:
             vehicles.append(vehicle)
             labels.append(label)
             lane_seeds.append(s)
     return tuple(vehicles), tuple(labels), tuple(lane_seeds)
+
+
+def _presets() -> list[str]:
+    return [v["name"] for v in _adapark.vehicle_presets()]
+
+
+def _is_range(entry: dict[str, Any]) -> bool:
+    """Whether a table of ``vehicles`` is a random range (else a vehicle's fields)."""
+    return (
+        "count" in entry
+        or "seed" in entry
+        or any(isinstance(entry.get(k), list) for k in ("length_m", "width_m"))
+    )
 
 
 def _range(entry: dict[str, Any], field: str, bad: Any) -> list[tuple[float, float]]:

@@ -147,8 +147,12 @@ class ParkingEnv(NativeEnv):
       file, a scenario dict, a ``GeneratorConfig`` dict, or ``"random"`` (a generated scenario per
       episode, drawn from the seed).
     - ``vehicle``: a preset name (``adapark.vehicle_presets()``), ``(L, W)`` in metres (other
-      dimensions from the nearest preset), ``"random"`` (uniform over the presets at each reset)
-      or a list to sample from uniformly.
+      dimensions from the nearest preset), a dict of vehicle fields (``width_m`` and
+      ``length_m``, or the wheelbase and both overhangs, required; ``name``,
+      ``wheelbase_m``, ``rear_overhang_m``, ``front_overhang_m``, ``max_steer_rad``,
+      ``max_steer_rate_rad_s``, ``cruise_speed_m_s`` optional, the others from the nearest
+      preset), ``"random"`` (uniform over the presets at each reset) or a list to sample from
+      uniformly.
     - ``reverse``: reverse parking (rear sensors leading).
     - ``sensor_noise``: standard deviation of the range noise, metres.
     - ``ticks_per_step``: control ticks of 0.05 s per step (default 1).

@@ -73,9 +73,10 @@ class TrainConfig:
     generator: dict[str, Any] = field(default_factory=lambda: dict(TRAIN_GENERATOR))
     #: Directions: ``"forward"`` and/or ``"reverse"``.
     directions: list[str] = field(default_factory=lambda: ["forward", "reverse"])
-    #: Vehicles: ``"presets"`` (uniform over the presets each episode), a list of preset names
-    #: or ``[L, W]`` pairs, or ``{"length_m": [lo, hi], "width_m": [lo, hi], "count": n}``
-    #: (n sizes drawn once from the seed).
+    #: Vehicles: ``"presets"`` (uniform over the presets each episode), a list of preset names,
+    #: ``[L, W]`` pairs or dicts of vehicle fields (as the envs' ``vehicle`` keyword), or
+    #: ``{"length_m": [lo, hi], "width_m": [lo, hi], "count": n}`` (n sizes drawn once from the
+    #: seed).
     vehicles: Any = "presets"
     #: Standard deviation of the range noise of the sensors, metres.
     sensor_noise: float = 0.0
@@ -220,7 +221,8 @@ def vehicle_choices(spec: Any, seed: int) -> Any:
             ) from e
         return random_sizes(count, ((l_lo, l_hi), (w_lo, w_hi)), seed)
     if isinstance(spec, list) and spec:
-        return [v if isinstance(v, str) else (float(v[0]), float(v[1])) for v in spec]
+        # A dict in the list is a vehicle given by its fields (the envs' ``vehicle`` keyword).
+        return [v if isinstance(v, str | dict) else (float(v[0]), float(v[1])) for v in spec]
     raise InvalidConfigError(
         f"train config: vehicles must be 'presets', a list or a dict, got {spec!r}"
     )

@@ -1,14 +1,16 @@
-//! A lane's vehicle as the user names it: a preset, `(L, W)` or a full
-//! specification as JSON text.
+//! A lane's vehicle as the user names it: a preset, `(L, W)` or its fields
+//! as JSON text (a complete specification or some fields, the others from
+//! the nearest preset: [`VehicleFields`]).
 
 use super::BatchError;
-use crate::vehicle::{preset, preset_names, VehicleSpec};
+use crate::vehicle::{preset, preset_names, VehicleFields, VehicleSpec};
 
 /// A vehicle as the user names it (kept as given, so a pickled lane names
 /// it the same way).
 #[derive(Debug, Clone, PartialEq)]
 pub enum VehicleChoice {
-    /// Preset name, or JSON text of a [`VehicleSpec`] (starting with `{`).
+    /// Preset name, or JSON text (starting with `{`) of an object of
+    /// [`VehicleFields`]: a complete [`VehicleSpec`] or some of its fields.
     Name(String),
     /// Length and width, metres.
     Dimensions(f64, f64),
@@ -16,14 +18,17 @@ pub enum VehicleChoice {
 
 impl VehicleChoice {
     /// The vehicle as an error message names it: the preset, `(L, W)` or
-    /// the name in a JSON specification.
+    /// the name of a JSON specification (given, or `"custom-LxW"` for
+    /// fields without one).
     pub fn describe(&self) -> String {
         match self {
             VehicleChoice::Name(text) if text.trim_start().starts_with('{') => {
-                match serde_json::from_str::<serde_json::Value>(text)
-                    .ok()
-                    .and_then(|v| v.get("name").and_then(|n| n.as_str().map(str::to_string)))
-                {
+                let resolved = self.spec().ok().map(|s| s.name).filter(|n| !n.is_empty());
+                match resolved.or_else(|| {
+                    serde_json::from_str::<serde_json::Value>(text)
+                        .ok()
+                        .and_then(|v| v.get("name").and_then(|n| n.as_str().map(str::to_string)))
+                }) {
                     Some(name) => format!("{name:?} (a JSON specification)"),
                     None => "given as a JSON specification".to_string(),
                 }
@@ -33,14 +38,14 @@ impl VehicleChoice {
         }
     }
 
-    /// The specification, validated.
+    /// The specification, validated (JSON text: the fields left out filled
+    /// as [`VehicleFields::resolve`] says).
     pub fn spec(&self) -> Result<VehicleSpec, BatchError> {
         match self {
             VehicleChoice::Name(text) if text.trim_start().starts_with('{') => {
-                let spec: VehicleSpec = serde_json::from_str(text)
+                let value: serde_json::Value = serde_json::from_str(text)
                     .map_err(|e| BatchError::Vehicle(format!("vehicle JSON: {e}")))?;
-                spec.validate()?;
-                Ok(spec)
+                Ok(VehicleFields::from_json_value(&value)?.resolve()?)
             }
             VehicleChoice::Name(name) => preset(name).ok_or_else(|| {
                 BatchError::Vehicle(format!(
@@ -78,5 +83,40 @@ mod tests {
             VehicleChoice::Name(r#"{"name": "x"}"#.into()).describe(),
             "\"x\" (a JSON specification)"
         );
+    }
+
+    #[test]
+    fn json_fields_fill_from_the_nearest_preset() {
+        let own = VehicleChoice::Name(
+            r#"{"width_m": 1.942, "wheelbase_m": 2.8, "rear_overhang_m": 0.929,
+                "front_overhang_m": 0.96, "max_steer_rad": 0.75}"#
+                .into(),
+        );
+        let spec = own.spec().unwrap();
+        assert_eq!((spec.length_m, spec.max_steer_rad), (4.689, 0.75));
+        assert_eq!(
+            own.describe(),
+            "\"custom-4.689x1.942\" (a JSON specification)"
+        );
+        // A complete specification, as before.
+        let golf = preset("golf").unwrap();
+        let text = serde_json::to_string(&golf).unwrap();
+        assert_eq!(VehicleChoice::Name(text).spec().unwrap(), golf);
+        // Errors name the field.
+        let err = VehicleChoice::Name(r#"{"length_m": 4.5, "width": 1.8}"#.into())
+            .spec()
+            .unwrap_err();
+        assert!(
+            err.to_string().contains("width is not a vehicle field"),
+            "{err}"
+        );
+        assert!(matches!(
+            VehicleChoice::Name(r#"{"length_m": 4.5}"#.into()).spec(),
+            Err(BatchError::Sim(_))
+        ));
+        assert!(matches!(
+            VehicleChoice::Name(r#"{"length_m": 1e999}"#.into()).spec(),
+            Err(BatchError::Vehicle(m)) if m.contains("number out of range")
+        ));
     }
 }
