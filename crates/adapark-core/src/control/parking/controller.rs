@@ -48,7 +48,7 @@ pub const MAX_CORRECTIONS: u32 = 2;
 /// Most plans in one episode.
 pub const MAX_PLANS: u32 = 12;
 /// Search nodes all the plans of one episode may expand together.
-pub const EPISODE_NODES: usize = 4000;
+pub const EPISODE_NODES: usize = 20000;
 /// Plans tried at the hand-over, one every [`HANDOVER_RETRY_TICKS`] while
 /// the approach goes on, before the episode ends with no plan.
 pub const HANDOVER_TRIES: u32 = 4;

@@ -14,12 +14,14 @@
 //! the first free one ends the search. At most [`MAX_NODES`] nodes.
 
 use std::cmp::Ordering;
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::BinaryHeap;
+
+use rustc_hash::FxHashMap;
 
 use super::clearance::Clearance;
 use super::moves::Segment;
 use super::roots::{reversed, Root, CUSP_COST_M};
-use crate::vehicle::{wrap_angle, Pose};
+use crate::vehicle::{drive, wrap_angle, Pose};
 
 /// Length of one expansion, metres.
 pub const STEP_M: f64 = 0.6;
@@ -35,10 +37,10 @@ pub const SLOT_CELL_M: f64 = 0.08;
 /// Cell side in heading near the slot, radians (2.5°).
 pub const SLOT_CELL_RAD: f64 = 2.5 * std::f64::consts::PI / 180.0;
 /// Most nodes expanded by a search of the manoeuvre.
-pub const MAX_NODES: usize = 2500;
+pub const MAX_NODES: usize = 10000;
 /// Most nodes expanded by a search at the hand-over, while the approach
 /// could still go on and try again.
-pub const HANDOVER_NODES: usize = 500;
+pub const HANDOVER_NODES: usize = 2500;
 /// Nodes between two join attempts that are not nearer the car.
 pub const JOIN_EVERY: usize = 25;
 /// How much nearer the car than every join before a node must be for a
@@ -150,7 +152,7 @@ pub fn search(
     let h = |p: Pose| HEURISTIC_WEIGHT * (p.x - start.x).hypot(p.y - start.y);
     let mut nodes: Vec<Node> = Vec::new();
     let mut open = BinaryHeap::new();
-    let mut best: HashMap<(i32, i32, i32, bool), f64> = HashMap::new();
+    let mut best: FxHashMap<(i32, i32, i32, bool), f64> = FxHashMap::default();
     for (i, r) in roots.iter().enumerate() {
         nodes.push(Node {
             pose: r.pose,
@@ -210,9 +212,6 @@ pub fn search(
                     curvature,
                     length_m: step_m,
                 };
-                let Some(Some(pose)) = clear.segments_clear(node.pose, &[step], margin_m) else {
-                    continue;
-                };
                 // The plan drives this step backwards, in the other gear.
                 let plan_gear = -gear;
                 let cost = node.cost
@@ -222,6 +221,18 @@ pub fn search(
                     } else {
                         0.0
                     };
+                // A cell already reached as cheaply needs no check of the
+                // step against the bodies.
+                let end = drive(node.pose, gear * step_m, curvature);
+                if best
+                    .get(&cell(end, planner.near_slot(end)))
+                    .is_some_and(|&c| c <= cost)
+                {
+                    continue;
+                }
+                let Some(Some(pose)) = clear.segments_clear(node.pose, &[step], margin_m) else {
+                    continue;
+                };
                 let key = cell(pose, planner.near_slot(pose));
                 if best.get(&key).is_some_and(|&c| c <= cost) {
                     continue;
