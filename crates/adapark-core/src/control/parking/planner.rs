@@ -413,6 +413,12 @@ impl ManeuverPlanner {
                 all.extend(self.lifts(r, gear, clear, margin_m));
             }
         }
+        // An escape is made with runs checked every RUN_STEP_M; its tail,
+        // driven into the slot, must pass the check every plan passes
+        // (else a join to it would be found and then refused whole).
+        all.retain(|r| {
+            r.tail.is_empty() || clear.segments_clear(r.pose, &r.tail, margin_m).is_some()
+        });
         all
     }
 
