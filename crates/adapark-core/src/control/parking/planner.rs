@@ -516,24 +516,25 @@ impl ManeuverPlanner {
         if roots.is_empty() {
             return (None, 0);
         }
-        let mut nodes = 0;
-        let found = self
-            .join(start, roots, clear, margin, DIRECT_CHECKS)
-            .or_else(|| {
-                let (found, n) = search::search(self, start, roots, clear, margin, max_nodes);
-                nodes = n;
-                found
-            });
-        let plan = found.and_then(|(segments, cost)| {
-            let path = Path::from_segments(start, &segments);
-            // The whole plan once more, as it will be driven.
-            clear.path_clear(&path, margin - 1e-6).then_some(Plan {
-                start,
-                segments,
-                cost,
-                path,
+        // The whole plan once more, as it will be driven.
+        let checked = |found: Option<(Vec<Segment>, f64)>| {
+            found.and_then(|(segments, cost)| {
+                let path = Path::from_segments(start, &segments);
+                clear.path_clear(&path, margin - 1e-6).then_some(Plan {
+                    start,
+                    segments,
+                    cost,
+                    path,
+                })
             })
-        });
+        };
+        let mut nodes = 0;
+        let mut plan = checked(self.join(start, roots, clear, margin, DIRECT_CHECKS));
+        if plan.is_none() {
+            let (found, n) = search::search(self, start, roots, clear, margin, max_nodes);
+            nodes = n;
+            plan = checked(found);
+        }
         (plan, nodes)
     }
 }
