@@ -117,3 +117,151 @@ fn generated_scenarios_keep_a_corridor_the_start_and_the_slot_free() {
     }
     assert!(moving > 0, "some generated obstacles move");
 }
+
+/// The empty road with an L-shaped obstacle above the lane by the start
+/// (its long arm facing the car) and a U-shaped one opening towards the
+/// far wall, both as a user would draw them (the U clockwise).
+fn shaped_scenario() -> Scenario {
+    use adapark_core::world::{Appearance, Obstacle, ShapeSpec};
+    let mut s = embedded("empty").unwrap();
+    s.name = "l-and-u".into();
+    let polygon = |points: &[[f64; 2]]| ShapeSpec::Polygon {
+        points: points.to_vec(),
+    };
+    s.obstacles.push(Obstacle {
+        name: "L-shaped building".into(),
+        shape: polygon(&[
+            [2.0, 10.0],
+            [7.0, 10.0],
+            [7.0, 11.8],
+            [6.6, 11.8],
+            [6.6, 10.4],
+            [2.0, 10.4],
+        ]),
+        appear: Appearance::Always,
+        motion: None,
+    });
+    s.obstacles.push(Obstacle {
+        name: "U-shaped building".into(),
+        shape: polygon(&[
+            [12.0, 11.8],
+            [12.4, 11.8],
+            [12.4, 10.6],
+            [14.6, 10.6],
+            [14.6, 11.8],
+            [15.0, 11.8],
+            [15.0, 10.2],
+            [12.0, 10.2],
+        ]),
+        appear: Appearance::Always,
+        motion: None,
+    });
+    s
+}
+
+/// True when a 1 cm disc at `p` overlaps body `b` (parry's test, as the
+/// collision test uses).
+fn touches(b: &adapark_core::world::Body, p: [f64; 2]) -> bool {
+    use parry2d_f64::math::Pose;
+    use parry2d_f64::shape::Ball;
+    parry2d_f64::query::intersection_test(
+        &Pose::translation(p[0], p[1]),
+        &Ball::new(0.01),
+        &b.pose(),
+        b.parry.as_ref(),
+    )
+    .unwrap()
+    .intersecting
+}
+
+#[test]
+fn l_and_u_shaped_obstacles_become_convex_parts_of_one_obstacle() {
+    use adapark_core::world::{Appearance, PathMotion, World};
+    use std::sync::Arc;
+    let s = shaped_scenario();
+    s.validate().unwrap();
+    let back = Scenario::from_json(&s.to_json(), "l-and-u.json").unwrap();
+    assert_eq!(back, s);
+    let world = World::new(Arc::new(s.clone()));
+    let of = |k: usize| -> Vec<usize> {
+        (0..world.bodies.len())
+            .filter(|&i| world.bodies[i].obstacle == Some(k))
+            .collect()
+    };
+    let (l, u) = (of(0), of(1));
+    assert_eq!((l.len(), u.len()), (2, 3));
+    for parts in [&l, &u] {
+        for &i in parts.iter() {
+            assert_eq!(world.parts_of(i), parts[0]..parts[parts.len() - 1] + 1);
+            assert_eq!(world.body_kind(i), "obstacle");
+        }
+    }
+    // Walls stand alone.
+    assert_eq!(world.parts_of(0), 0..1);
+    assert_eq!(
+        world.parts_of(world.bodies.len()),
+        world.bodies.len()..world.bodies.len()
+    );
+    let hit = |parts: &[usize], p: [f64; 2]| parts.iter().any(|&i| touches(&world.bodies[i], p));
+    // The notches are free, the arms are material.
+    assert!(!hit(&l, [4.0, 11.0]) && !hit(&l, [6.5, 11.7]));
+    assert!(hit(&l, [4.0, 10.2]) && hit(&l, [6.8, 11.5]) && hit(&l, [6.8, 10.2]));
+    assert!(!hit(&u, [13.5, 11.2]) && !hit(&u, [12.45, 11.0]));
+    assert!(hit(&u, [12.2, 11.5]) && hit(&u, [14.8, 11.5]) && hit(&u, [13.5, 10.4]));
+    // Bit for bit the same world from the same scenario.
+    let again = World::new(Arc::new(back));
+    let bits = |w: &World| {
+        format!(
+            "{:?}",
+            w.bodies.iter().map(|b| &b.shape).collect::<Vec<_>>()
+        )
+    };
+    assert_eq!(bits(&world), bits(&again));
+    // The parts of an appearing, moving obstacle appear and move as one.
+    let mut moving = s;
+    moving.obstacles[1].appear = Appearance::AtTime { time_s: 1.0 };
+    moving.obstacles[1].motion = Some(PathMotion {
+        waypoints: vec![[12.0, 9.0]],
+        speed_m_s: 0.5,
+        looped: false,
+    });
+    moving.validate().unwrap();
+    let mut world = World::new(Arc::new(moving));
+    world.update(0.5, 0.0);
+    assert!(u.iter().all(|&i| !world.bodies[i].active));
+    for t in [1.0, 2.0, 3.5, 9.0] {
+        world.update(t, 0.0);
+        let first = &world.bodies[u[0]];
+        for &i in &u {
+            let b = &world.bodies[i];
+            assert!(b.active && b.moving);
+            assert_eq!(b.offset, first.offset, "t = {t}");
+        }
+    }
+    // The anchor (first vertex, y = 11.8) has reached its waypoint (y = 9).
+    let end = world.bodies[u[0]].offset;
+    assert!(end[0] == 0.0 && (end[1] + 2.8).abs() < 1e-12, "{end:?}");
+}
+
+#[test]
+fn a_reading_from_one_part_makes_the_whole_obstacle_seen() {
+    use adapark_core::sim::{Control, Episode, EpisodeConfig, Outcome};
+    use std::sync::Arc;
+    let s = Arc::new(shaped_scenario());
+    let v = adapark_core::vehicle::preset("i20").unwrap();
+    let mut ep = Episode::new(s, v, EpisodeConfig::default(), 0).unwrap();
+    let obstacle_parts: Vec<std::ops::Range<usize>> = (0..ep.world.bodies.len())
+        .filter(|&i| ep.world.bodies[i].obstacle.is_some())
+        .map(|i| ep.world.parts_of(i))
+        .collect();
+    let mut l_seen = false;
+    while ep.outcome == Outcome::Running && ep.ticks < 2000 {
+        for parts in &obstacle_parts {
+            let seen = &ep.seen()[parts.clone()];
+            assert!(seen.iter().all(|&s| s == seen[0]), "tick {}", ep.ticks);
+        }
+        l_seen |= ep.seen()[obstacle_parts[0].clone()][0];
+        ep.tick(Control::Planner(Default::default())).unwrap();
+    }
+    assert!(l_seen, "the L beside the start is sensed");
+}

@@ -142,7 +142,7 @@ pub struct Episode {
     reading_order: ReadingOrder,
     /// Sign of the last non-zero speed (0 before the car first moves).
     gear: f64,
-    /// Per body of the world: some reading has returned from it.
+    /// Per body of the world: some reading has returned from it or its obstacle.
     seen: Vec<bool>,
 }
 
@@ -267,7 +267,7 @@ impl Episode {
     }
 
     /// Per body of the world (`world.bodies`): some reading has returned
-    /// from it since the start.
+    /// from it or another part of its obstacle since the start.
     pub fn seen(&self) -> &[bool] {
         &self.seen
     }
@@ -348,8 +348,8 @@ impl Episode {
         let max = self.config.sensors.max_range_m;
         for (r, &body) in self.readings.iter().zip(self.reading_order.bodies()) {
             if *r < max {
-                if let Some(s) = self.seen.get_mut(body as usize) {
-                    *s = true;
+                if let Some(s) = self.seen.get_mut(self.world.parts_of(body as usize)) {
+                    s.fill(true);
                 }
             }
         }

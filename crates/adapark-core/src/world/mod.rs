@@ -1,6 +1,7 @@
 //! World geometry and scenarios: walls, the parking slot, static, appearing
 //! and moving obstacles, the embedded presets and the randomised generator.
 
+mod decompose;
 mod error;
 mod generator;
 mod scenario;

@@ -95,7 +95,8 @@ impl ParkingSlot {
 }
 
 /// A wall: the segment `from`–`to` thickened by `thickness_m` to its left
-/// (looking from `from` to `to`), metres.
+/// (looking from `from` to `to`), metres; always convex (a building's
+/// outline is an obstacle with a polygon shape).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Wall {
@@ -164,7 +165,10 @@ pub struct PathMotion {
     pub looped: bool,
 }
 
-/// An obstacle: a convex shape, when it appears and how it moves.
+/// An obstacle: a shape, when it appears and how it moves. A non-convex
+/// polygon becomes several convex bodies of the world
+/// ([`ShapeSpec::convex_parts`]) that appear together, move together and
+/// are sensed as one obstacle.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Obstacle {

@@ -1,11 +1,12 @@
 //! Obstacle shapes: the serde form and the convex geometry the sensors and
-//! the collision test use.
+//! the collision test use (a non-convex polygon becomes several convex
+//! parts, see [`ShapeSpec::convex_parts`]).
 
 use parry2d_f64::math::{Pose, Vector};
 use parry2d_f64::shape::{Ball, ConvexPolygon, Cuboid, SharedShape};
 use serde::{Deserialize, Serialize};
 
-use super::ScenarioError;
+use super::{decompose, ScenarioError};
 
 /// Thinnest obstacle accepted, metres. Together with the collision
 /// sub-step (see [`crate::sim::MAX_SUBSTEP_M`]) it rules out tunnelling.
@@ -39,8 +40,21 @@ pub enum ShapeSpec {
         /// Radius, metres.
         radius: f64,
     },
-    /// A convex polygon, vertices in metres (any orientation; made
-    /// counter-clockwise when loaded).
+    /// A simple polygon (its edges neither cross nor touch, no vertex
+    /// repeated), convex or not, vertices in metres, in either orientation
+    /// (made counter-clockwise when loaded); at most
+    /// [`MAX_POLYGON_VERTICES`] vertices. Vertices on a straight line
+    /// between their neighbours are dropped. A non-convex one (an L- or
+    /// U-shaped building) is split into convex parts, see
+    /// [`ShapeSpec::convex_parts`].
+    ///
+    /// Thickness, as drawn (never that of the parts): a convex polygon must
+    /// be at least [`MIN_THICKNESS_M`] wide; a non-convex one must have,
+    /// behind every edge, a convex piece of itself that holds the whole
+    /// edge and reaches [`MIN_THICKNESS_M`] deep straight behind it, and no
+    /// inward corner closer than [`MIN_THICKNESS_M`] to an edge it is not
+    /// on, straight across the inside. An L or U with arms at least that
+    /// thick passes.
     Polygon {
         /// Vertices, metres.
         points: Vec<[f64; 2]>,
@@ -113,24 +127,42 @@ impl ShapeSpec {
                 for (i, p) in points.iter().enumerate() {
                     coord(*p, &format!("points[{i}]"))?;
                 }
-                let poly = ConvexShape::from_spec(self);
-                if poly.is_none() {
-                    return Err(ScenarioError::field(
-                        format!("{path}.points"),
-                        "must form a convex polygon with no repeated vertices".into(),
-                    ));
-                }
-                if let Some(ConvexShape::Polygon { min_width, .. }) = poly {
-                    if min_width < MIN_THICKNESS_M {
-                        return Err(ScenarioError::field(
-                            format!("{path}.points"),
-                            format!("polygon is {min_width:.3} m thin; the minimum is {MIN_THICKNESS_M} m"),
-                        ));
+                match ConvexShape::from_spec(self) {
+                    // Convex, no straight corner: the rule as it always was.
+                    Some(ConvexShape::Polygon { min_width, .. }) => {
+                        if min_width < MIN_THICKNESS_M {
+                            return Err(ScenarioError::field(
+                                format!("{path}.points"),
+                                format!("polygon is {min_width:.3} m thin; the minimum is {MIN_THICKNESS_M} m"),
+                            ));
+                        }
+                    }
+                    Some(ConvexShape::Circle { .. }) => {}
+                    None => {
+                        decompose::check(points).map_err(|flaw| {
+                            ScenarioError::field(format!("{path}.points"), flaw.to_string())
+                        })?;
                     }
                 }
             }
         }
         Ok(())
+    }
+
+    /// The convex parts of the shape in world coordinates: the one
+    /// [`ConvexShape::from_spec`] gives for a box, a disc or a convex
+    /// polygon (bit for bit), else the exact convex decomposition of the
+    /// polygon (parts that do not overlap and whose union is the polygon;
+    /// method and thickness rule in the `decompose` module). Empty for a
+    /// shape that [`validate`](Self::validate) rejects.
+    pub fn convex_parts(&self) -> Vec<ConvexShape> {
+        match (ConvexShape::from_spec(self), self) {
+            (Some(shape), _) => vec![shape],
+            (None, ShapeSpec::Polygon { points }) => {
+                decompose::convex_parts(points).unwrap_or_default()
+            }
+            (None, _) => Vec::new(),
+        }
     }
 
     /// The same shape moved by `offset` (metres).
@@ -198,7 +230,8 @@ pub enum ConvexShape {
 
 impl ConvexShape {
     /// Builds the world geometry of a spec; `None` for a degenerate or
-    /// non-convex polygon.
+    /// non-convex polygon, or one with a straight corner (see
+    /// [`ShapeSpec::convex_parts`] for those).
     pub fn from_spec(spec: &ShapeSpec) -> Option<ConvexShape> {
         match spec {
             ShapeSpec::Box {
@@ -220,7 +253,10 @@ impl ConvexShape {
         }
     }
 
-    fn polygon(mut vertices: Vec<[f64; 2]>) -> Option<ConvexShape> {
+    /// The convex polygon of `vertices` (metres, either orientation);
+    /// `None` unless every corner turns the same way by more than 1e-12 m²
+    /// (edge cross product).
+    pub(super) fn polygon(mut vertices: Vec<[f64; 2]>) -> Option<ConvexShape> {
         let n = vertices.len();
         if n < 3 {
             return None;
@@ -609,10 +645,38 @@ mod tests {
             .unwrap_err()
             .to_string()
             .contains("obstacles[0].shape.size"));
+        // A notch leaving 0.2 m of material behind the bottom edge passes;
+        // one leaving 0.05 m does not.
         let concave = ShapeSpec::Polygon {
             points: vec![[0.0, 0.0], [2.0, 0.0], [1.0, 0.2], [2.0, 2.0], [0.0, 2.0]],
         };
-        assert!(concave.validate("p").is_err());
+        assert!(concave.validate("p").is_ok());
+        assert_eq!(concave.convex_parts().len(), 2);
+        let notched = ShapeSpec::Polygon {
+            points: vec![[0.0, 0.0], [2.0, 0.0], [1.0, 0.05], [2.0, 2.0], [0.0, 2.0]],
+        };
+        let e = notched
+            .validate("obstacles[1].shape")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("obstacles[1].shape.points") && e.contains("thin"),
+            "{e}"
+        );
+        let bow = ShapeSpec::Polygon {
+            points: vec![[0.0, 0.0], [2.0, 2.0], [2.0, 0.0], [0.0, 2.0]],
+        };
+        let e = bow.validate("obstacles[2].shape").unwrap_err().to_string();
+        assert!(
+            e.contains("obstacles[2].shape.points") && e.contains("simple"),
+            "{e}"
+        );
+        assert!(bow.convex_parts().is_empty());
+        let repeated = ShapeSpec::Polygon {
+            points: vec![[0.0, 0.0], [1.0, 0.0], [1.0, 0.0], [0.0, 1.0]],
+        };
+        let e = repeated.validate("o.shape").unwrap_err().to_string();
+        assert!(e.contains("o.shape.points") && e.contains("repeat"), "{e}");
         let nan = ShapeSpec::Circle {
             center: [f64::NAN, 0.0],
             radius: 1.0,

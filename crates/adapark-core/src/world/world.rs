@@ -1,16 +1,18 @@
 //! The world during an episode: which obstacles are present and where.
 
+use std::ops::Range;
 use std::sync::Arc;
 
 use parry2d_f64::math::Pose;
 use parry2d_f64::shape::SharedShape;
 
-use super::{Appearance, ConvexShape, Scenario, ShapeSpec, Wall};
+use super::{Appearance, ConvexShape, Scenario, Wall};
 
 /// Thickness of the boundary walls that close the world, metres.
 pub const BOUNDARY_THICKNESS_M: f64 = 0.5;
 
-/// One obstacle as simulated.
+/// One convex body as simulated: a wall, a convex obstacle, or one convex
+/// part of a non-convex polygon obstacle (see [`World::parts_of`]).
 #[derive(Debug, Clone)]
 pub struct Body {
     /// Geometry at the current time, world coordinates.
@@ -23,7 +25,8 @@ pub struct Body {
     pub offset: [f64; 2],
     /// Present now.
     pub active: bool,
-    /// Index in the scenario's obstacle list, or `None` for walls.
+    /// Index in the scenario's obstacle list, or `None` for walls; the
+    /// same for all the parts of one obstacle.
     pub obstacle: Option<usize>,
     /// Moves at some time.
     pub moving: bool,
@@ -31,10 +34,9 @@ pub struct Body {
 }
 
 impl Body {
-    fn new(spec: &ShapeSpec, obstacle: Option<usize>, active: bool, moving: bool) -> Option<Body> {
-        let shape = ConvexShape::from_spec(spec)?;
+    fn new(shape: ConvexShape, obstacle: Option<usize>, active: bool, moving: bool) -> Body {
         let (parry, parry_pose) = shape.to_parry();
-        Some(Body {
+        Body {
             shape,
             parry,
             parry_pose,
@@ -43,7 +45,7 @@ impl Body {
             obstacle,
             moving,
             appear_time_s: 0.0,
-        })
+        }
     }
 
     /// Current pose of the parry shape.
@@ -61,11 +63,14 @@ impl Body {
 pub struct World {
     /// The scenario being simulated.
     pub scenario: Arc<Scenario>,
-    /// Walls first (boundary, then the scenario's), then obstacles in order.
+    /// Walls first (boundary, then the scenario's), then obstacles in
+    /// order, the convex parts of one obstacle next to each other.
     pub bodies: Vec<Body>,
     /// Largest distance any obstacle moved in the last update, metres.
     pub last_max_displacement_m: f64,
     first_obstacle: usize,
+    /// Per scenario obstacle, its bodies: `bodies[start..end]`.
+    obstacle_bodies: Vec<[u32; 2]>,
 }
 
 impl World {
@@ -91,7 +96,27 @@ impl World {
         }
     }
 
-    /// Builds the world of a validated scenario.
+    /// The bodies that make up the same obstacle as body `i`, as a range
+    /// of indices into [`bodies`](Self::bodies): all the convex parts of a
+    /// non-convex polygon obstacle, else `i..i + 1` (a wall, a convex
+    /// obstacle); empty when there is no body `i`. The sensors' "seen"
+    /// record uses it: a reading from one part makes the whole obstacle
+    /// known. Constant time: it is asked for every reading.
+    #[inline]
+    pub fn parts_of(&self, i: usize) -> Range<usize> {
+        match self.bodies.get(i).map(|b| b.obstacle) {
+            None => i..i,
+            Some(None) => i..i + 1,
+            Some(Some(k)) => match self.obstacle_bodies.get(k) {
+                Some(&[start, end]) => start as usize..end as usize,
+                None => i..i + 1,
+            },
+        }
+    }
+
+    /// Builds the world of a validated scenario: one body per wall and per
+    /// convex obstacle, one per convex part of a non-convex polygon
+    /// obstacle (all its parts appearing and moving together).
     pub fn new(scenario: Arc<Scenario>) -> World {
         let (w, h, t) = (
             scenario.world.width_m,
@@ -130,25 +155,32 @@ impl World {
                 thickness_m: wall.thickness_m,
             })
             .chain(scenario.walls.iter().copied())
-            .filter_map(|wall| Body::new(&wall.to_shape(), None, true, false))
+            .filter_map(|wall| ConvexShape::from_spec(&wall.to_shape()))
+            .map(|shape| Body::new(shape, None, true, false))
             .collect();
         let first_obstacle = bodies.len();
+        let mut obstacle_bodies = Vec::with_capacity(scenario.obstacles.len());
         for (i, ob) in scenario.obstacles.iter().enumerate() {
             let active = matches!(ob.appear, Appearance::Always);
-            if let Some(body) = Body::new(&ob.shape, Some(i), active, ob.motion.is_some()) {
-                bodies.push(body);
+            let start = bodies.len() as u32;
+            for shape in ob.shape.convex_parts() {
+                bodies.push(Body::new(shape, Some(i), active, ob.motion.is_some()));
             }
+            obstacle_bodies.push([start, bodies.len() as u32]);
         }
         World {
             scenario,
             bodies,
             last_max_displacement_m: 0.0,
             first_obstacle,
+            obstacle_bodies,
         }
     }
 
     /// Moves obstacles and lets them appear for time `time_s` (seconds since
-    /// the start) with the car's body centre at `car_x_m`.
+    /// the start) with the car's body centre at `car_x_m`. The parts of one
+    /// obstacle appear at the same tick and take the same displacement (that
+    /// of the obstacle's anchor), so they move as one.
     pub fn update(&mut self, time_s: f64, car_x_m: f64) {
         self.last_max_displacement_m = 0.0;
         let obstacles = &self.scenario.obstacles;
