@@ -413,12 +413,6 @@ impl ManeuverPlanner {
                 all.extend(self.lifts(r, gear, clear, margin_m));
             }
         }
-        // An escape is made with runs checked every RUN_STEP_M; its tail,
-        // driven into the slot, must pass the check every plan passes
-        // (else a join to it would be found and then refused whole).
-        all.retain(|r| {
-            r.tail.is_empty() || clear.segments_clear(r.pose, &r.tail, margin_m).is_some()
-        });
         all
     }
 
@@ -444,6 +438,8 @@ impl ManeuverPlanner {
             .collect();
         order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         let mut waiting: BinaryHeap<Candidate> = BinaryHeap::new();
+        // Roots whose tail failed the check.
+        let mut refused = vec![false; roots.len()];
         let mut next = 0;
         let mut serial = 0;
         for _ in 0..checks {
@@ -480,11 +476,24 @@ impl ManeuverPlanner {
                 next += 1;
             }
             let c = waiting.pop()?;
+            if refused[c.root] {
+                continue;
+            }
             if c.segments.is_empty() || clear.segments_clear(start, &c.segments, margin_m).is_some()
             {
-                let mut all = c.segments;
-                all.extend(roots[c.root].tail.iter().copied());
-                return Some((all, c.cost));
+                // An escape is made of runs checked every RUN_STEP_M: its
+                // tail must also pass the check the whole plan passes.
+                let root = &roots[c.root];
+                if root.tail.is_empty()
+                    || clear
+                        .segments_clear(root.pose, &root.tail, margin_m)
+                        .is_some()
+                {
+                    let mut all = c.segments;
+                    all.extend(root.tail.iter().copied());
+                    return Some((all, c.cost));
+                }
+                refused[c.root] = true;
             }
         }
         None
