@@ -44,7 +44,7 @@ pub const REANCHOR_MARGIN_SHARE: f64 = 0.5;
 pub const MIN_ARC_M: f64 = 0.02;
 /// Most plans made again after the whole plan was driven and the car is not
 /// parked.
-pub const MAX_CORRECTIONS: u32 = 2;
+pub const MAX_CORRECTIONS: u32 = 4;
 /// Most plans in one episode.
 pub const MAX_PLANS: u32 = 12;
 /// Search nodes all the plans of one episode may expand together.
