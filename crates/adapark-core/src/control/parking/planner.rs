@@ -442,7 +442,8 @@ impl ManeuverPlanner {
         let mut refused = vec![false; roots.len()];
         let mut next = 0;
         let mut serial = 0;
-        for _ in 0..checks {
+        let mut checked = 0;
+        while checked < checks {
             while next < order.len() && waiting.peek().is_none_or(|c| order[next].0 <= c.cost) {
                 let i = order[next].1;
                 let root = &roots[i];
@@ -479,6 +480,7 @@ impl ManeuverPlanner {
             if refused[c.root] {
                 continue;
             }
+            checked += 1;
             if c.segments.is_empty() || clear.segments_clear(start, &c.segments, margin_m).is_some()
             {
                 // An escape is made of runs checked every RUN_STEP_M: its

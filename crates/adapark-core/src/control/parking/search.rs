@@ -169,8 +169,15 @@ pub fn search(
     }
     let mut expanded = 0;
     let mut nearest = f64::INFINITY;
+    // Per root: its tail (an escape made of runs checked every
+    // RUN_STEP_M) passes the check the whole plan passes; asked the first
+    // time a join would end the search through it.
+    let mut tail_ok: Vec<Option<bool>> = vec![None; roots.len()];
     while let Some(Open { index, .. }) = open.pop() {
         let node = nodes[index].clone();
+        if tail_ok[node.root] == Some(false) {
+            continue;
+        }
         let near = planner.near_slot(node.pose);
         let key = cell(node.pose, near);
         if best.get(&key).is_some_and(|&c| c < node.cost - 1e-12) {
@@ -200,8 +207,18 @@ pub fn search(
                 JOIN_CHECKS,
             );
             if let Some((mut segs, cost)) = joined {
-                segs.extend(way_in(&nodes, roots, index));
-                return (Some((segs, cost)), expanded);
+                let root = &roots[node.root];
+                let ok = *tail_ok[node.root].get_or_insert_with(|| {
+                    root.tail.is_empty()
+                        || clear
+                            .segments_clear(root.pose, &root.tail, margin_m)
+                            .is_some()
+                });
+                if ok {
+                    segs.extend(way_in(&nodes, roots, index));
+                    return (Some((segs, cost)), expanded);
+                }
+                continue;
             }
         }
         let step_m = if near { SLOT_STEP_M } else { STEP_M };
