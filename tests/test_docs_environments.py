@@ -13,7 +13,7 @@ from typing import Any
 import pytest
 from adapark import InitialKEnv, ParkingEnv, _adapark
 from adapark.envs import _base
-from adapark.envs.vector import NativeVectorEnv, ParkingVectorEnv
+from adapark.envs.vector import InitialKVectorEnv, NativeVectorEnv, ParkingVectorEnv
 
 PAGE = Path(__file__).resolve().parents[1] / "docs" / "environments.md"
 
@@ -102,7 +102,9 @@ def test_env_keywords_and_defaults():
 
 def test_vector_env_keywords_and_defaults():
     code = _signature_defaults(NativeVectorEnv.__init__)
-    code["num_envs"] = _signature_defaults(ParkingVectorEnv.__init__)["num_envs"]
+    # Both vector envs take num_envs with the base's default.
+    assert _signature_defaults(ParkingVectorEnv.__init__)["num_envs"] == code["num_envs"]
+    assert InitialKVectorEnv(num_envs=2).num_envs == 2 and InitialKVectorEnv().num_envs == 1
     code["autoreset_mode"] = code["autoreset_mode"].value
     _check(_defaults(_table("Vector environments")), code, "vector env keyword")
 

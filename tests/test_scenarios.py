@@ -29,17 +29,21 @@ def test_an_l_shaped_obstacle_validates_and_round_trips():
 
 def test_an_episode_runs_with_the_l_split_into_two_convex_bodies():
     result = adapark.simulate(json.dumps(l_scenario()), "i20", "{}", 0)
-    assert result["outcome"] in adapark.OUTCOME_NAMES
+    # The L stands above the lane: the car passes below its arm and parks.
+    assert result["outcome"] == "parked"
     parts = [b for b in result["bodies"] if b["name"] == "L-shaped building"]
     assert len(parts) == 2
     assert all(b["obstacle"] and b["kind"] == "polygon" for b in parts)
     env = gym.make("adapark/Parking-v0", scenario=l_scenario())
     env.reset(seed=0)
+    outcomes = []
     for _ in range(20):
-        _, _, terminated, truncated, _ = env.step(env.action_space.sample())
+        _, _, terminated, truncated, info = env.step(env.action_space.sample())
+        outcomes.append(info["outcome"])
         if terminated or truncated:
             break
     env.close()
+    assert "collision" not in outcomes
 
 
 @pytest.mark.parametrize(

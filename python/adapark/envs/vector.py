@@ -8,6 +8,7 @@ released; from 64 lanes up the core spreads the lanes over the machine's cores.
 
 from __future__ import annotations
 
+import abc
 from collections.abc import Sequence
 from typing import Any, ClassVar
 
@@ -45,7 +46,7 @@ def _autoreset_mode(mode: Any) -> AutoresetMode:
         ) from None
 
 
-class NativeVectorEnv(VectorEnv):
+class NativeVectorEnv(VectorEnv, abc.ABC):
     """A Gymnasium vector env over a native batch; built through its subclasses, one per env id.
 
     The keywords of a vector env, the same for both (the rest go to every lane, as to the
@@ -87,7 +88,7 @@ class NativeVectorEnv(VectorEnv):
 
     def __init__(
         self,
-        num_envs: int,
+        num_envs: int = 1,
         *,
         eta_max: float = _config.DEFAULT_ETA_MAX,
         max_episode_steps: int | None = None,
@@ -152,10 +153,10 @@ class NativeVectorEnv(VectorEnv):
 
     # -- construction ------------------------------------------------------------------------
 
+    @abc.abstractmethod
     def _lane_spec(self, eta_max: float, kwargs: dict[str, Any]) -> dict[str, Any]:
         """The keywords of every lane's native spec: the env's keywords with its action mode
         and action bounds (each subclass is one env id)."""
-        raise NotImplementedError("NativeVectorEnv is built through one of its subclasses")
 
     def _native_spec(self, kwargs: dict[str, Any]) -> NativeSpec:
         return native_spec(record_trace=self.render_mode is not None, **kwargs)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import warnings
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -222,7 +223,7 @@ def vehicle_choices(spec: Any, seed: int) -> Any:
         return random_sizes(count, ((l_lo, l_hi), (w_lo, w_hi)), seed)
     if isinstance(spec, list) and spec:
         # A dict in the list is a vehicle given by its fields (the envs' ``vehicle`` keyword).
-        return [v if isinstance(v, str | dict) else (float(v[0]), float(v[1])) for v in spec]
+        return [v if isinstance(v, str | Mapping) else (float(v[0]), float(v[1])) for v in spec]
     raise InvalidConfigError(
         f"train config: vehicles must be 'presets', a list or a dict, got {spec!r}"
     )
