@@ -17,70 +17,27 @@ use adapark_core::control::parking::Phase;
 use adapark_core::control::{Mode, PlannerConfig, PlannerVariant};
 use adapark_core::sim::{Control, Episode, EpisodeConfig, Outcome};
 use adapark_core::vehicle::preset;
-use adapark_core::world::{load, ShapeSpec};
+use adapark_core::world::load;
+use parry2d_f64::math::{Pose, Vector};
+use parry2d_f64::query;
+use parry2d_f64::shape::ConvexPolygon;
 
-fn seg_point(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
-    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-    let t = (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
-    (p[0] - a[0] - t * dx).hypot(p[1] - a[1] - t * dy)
-}
-
-fn inside(p: [f64; 2], poly: &[[f64; 2]]) -> bool {
-    // convex, either orientation
-    let n = poly.len();
-    let mut sign = 0.0;
-    for i in 0..n {
-        let (a, b) = (poly[i], poly[(i + 1) % n]);
-        let c = (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
-        if c != 0.0 {
-            if sign == 0.0 {
-                sign = c.signum();
-            } else if c.signum() != sign {
-                return false;
-            }
-        }
-    }
-    true
-}
-
-/// Distance between two convex polygons (0 when they overlap).
-fn poly_distance(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
-    if a.iter().any(|p| inside(*p, b)) || b.iter().any(|p| inside(*p, a)) {
-        return 0.0;
-    }
-    let mut best = f64::INFINITY;
-    for (p, q) in [(a, b), (b, a)] {
-        for v in p {
-            for i in 0..q.len() {
-                best = best.min(seg_point(*v, q[i], q[(i + 1) % q.len()]));
-            }
-        }
-    }
-    best
-}
-
-fn box_corners(spec: &ShapeSpec) -> Vec<[f64; 2]> {
-    match spec {
-        ShapeSpec::Box {
-            center,
-            size,
-            angle_rad,
-        } => {
-            let (s, c) = angle_rad.sin_cos();
-            let (hx, hy) = (0.5 * size[0], 0.5 * size[1]);
-            [(hx, hy), (-hx, hy), (-hx, -hy), (hx, -hy)]
-                .iter()
-                .map(|(x, y)| [center[0] + c * x - s * y, center[1] + s * x + c * y])
-                .collect()
-        }
-        ShapeSpec::Polygon { points } => points.clone(),
-        ShapeSpec::Circle { center, radius } => (0..32)
-            .map(|i| {
-                let a = i as f64 * std::f64::consts::TAU / 32.0;
-                [center[0] + radius * a.cos(), center[1] + radius * a.sin()]
-            })
-            .collect(),
-    }
+/// Distance between the car's footprint (its corners) and the parts of the
+/// scenario's first obstacle, metres (0 when they touch), by parry.
+fn obstacle_distance(ep: &Episode, corners: &[[f64; 2]; 4]) -> f64 {
+    let points: Vec<Vector> = corners.iter().map(|p| Vector::new(p[0], p[1])).collect();
+    let Some(footprint) = ConvexPolygon::from_convex_hull(&points) else {
+        return f64::NAN;
+    };
+    ep.world
+        .bodies
+        .iter()
+        .filter(|b| b.obstacle == Some(0) && b.active)
+        .filter_map(|b| {
+            query::distance(&Pose::identity(), &footprint, &b.pose(), b.parry.as_ref()).ok()
+        })
+        .map(|d| d.distance)
+        .fold(f64::INFINITY, f64::min)
 }
 
 fn main() {
@@ -100,15 +57,21 @@ fn main() {
         .and_then(|v| v.parse().ok())
         .unwrap_or(12.0);
     let scenario = Arc::new(load(name).expect("scenario"));
-    let obstacle = box_corners(&scenario.obstacles[0].shape);
-    let obs_x_max = obstacle.iter().map(|p| p[0]).fold(f64::MIN, f64::max);
-    let obs_x_min = obstacle.iter().map(|p| p[0]).fold(f64::MAX, f64::min);
     let config = EpisodeConfig {
         reverse,
         planner: PlannerConfig::variant(variant),
         ..Default::default()
     };
     let mut ep = Episode::new(scenario, vehicle, config, 0).expect("episode");
+    let (obs_x_min, obs_x_max) = ep
+        .world
+        .bodies
+        .iter()
+        .filter(|b| b.obstacle == Some(0))
+        .map(|b| b.shape.bounding_box())
+        .fold((f64::MAX, f64::MIN), |(lo, hi), bb| {
+            (lo.min(bb[0]), hi.max(bb[2]))
+        });
     let radii = ep.planner.radii;
     let factor = ep.planner.config.avoid_threshold_factor;
     println!(
@@ -148,7 +111,7 @@ fn main() {
             .iter()
             .any(|b| b.obstacle == Some(0) && b.active);
         let d_obst = if active {
-            poly_distance(&corners, &obstacle)
+            obstacle_distance(&ep, &corners)
         } else {
             f64::NAN
         };
