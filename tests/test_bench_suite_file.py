@@ -230,6 +230,21 @@ def test_vehicles_given_by_their_fields(tmp_path):
             "`vehicles[1]` has the label 'a'",
         ),
         ([{"length_m": [4, 5], "width_m": 1.8}], "`vehicles[0].width_m` must be [lo, hi]"),
+        # A named car may not take a size class's label, before or after the range.
+        (
+            [
+                {"length_m": [4.3, 4.7], "width_m": [1.7, 1.9], "count": 2, "seed": 1},
+                {"length_m": 4.5, "width_m": 1.8, "name": "L 4.2-4.8 m"},
+            ],
+            "`vehicles[1]` has the label 'L 4.2-4.8 m'",
+        ),
+        (
+            [
+                {"length_m": 4.5, "width_m": 1.8, "name": "L 4.2-4.8 m"},
+                {"length_m": [4.3, 4.7], "width_m": [1.7, 1.9], "count": 2, "seed": 1},
+            ],
+            "`vehicles[1]` draws sizes labelled 'L 4.2-4.8 m'",
+        ),
     ],
 )
 def test_bad_vehicle_fields_name_the_entry_and_the_field(tmp_path, vehicles, field):

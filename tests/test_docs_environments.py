@@ -164,4 +164,8 @@ def test_vehicle_presets(preset: dict[str, Any]):
     fields = ("length_m", "width_m", "wheelbase_m", "rear_overhang_m", "max_steer_rad")
     for field, cell in zip(fields, row[1:], strict=True):
         assert _same(float(cell), preset[field]), (preset["name"], field)
-    assert preset["max_steer_rate_rad_s"] == 1.2 and preset["cruise_speed_m_s"] == 1.4
+    text = PAGE.read_text(encoding="utf-8")
+    match = re.search(r"steers at up to ([\d.]+) rad/s and cruises at ([\d.]+) m/s", text)
+    assert match, "the Vehicles section states the presets' steering rate and speed"
+    assert preset["max_steer_rate_rad_s"] == float(match.group(1))
+    assert preset["cruise_speed_m_s"] == float(match.group(2))

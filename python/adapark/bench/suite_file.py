@@ -175,19 +175,23 @@ def _vehicles(
                 vehicles.append(lw)
                 labels.append(size_class(lw[0]))
                 lane_seeds.append(seeds[j % len(seeds)])
+                # A named vehicle may not take a size class's label.
+                if labelled.setdefault(size_class(lw[0]), _SIZE_CLASS) is not _SIZE_CLASS:
+                    raise bad(
+                        field,
+                        f"draws sizes labelled {size_class(lw[0])!r}, the label of another "
+                        "vehicle; name that one apart",
+                    )
             continue
         if isinstance(entry, str):
             vehicle: Any = entry
-            label = entry
         elif isinstance(entry, list) and len(entry) == 2 and all(_is_num(x) for x in entry):
             vehicle = (float(entry[0]), float(entry[1]))
-            label = f"{entry[0]:g}x{entry[1]:g} m"
         elif isinstance(entry, dict):
             try:
                 vehicle = _adapark.vehicle_fields_json(entry)
             except AdaparkError as e:
                 raise bad(field, f"is not a vehicle: {e}") from None
-            label = ""
         else:
             raise bad(
                 field,
@@ -195,10 +199,9 @@ def _vehicles(
                 f"got {entry!r}",
             )
         _check_vehicle(vehicle, field, bad)
-        if isinstance(entry, dict):
-            label = _config.vehicle_label(vehicle)
-            if label in _presets():
-                raise bad(f"{field}.name", f"{label!r} is a preset's; give the vehicle its own")
+        label = _config.vehicle_label(vehicle)
+        if isinstance(entry, dict) and label in _presets():
+            raise bad(f"{field}.name", f"{label!r} is a preset's; give the vehicle its own")
         if vehicle in seen:
             raise bad(field, f"repeats {entry!r}")
         seen.add(vehicle)
@@ -209,6 +212,10 @@ def _vehicles(
             labels.append(label)
             lane_seeds.append(s)
     return tuple(vehicles), tuple(labels), tuple(lane_seeds)
+
+
+#: Stands in ``labelled`` for the random sizes of a size class.
+_SIZE_CLASS = object()
 
 
 def _presets() -> list[str]:
