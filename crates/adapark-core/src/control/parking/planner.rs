@@ -483,14 +483,8 @@ impl ManeuverPlanner {
             checked += 1;
             if c.segments.is_empty() || clear.segments_clear(start, &c.segments, margin_m).is_some()
             {
-                // An escape is made of runs checked every RUN_STEP_M: its
-                // tail must also pass the check the whole plan passes.
                 let root = &roots[c.root];
-                if root.tail.is_empty()
-                    || clear
-                        .segments_clear(root.pose, &root.tail, margin_m)
-                        .is_some()
-                {
+                if root.tail_clear(clear, margin_m) {
                     let mut all = c.segments;
                     all.extend(root.tail.iter().copied());
                     return Some((all, c.cost));

@@ -2,6 +2,7 @@
 //! checked, and the arithmetic of plans (their cost, driving them
 //! backwards).
 
+use super::clearance::Clearance;
 use super::moves::Segment;
 use crate::vehicle::Pose;
 
@@ -20,6 +21,18 @@ pub struct Root {
     /// Gear the plan drives on in from `pose` (0: none, the car is parked
     /// there), for the cost of a gear change at the join.
     pub next_gear: f64,
+}
+
+impl Root {
+    /// True when the tail clears the bodies by `margin_m` (metres) under the
+    /// check every plan passes: an escape's runs were made with a coarser
+    /// one, so a join through this root asks this before it is kept.
+    pub fn tail_clear(&self, clear: &Clearance, margin_m: f64) -> bool {
+        self.tail.is_empty()
+            || clear
+                .segments_clear(self.pose, &self.tail, margin_m)
+                .is_some()
+    }
 }
 
 /// Cost of `segments` with a gear change before them from `gear_before`

@@ -208,12 +208,8 @@ pub fn search(
             );
             if let Some((mut segs, cost)) = joined {
                 let root = &roots[node.root];
-                let ok = *tail_ok[node.root].get_or_insert_with(|| {
-                    root.tail.is_empty()
-                        || clear
-                            .segments_clear(root.pose, &root.tail, margin_m)
-                            .is_some()
-                });
+                let ok =
+                    *tail_ok[node.root].get_or_insert_with(|| root.tail_clear(clear, margin_m));
                 if ok {
                     segs.extend(way_in(&nodes, roots, index));
                     return (Some((segs, cost)), expanded);
