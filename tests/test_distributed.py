@@ -150,6 +150,7 @@ def test_a_cluster_whose_workers_lack_the_package(tmp_path: Path, no_ray_running
     stub.mkdir(parents=True)
     (stub / "__init__.py").write_text("raise ImportError('adapark is not installed here')\n")
     ray.init(
+        address="local",
         num_cpus=1,
         include_dashboard=False,
         log_to_driver=False,
@@ -163,6 +164,10 @@ def test_bench_on_a_local_ray_instance_equals_the_local_run(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, no_ray_running: None
 ) -> None:
     from adapark.distributed import RayExecutor
+
+    # A dead cluster's address (as a killed `ray start` leaves it) is not joined: no address
+    # means a new local instance.
+    monkeypatch.setenv("RAY_ADDRESS", "127.0.0.1:1")
 
     monkeypatch.setattr(jobs, "LANES_PER_JOB", 4)
     local = bench.run(_small_config(tmp_path / "local", planners=("static", "tuned-adaptive")))

@@ -57,15 +57,19 @@ def _check_reachable(address: str) -> None:
 def connect(address: str | None = None, num_cpus: int | None = None) -> Any:
     """Starts or joins Ray and checks every node can run adapark; returns the ``ray`` module.
 
-    ``address`` None starts a local instance (``num_cpus`` CPUs, default all of this machine);
-    ``"auto"`` joins the cluster started on this machine by ``ray start``; ``HOST:PORT`` (or
-    ``ray://HOST:PORT`` for Ray Client) joins that cluster. When Ray is already initialised in
+    ``address`` None starts a new local instance (``num_cpus`` CPUs, default all of this
+    machine), whatever ``RAY_ADDRESS`` or the address file of an earlier ``ray start`` (which
+    outlives a cluster that was killed) say; ``"auto"`` joins the cluster started on this
+    machine by ``ray start``; ``HOST:PORT`` (or ``ray://HOST:PORT`` for Ray Client) joins that
+    cluster. When Ray is already initialised in
     this process it is used as it is.
     """
     ray = require_ray()
     if not ray.is_initialized():
         kwargs: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False}
         if address is None:
+            # "local": never the cluster that RAY_ADDRESS or a stale address file names.
+            kwargs["address"] = "local"
             kwargs["num_cpus"] = num_cpus
         else:
             if address != "auto":
