@@ -32,7 +32,7 @@ use super::clearance::Clearance;
 use super::goal::ParkingGoal;
 use super::moves::{Path, Segment};
 use super::reeds_shepp;
-pub use super::roots::{reversed, segments_cost, Root, CUSP_COST_M};
+pub use super::roots::{reversed, segments_cost, shortest_move, Root, CUSP_COST_M};
 use super::search;
 use crate::vehicle::{drive, Pose, VehicleSpec};
 use crate::world::ParkingSlot;
@@ -83,7 +83,9 @@ pub const EXIT_TURNS_RAD: [f64; 5] = [
 /// Straights between an exit and the counter-arc that turns the car back
 /// parallel to the lane, metres.
 pub const OUT_STRAIGHTS_M: [f64; 3] = [0.0, 1.0, 2.5];
-/// Shortest move of an escape, metres.
+/// Shortest move of an escape or a join, metres: a shorter one would end
+/// as it starts (the tracker stops within
+/// [`STOP_DISTANCE_M`](super::controller::STOP_DISTANCE_M)).
 pub const MIN_MOVE_M: f64 = 0.05;
 /// Joins checked against the bodies before the search starts.
 pub const DIRECT_CHECKS: usize = 250;
@@ -481,7 +483,10 @@ impl ManeuverPlanner {
                 continue;
             }
             checked += 1;
-            if c.segments.is_empty() || clear.segments_clear(start, &c.segments, margin_m).is_some()
+            let gear_after = roots[c.root].next_gear;
+            if c.segments.is_empty()
+                || (shortest_move(&c.segments, gear_after) >= MIN_MOVE_M
+                    && clear.segments_clear(start, &c.segments, margin_m).is_some())
             {
                 let root = &roots[c.root];
                 if root.tail_clear(clear, margin_m) {

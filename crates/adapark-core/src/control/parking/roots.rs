@@ -53,6 +53,27 @@ pub fn segments_cost(segments: &[Segment], gear_before: f64, gear_after: f64) ->
     cost
 }
 
+/// Length of the shortest move (a run of segments in one gear, metres) of
+/// a join's `segments` driven from a standstill; the last run is not
+/// counted when it goes on in `gear_after` (0: none) into what follows.
+/// Infinite for no segments.
+pub fn shortest_move(segments: &[Segment], gear_after: f64) -> f64 {
+    let mut shortest = f64::INFINITY;
+    let (mut gear, mut run) = (0.0, 0.0);
+    for s in segments.iter().filter(|s| s.length_m > 1e-9) {
+        if gear != 0.0 && s.gear != gear {
+            shortest = shortest.min(run);
+            run = 0.0;
+        }
+        gear = s.gear;
+        run += s.length_m;
+    }
+    if gear != 0.0 && gear != gear_after {
+        shortest = shortest.min(run);
+    }
+    shortest
+}
+
 /// `segments` driven backwards: in reverse order, each in the other gear
 /// (the same arcs, so from the end of `segments` they lead to its start).
 pub fn reversed(segments: &[Segment]) -> Vec<Segment> {
@@ -64,4 +85,33 @@ pub fn reversed(segments: &[Segment]) -> Vec<Segment> {
             ..*s
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn seg(gear: f64, length_m: f64) -> Segment {
+        Segment {
+            gear,
+            curvature: 0.0,
+            length_m,
+        }
+    }
+
+    #[test]
+    fn shortest_move_counts_runs_in_one_gear() {
+        let s = [
+            seg(1.0, 0.02),
+            seg(-1.0, 0.5),
+            seg(-1.0, 0.3),
+            seg(1.0, 0.04),
+        ];
+        assert_eq!(shortest_move(&s, 0.0), 0.02);
+        // The last run goes on into a forward tail: only the first counts.
+        assert_eq!(shortest_move(&s[1..], 1.0), 0.8);
+        assert_eq!(shortest_move(&s[1..], -1.0), 0.04);
+        assert_eq!(shortest_move(&[seg(1.0, 0.0)], 0.0), f64::INFINITY);
+        assert_eq!(shortest_move(&[], 1.0), f64::INFINITY);
+    }
 }
