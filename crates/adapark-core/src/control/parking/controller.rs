@@ -118,6 +118,8 @@ pub struct ParkingController {
     handed_over: bool,
     /// Search nodes left to the episode's plans.
     nodes_left: usize,
+    /// Where the last plan since the hand-over was made.
+    last_plan_pose: Option<Pose>,
 }
 
 /// Segments grouped into moves (runs of one gear), leaving out those
@@ -157,6 +159,7 @@ impl ParkingController {
             roots: None,
             handed_over: false,
             nodes_left: EPISODE_NODES,
+            last_plan_pose: None,
         }
     }
 
@@ -181,6 +184,19 @@ impl ParkingController {
     /// Plans from `pose` among the bodies the plan knows; a failure ends
     /// the manoeuvre.
     fn plan(&mut self, pose: Pose, world: &World) {
+        // From where the last plan was made, among the same bodies, the
+        // planner gives that plan again: the car would go round in a loop.
+        if self.handed_over
+            && self.last_plan_pose == Some(pose)
+            && self
+                .roots
+                .as_ref()
+                .is_some_and(|(k, _)| *k == self.supervisor.known)
+        {
+            self.tracker = None;
+            self.failure = Some(ManoeuvreFailure::Stalled);
+            return;
+        }
         self.plans += 1;
         let plan = if self.plans > MAX_PLANS {
             None
@@ -207,6 +223,7 @@ impl ParkingController {
         match plan {
             Some(Plan { segments, .. }) => {
                 self.handed_over = true;
+                self.last_plan_pose = Some(pose);
                 self.follow(pose, &segments);
                 self.stopped = true;
             }

@@ -119,7 +119,8 @@ pub enum ManoeuvreFailure {
     /// waits.
     Blocked,
     /// The plan was driven to its end and the car is not parked, with no
-    /// correction left.
+    /// correction left; or the car stands where its last plan was made and
+    /// a new plan would be that plan again.
     Stalled,
 }
 
