@@ -9,6 +9,7 @@ mod common;
 
 use std::sync::Arc;
 
+use adapark_core::control::parking::planner::{shortest_move, MIN_MOVE_M};
 use adapark_core::control::parking::{Clearance, SAMPLE_STEP_M};
 use adapark_core::control::{ManeuverPlanner, ParkingGoal, Path, Phase, PlannerConfig, Segment};
 use adapark_core::sim::{Episode, EpisodeConfig, Outcome};
@@ -117,6 +118,12 @@ proptest! {
         let planner = ManeuverPlanner::new(goal, sc.slot, &v, sc.lane_y_m);
         let clear = Clearance::new(&world, &v);
         if let Some(plan) = planner.plan(start, &clear) {
+            // No move too short to drive (the tracker would end it where
+            // it starts).
+            prop_assert!(
+                shortest_move(&plan.segments, 0.0) >= MIN_MOVE_M - 1e-9,
+                "{:?} {:?}", c, plan.segments
+            );
             let path = plan.path;
             for m in &path.moves {
                 for w in m.samples.windows(2) {
@@ -198,8 +205,32 @@ fn bounded(extra_share: f64, v: &VehicleSpec, seed: u64) -> adapark_core::world:
 }
 
 /// Cars wider than this (metres) are not required to park in every slot of
-/// 1.4 L: the Range Rover (2.22 m) and the pickup.
-const WIDE_M: f64 = 2.025;
+/// 1.4 L: the Range Rover (2.22 m).
+const WIDE_M: f64 = 2.1;
+
+/// A pickup in a tight slot forward: a join whose first move was 2 cm long
+/// ended where it started, and the replan made the same plan until the
+/// episode's search budget ran out (no plan).
+#[test]
+fn a_pickup_parks_forward_in_a_tight_slot_without_a_move_too_short_to_drive() {
+    let v = adapark_core::vehicle::preset("pickup").unwrap();
+    let g = GeneratorConfig {
+        obstacle_count: [0, 0],
+        parked_cars_probability: 1.0,
+        bounded_slot_roomy_factor: 1.4,
+        ..Default::default()
+    };
+    let sc = Arc::new(g.generate_for(6, v.length_m).unwrap());
+    assert!(sc.slot.length_m() < 1.4 * v.length_m);
+    let mut ep = Episode::new(sc, v, EpisodeConfig::default(), 6).unwrap();
+    ep.run_to_end().unwrap();
+    assert_eq!(ep.outcome, Outcome::Parked, "{:?}", ep.metrics);
+    assert!(
+        ep.metrics.plans < adapark_core::control::parking::controller::MAX_PLANS,
+        "{:?}",
+        ep.metrics
+    );
+}
 
 #[test]
 fn every_preset_parks_between_parked_cars_in_a_slot_of_1_4_l_both_ways() {
