@@ -130,15 +130,23 @@ fn row(name: &str, dir: &str, t: &mut Tally) {
         .iter()
         .map(|(k, v)| format!("{k}: {v}"))
         .collect();
+    // Measures of parked episodes only: "-" where none parked.
+    let parked = |v: String| if t.parked == 0 { "-".to_string() } else { v };
     println!(
-        "| {name} | {dir} | {} | {:.1} % | {} / {} | {:.1} s | {:.3} / {:.3} m | {} / {} | {} |",
+        "| {name} | {dir} | {} | {:.1} % | {} | {} | {} | {} / {} | {} |",
         t.runs,
         100.0 * t.parked as f64 / t.runs.max(1) as f64,
-        quantile(&t.gears, 0.5),
-        quantile(&t.gears, 0.9),
-        quantile(&t.times, 0.5),
-        t.clearances.first().copied().unwrap_or(f64::NAN),
-        quantile(&t.clearances, 0.5),
+        parked(format!(
+            "{} / {}",
+            quantile(&t.gears, 0.5),
+            quantile(&t.gears, 0.9)
+        )),
+        parked(format!("{:.1} s", quantile(&t.times, 0.5))),
+        parked(format!(
+            "{:.3} / {:.3} m",
+            t.clearances.first().copied().unwrap_or(f64::NAN),
+            quantile(&t.clearances, 0.5)
+        )),
         quantile(&t.plans, 0.5),
         quantile(&t.plans, 0.99),
         if failures.is_empty() {
