@@ -3,8 +3,6 @@
 
 use std::sync::Arc;
 
-use parry2d_f64::math::Vector;
-use parry2d_f64::shape::Cuboid;
 use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
 use serde::{Deserialize, Serialize};
@@ -13,7 +11,7 @@ use super::{EpisodeConfig, Metrics, RewardTerms, SimError, TraceRow};
 use crate::control::{Adaptation, Mode, Planner};
 use crate::sensors::{group_distances, ReadingOrder, UltrasonicArray, SENSOR_COUNT};
 use crate::vehicle::{wrap_angle, Pose, VehicleSpec};
-use crate::world::{Scenario, World};
+use crate::world::{Footprint, Scenario, World};
 
 mod footprint;
 
@@ -136,7 +134,7 @@ pub struct Episode {
     pub metrics: Metrics,
     /// Per-tick trace when `config.record_trace`.
     pub trace: Vec<TraceRow>,
-    footprint: Cuboid,
+    footprint: Footprint,
     max_obstacle_speed: f64,
     corner_radius: f64,
     trig: HeadingTrig,
@@ -175,7 +173,8 @@ impl Episode {
         };
         let planner = Planner::new(config.planner.clone(), &scenario, &vehicle, config.reverse);
         let sensors = UltrasonicArray::new(config.sensors.clone(), &vehicle);
-        let footprint = Cuboid::new(Vector::new(0.5 * vehicle.length_m, 0.5 * vehicle.width_m));
+        let footprint =
+            Footprint::new(vehicle.length_m, vehicle.width_m, vehicle.center_offset_m());
         let max_obstacle_speed = scenario
             .obstacles
             .iter()
@@ -616,7 +615,7 @@ mod tests {
     use super::*;
     use crate::sim::RewardConfig;
     use crate::vehicle::{advance, preset};
-    use parry2d_f64::math::Pose as PPose;
+    use parry2d_f64::math::{Pose as PPose, Vector};
     use parry2d_f64::query;
 
     fn episode() -> Episode {
@@ -710,14 +709,19 @@ mod tests {
             let mut all = f64::INFINITY;
             let mut hit = None;
             for (i, body) in ep.world.bodies.iter().enumerate().filter(|(_, b)| b.active) {
-                let d = query::distance(&fp, &ep.footprint, &body.pose(), body.parry.as_ref())
-                    .unwrap()
-                    .distance;
-                all = all.min(d);
-                let touching =
-                    query::intersection_test(&fp, &ep.footprint, &body.pose(), body.parry.as_ref())
+                let d =
+                    query::distance(&fp, &ep.footprint.shape, &body.pose(), body.parry.as_ref())
                         .unwrap()
-                        .intersecting;
+                        .distance;
+                all = all.min(d);
+                let touching = query::intersection_test(
+                    &fp,
+                    &ep.footprint.shape,
+                    &body.pose(),
+                    body.parry.as_ref(),
+                )
+                .unwrap()
+                .intersecting;
                 if touching && hit.is_none() {
                     hit = Some(i);
                 }

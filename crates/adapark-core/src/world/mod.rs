@@ -3,6 +3,7 @@
 
 mod decompose;
 mod error;
+mod footprint;
 mod generator;
 mod scenario;
 mod shape;
@@ -10,6 +11,7 @@ mod shape;
 mod world;
 
 pub use error::ScenarioError;
+pub use footprint::Footprint;
 pub use generator::{GeneratorConfig, REFERENCE_CAR_LENGTH_M};
 pub use scenario::{
     Appearance, Obstacle, ParkingSlot, PathMotion, Scenario, StartPose, Wall, WorldBounds,

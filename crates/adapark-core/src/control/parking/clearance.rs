@@ -2,12 +2,10 @@
 //! check every candidate move passes before the car may drive it.
 
 use parry2d_f64::math::{Pose as PPose, Vector};
-use parry2d_f64::query;
-use parry2d_f64::shape::Cuboid;
 
 use super::moves::{Path, PathSample, Segment, SAMPLE_STEP_M};
 use crate::vehicle::{drive_with, Pose, VehicleSpec};
-use crate::world::{Body, World};
+use crate::world::{Body, Footprint, World};
 
 /// The static bodies of the world that a planned footprint must keep clear
 /// of, with the footprint.
@@ -16,9 +14,7 @@ pub struct Clearance<'a> {
     bodies: Vec<&'a Body>,
     /// Bounding boxes of the bodies: x min, y min, x max, y max, metres.
     boxes: Vec<[f64; 4]>,
-    footprint: Cuboid,
-    half: [f64; 2],
-    center_offset: f64,
+    footprint: Footprint,
     /// Farthest point of the footprint from the rear axle, metres.
     axle_reach: f64,
 }
@@ -34,23 +30,12 @@ pub fn pose_clear_in(
     pose: Pose,
     margin_m: f64,
 ) -> bool {
-    let half = [0.5 * vehicle.length_m, 0.5 * vehicle.width_m];
+    let footprint = Footprint::new(vehicle.length_m, vehicle.width_m, vehicle.center_offset_m());
     let (s, c) = pose.heading.sin_cos();
-    let off = vehicle.center_offset_m();
-    let center = [pose.x + off * c, pose.y + off * s];
-    let footprint = Cuboid::new(Vector::new(half[0], half[1]));
+    let center = footprint.center(pose.x, pose.y, (s, c));
+    let at = || PPose::new(Vector::new(center[0], center[1]), pose.heading);
     world.bodies.iter().enumerate().all(|(i, body)| {
-        if !body.active || !keep(i, body) {
-            return true;
-        }
-        if body.shape.box_distance_lower_bound(center, [c, s], half) >= margin_m {
-            return true;
-        }
-        let fp = PPose::new(Vector::new(center[0], center[1]), pose.heading);
-        query::distance(&fp, &footprint, &body.pose(), body.parry.as_ref())
-            .map(|d| d.distance)
-            .unwrap_or(0.0)
-            >= margin_m
+        !body.active || !keep(i, body) || footprint.keeps(body, center, [c, s], at, margin_m)
     })
 }
 
@@ -83,7 +68,9 @@ impl<'a> Clearance<'a> {
         vehicle: &VehicleSpec,
         keep: impl Fn(usize, &Body) -> bool,
     ) -> Self {
-        let half = [0.5 * vehicle.length_m, 0.5 * vehicle.width_m];
+        let footprint =
+            Footprint::new(vehicle.length_m, vehicle.width_m, vehicle.center_offset_m());
+        let [hl, hw] = footprint.half;
         let bodies: Vec<&Body> = world
             .bodies
             .iter()
@@ -95,10 +82,8 @@ impl<'a> Clearance<'a> {
         Clearance {
             bodies,
             boxes,
-            footprint: Cuboid::new(Vector::new(half[0], half[1])),
-            half,
-            center_offset: vehicle.center_offset_m(),
-            axle_reach: (vehicle.center_offset_m().abs() + half[0]).hypot(half[1]),
+            axle_reach: (vehicle.center_offset_m().abs() + hl).hypot(hw),
+            footprint,
         }
     }
 
@@ -107,7 +92,7 @@ impl<'a> Clearance<'a> {
     /// between their bounding boxes, metres.
     fn box_gap(&self, center: [f64; 2], axis: [f64; 2], b: &[f64; 4]) -> f64 {
         let [c, s] = axis;
-        let [hl, hw] = self.half;
+        let [hl, hw] = self.footprint.half;
         let ex = hl * c.abs() + hw * s.abs();
         let ey = hl * s.abs() + hw * c.abs();
         let gx = (b[0] - center[0] - ex).max(center[0] - ex - b[2]).max(0.0);
@@ -135,47 +120,30 @@ impl<'a> Clearance<'a> {
     /// Distance from the footprint of the car whose rear axle is at `pose`
     /// to the nearest body, metres (infinite with no body).
     pub fn distance(&self, pose: Pose) -> f64 {
-        let (s, c) = pose.heading.sin_cos();
-        let center = [
-            pose.x + self.center_offset * c,
-            pose.y + self.center_offset * s,
-        ];
+        let center = self
+            .footprint
+            .center(pose.x, pose.y, pose.heading.sin_cos());
         let fp = PPose::new(Vector::new(center[0], center[1]), pose.heading);
         self.bodies
             .iter()
-            .map(|body| {
-                query::distance(&fp, &self.footprint, &body.pose(), body.parry.as_ref())
-                    .map(|d| d.distance)
-                    .unwrap_or(0.0)
-            })
+            .map(|body| self.footprint.distance(&fp, body).unwrap_or(0.0))
             .fold(f64::INFINITY, f64::min)
     }
 
     fn pose_clear_among(&self, bodies: &[&Body], pose: Pose, margin_m: f64) -> bool {
         let (s, c) = pose.heading.sin_cos();
-        let center = [
-            pose.x + self.center_offset * c,
-            pose.y + self.center_offset * s,
-        ];
+        let center = self.footprint.center(pose.x, pose.y, (s, c));
+        // parry's pose of the footprint, made once for every body that
+        // needs it.
         let mut fp: Option<PPose> = None;
-        for body in bodies {
-            if body
-                .shape
-                .box_distance_lower_bound(center, [c, s], self.half)
-                >= margin_m
-            {
-                continue;
-            }
-            let fp = *fp
-                .get_or_insert_with(|| PPose::new(Vector::new(center[0], center[1]), pose.heading));
-            let d = query::distance(&fp, &self.footprint, &body.pose(), body.parry.as_ref())
-                .map(|d| d.distance)
-                .unwrap_or(0.0);
-            if d < margin_m {
-                return false;
-            }
-        }
-        true
+        bodies.iter().all(|body| {
+            let at = || {
+                *fp.get_or_insert_with(|| {
+                    PPose::new(Vector::new(center[0], center[1]), pose.heading)
+                })
+            };
+            self.footprint.keeps(body, center, [c, s], at, margin_m)
+        })
     }
 
     /// A lower bound of the clearance of the footprint centred at `center`
@@ -196,14 +164,12 @@ impl<'a> Clearance<'a> {
         if gap >= margin_m + FAR_M {
             return Some(gap);
         }
-        let bound = body.shape.box_distance_lower_bound(center, axis, self.half);
+        let bound = self.footprint.lower_bound(body, center, axis);
         if bound >= margin_m {
             return Some(bound.max(gap));
         }
         let fp = PPose::new(Vector::new(center[0], center[1]), heading);
-        let d = query::distance(&fp, &self.footprint, &body.pose(), body.parry.as_ref())
-            .map(|d| d.distance)
-            .unwrap_or(0.0);
+        let d = self.footprint.distance(&fp, body).unwrap_or(0.0);
         (d >= margin_m).then_some(d)
     }
 
@@ -211,10 +177,7 @@ impl<'a> Clearance<'a> {
     /// sine and cosine of `pose.heading`.
     fn quick_clear(&self, pose: Pose, sc: (f64, f64), margin_m: f64) -> bool {
         let (s, c) = sc;
-        let center = [
-            pose.x + self.center_offset * c,
-            pose.y + self.center_offset * s,
-        ];
+        let center = self.footprint.center(pose.x, pose.y, (s, c));
         self.bodies.iter().zip(&self.boxes).all(|(body, aabb)| {
             self.box_gap(center, [c, s], aabb) >= margin_m
                 || self
@@ -239,10 +202,7 @@ impl<'a> Clearance<'a> {
         until: &mut [f64],
     ) -> Option<f64> {
         let (s, c) = sc;
-        let center = [
-            pose.x + self.center_offset * c,
-            pose.y + self.center_offset * s,
-        ];
+        let center = self.footprint.center(pose.x, pose.y, (s, c));
         let mut least = f64::INFINITY;
         for ((body, aabb), u) in self.bodies.iter().zip(&self.boxes).zip(until.iter_mut()) {
             if *u < wanted {
@@ -350,7 +310,8 @@ impl<'a> Clearance<'a> {
             lo = [lo[0].min(s.pose.x), lo[1].min(s.pose.y)];
             hi = [hi[0].max(s.pose.x), hi[1].max(s.pose.y)];
         }
-        let reach = self.center_offset.abs() + self.half[0].hypot(self.half[1]) + margin_m;
+        let [hl, hw] = self.footprint.half;
+        let reach = self.footprint.center_offset.abs() + hl.hypot(hw) + margin_m;
         let near: Vec<&Body> = self
             .bodies
             .iter()

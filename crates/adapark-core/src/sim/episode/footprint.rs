@@ -3,7 +3,6 @@
 //! untested by parry, and parry's exact distance for the rest).
 
 use parry2d_f64::math::{Pose as PPose, Rotation, Vector};
-use parry2d_f64::query;
 
 use super::{Episode, PointBounds, BOUNDED_BODIES, BOUND_MARGIN_M};
 
@@ -55,12 +54,12 @@ impl Episode {
         axis: [f64; 2],
         threshold: f64,
     ) -> f64 {
-        let (hl, hw) = (0.5 * self.vehicle.length_m, 0.5 * self.vehicle.width_m);
+        let [hl, hw] = self.footprint.half;
         let quick = point - (hl * hl + hw * hw).sqrt();
         if quick > threshold {
             return quick;
         }
-        body.shape.box_distance_lower_bound(c, axis, [hl, hw])
+        self.footprint.lower_bound(body, c, axis)
     }
 
     pub(super) fn colliding_body(&self) -> Option<usize> {
@@ -79,10 +78,7 @@ impl Episode {
             if self.lower_bound(body, c, axis, BOUND_MARGIN_M) > BOUND_MARGIN_M {
                 continue;
             }
-            if query::intersection_test(&fp, &self.footprint, &body.pose(), body.parry.as_ref())
-                .map(|r| r.intersecting)
-                .unwrap_or(false)
-            {
+            if self.footprint.intersects(&fp, body) {
                 return Some(i);
             }
         }
@@ -93,9 +89,7 @@ impl Episode {
     /// supports the pair.
     #[inline]
     pub(super) fn parry_distance(&self, fp: &PPose, body: &crate::world::Body) -> Option<f64> {
-        query::distance(fp, &self.footprint, &body.pose(), body.parry.as_ref())
-            .ok()
-            .map(|d| d.distance)
+        self.footprint.distance(fp, body)
     }
 
     /// The smaller of `known` and the clearance (see
