@@ -287,8 +287,41 @@ def _train_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--ray",
         metavar="ADDRESS",
-        help="Ray cluster of --backend rllib and --sweep: 'auto' or HOST:PORT "
-        "(default: a local instance)",
+        help="Ray cluster of --backend rllib, --sweep and --seeds: 'auto' or HOST:PORT, or "
+        "'local' (default of rllib and --sweep: a local instance; --seeds runs on Ray only "
+        "with --ray)",
+    )
+    p.add_argument(
+        "--seeds",
+        metavar="SEEDS",
+        help="train every seed of FIRST-LAST or a list (0-4, 0,2,5), bench each on the "
+        "validation suite and the reported suites, write OUT/seeds.json and seeds.md (each "
+        "seed, mean, spread) and keep the seed best on validation as OUT/NAME.*",
+    )
+    p.add_argument(
+        "--jobs",
+        type=int,
+        help="seeds trained at once in local processes (default: one per torch thread's "
+        "worth of cores, at most the seeds)",
+    )
+    p.add_argument(
+        "--validation",
+        metavar="FILE",
+        help="suite file that chooses among the seeds (default docs/suites/validation.json)",
+    )
+    p.add_argument(
+        "--report-suites",
+        dest="report_suites",
+        metavar="SUITES",
+        help="built-in bench suites reported for each seed, comma-separated, or 'none' "
+        "(default held-out)",
+    )
+    p.add_argument(
+        "--report-suite-file",
+        dest="report_suite_files",
+        action="append",
+        metavar="FILE",
+        help="suite file reported for each seed, repeatable (default docs/suites/unseen.json)",
     )
 
 

@@ -11,7 +11,7 @@ from typing import Any
 
 import torch
 from stable_baselines3 import PPO, SAC
-from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
+from stable_baselines3.common.callbacks import BaseCallback, CallbackList, CheckpointCallback
 from stable_baselines3.common.vec_env import VecFrameStack, VecMonitor, VecNormalize
 
 from adapark._adapark import InvalidConfigError
@@ -60,8 +60,15 @@ def build_vec_env(config: TrainConfig, num_envs: int, seed: int) -> Any:
     return venv
 
 
-def train(config: TrainConfig, command: Sequence[str] | None = None) -> dict[str, Any]:
-    """Trains as ``config`` says; returns the provenance written to ``NAME.json``."""
+def train(
+    config: TrainConfig,
+    command: Sequence[str] | None = None,
+    callbacks: Sequence[BaseCallback] = (),
+) -> dict[str, Any]:
+    """Trains as ``config`` says; returns the provenance written to ``NAME.json``.
+
+    ``callbacks`` run after the run's own (evaluation, checkpoints); the speed measurement
+    (:mod:`adapark.train.speed`) adds its timed checkpoints there."""
     config.validate()
     commit = git_commit()
     torch.set_num_threads(config.torch_threads)
@@ -104,10 +111,10 @@ def train(config: TrainConfig, command: Sequence[str] | None = None) -> dict[str
     except TypeError as e:
         raise InvalidConfigError(f"train config: hyperparams: {e}") from None
 
-    callbacks: list[Any] = []
+    own: list[Any] = []
     n = train_env.num_envs
     if config.eval_freq > 0:
-        callbacks.append(
+        own.append(
             SeededEvalCallback(
                 eval_env,
                 config.eval_seed,
@@ -120,7 +127,7 @@ def train(config: TrainConfig, command: Sequence[str] | None = None) -> dict[str
             )
         )
     if config.checkpoint_freq > 0:
-        callbacks.append(
+        own.append(
             CheckpointCallback(
                 max(1, config.checkpoint_freq // n),
                 str(out / "checkpoints"),
@@ -130,7 +137,7 @@ def train(config: TrainConfig, command: Sequence[str] | None = None) -> dict[str
         )
     progress = bool(config.progress_bar) and _has_progress_deps()
     started = time.perf_counter()
-    model.learn(config.timesteps, callback=CallbackList(callbacks), progress_bar=progress)
+    model.learn(config.timesteps, callback=CallbackList([*own, *callbacks]), progress_bar=progress)
     wall_s = time.perf_counter() - started
 
     stem = out / config.name

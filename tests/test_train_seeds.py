@@ -1,0 +1,89 @@
+"""``adapark train --seeds``: the seed ranges, the table, the kept seed."""
+
+import json
+
+import pytest
+from adapark import InvalidConfigError, policy
+from adapark.cli import main
+from adapark.train.seeds import markdown, parse_seeds
+
+
+@pytest.mark.parametrize(
+    ("text", "seeds"),
+    [("0-4", [0, 1, 2, 3, 4]), ("0,2,5", [0, 2, 5]), ("3", [3]), ("0-2, 7", [0, 1, 2, 7])],
+)
+def test_seed_ranges_and_lists(text, seeds):
+    assert parse_seeds(text) == seeds
+
+
+@pytest.mark.parametrize(
+    ("text", "why"),
+    [
+        ("4-0", "runs backwards"),
+        ("a", "not a seed"),
+        ("", "empty"),
+        ("-1", "negative"),
+        ("0,,2", "empty"),
+        ("1-a", "not a seed"),
+        ("0-2,2", "given twice"),
+        ("1.5", "not a seed"),
+    ],
+)
+def test_bad_seed_ranges_name_the_flag(text, why):
+    with pytest.raises(InvalidConfigError, match=f"--seeds .*{why}"):
+        parse_seeds(text)
+
+
+@pytest.mark.parametrize("text", ["4-0", "a", "", "-2"])
+def test_bad_seed_ranges_are_a_cli_error(text, capsys):
+    assert main(["train", "--seeds", text, "--timesteps", "64"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("adapark: error: --seeds must be seeds >= 0")
+
+
+def test_seed_only_options_and_seed_with_seeds_are_errors(capsys):
+    assert main(["train", "--jobs", "2", "--timesteps", "64"]) == 2
+    assert "--jobs applies to --seeds only" in capsys.readouterr().err
+    assert main(["train", "--seeds", "0-1", "--seed", "3", "--timesteps", "64"]) == 2
+    assert "leave out --seed" in capsys.readouterr().err
+    assert main(["train", "--seeds", "0-1", "--validation", "nope.json"]) == 2
+    assert "--validation: no suite file 'nope.json'" in capsys.readouterr().err
+
+
+def _suite(path, name, start):
+    spec = {"version": 1, "name": name, "generator": {}, "seeds": {"start": start, "count": 2}}
+    path.write_text(json.dumps({**spec, "vehicles": ["i20"], "directions": ["forward"]}))
+    return str(path)
+
+
+def test_seeds_train_bench_write_the_table_and_keep_the_best(tmp_path, capsys):
+    """Two tiny seeds in two processes: each trains and is benched on the validation suite
+    and a reported one; the table has both, the mean and spread; the best is kept."""
+    val = _suite(tmp_path / "val.json", "val-tiny", 4_000_000)
+    rep = _suite(tmp_path / "rep.json", "rep-tiny", 3_000_000)
+    out = tmp_path / "run"
+    args = ["train", "--kind", "delta_k", "--timesteps", "256", "--num-envs", "4"]
+    args += ["--eval-freq", "0", "--checkpoint-freq", "0", "--name", "m", "--out", str(out)]
+    args += ["--seeds", "0,1", "--jobs", "2", "--validation", val, "--report-suites", "none"]
+    args += ["--report-suite-file", rep, "--no-progress"]
+    assert main(args) == 0
+    printed = capsys.readouterr().out
+    table = json.loads((out / "seeds.json").read_text())
+    assert table["seeds"] == [0, 1] and [r["seed"] for r in table["rows"]] == [0, 1]
+    assert table["suites"] == ["val-tiny", "rep-tiny"]
+    for row in table["rows"]:
+        assert row["val-tiny"]["n"] == 2 and row["rep-tiny"]["n"] == 2
+        meta = json.loads((out / f"seed{row['seed']}" / f"m_seed{row['seed']}.json").read_text())
+        assert meta["seed"] == row["seed"]
+    best = max(table["rows"], key=lambda r: (r["val-tiny"]["parked"], -r["seed"]))
+    assert table["kept"]["seed"] == best["seed"]
+    kept = json.loads((out / "m.json").read_text())
+    assert kept["seed"] == best["seed"] and kept["name"] == f"m_seed{best['seed']}"
+    assert policy.load_policy(out / "m.zip").kind == "delta_k"
+    summary = table["summary"]["rep-tiny"]
+    values = [100 * r["rep-tiny"]["parked"] for r in table["rows"]]
+    assert summary["mean"] == pytest.approx(sum(values) / 2)
+    assert (summary["min"], summary["max"]) == (min(values), max(values))
+    assert printed.startswith(markdown(table))
+    assert (out / "seeds.md").read_text().strip() == markdown(table)
+    assert "| mean |" in printed and "(kept)" in printed
