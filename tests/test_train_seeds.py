@@ -87,3 +87,24 @@ def test_seeds_train_bench_write_the_table_and_keep_the_best(tmp_path, capsys):
     assert printed.startswith(markdown(table))
     assert (out / "seeds.md").read_text().strip() == markdown(table)
     assert "| mean |" in printed and "(kept)" in printed
+
+
+def test_seeds_run_as_ray_tasks(tmp_path, capsys):
+    """``--ray local``: the seeds train as tasks of a new local Ray instance."""
+    ray = pytest.importorskip("ray")
+    ray.shutdown()
+    val = _suite(tmp_path / "val.json", "val-tiny", 4_000_000)
+    rep = _suite(tmp_path / "rep.json", "rep-tiny", 3_000_000)
+    out = tmp_path / "run"
+    args = ["train", "--kind", "delta_k", "--timesteps", "128", "--num-envs", "2"]
+    args += ["--eval-freq", "0", "--checkpoint-freq", "0", "--name", "m", "--out", str(out)]
+    args += ["--seeds", "3-4", "--ray", "local", "--validation", val, "--report-suites", "none"]
+    args += ["--report-suite-file", rep, "--no-progress"]
+    try:
+        assert main(args) == 0
+    finally:
+        ray.shutdown()
+    assert "as Ray tasks" in capsys.readouterr().err
+    table = json.loads((out / "seeds.json").read_text())
+    assert [r["seed"] for r in table["rows"]] == [3, 4]
+    assert (out / "m.zip").is_file()

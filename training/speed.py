@@ -1,8 +1,8 @@
 """Training speed of recipes, side by side in one run (issue 24's measurement).
 
-    python training/speed.py --config training/delta_k_ppo_planned_sizes_notime.json \\
-        --variant today=training/delta_k_ppo_planned_sizes_notime_v0.1.json \\
-        --variant fast=training/delta_k_ppo_planned_sizes_notime.json --out runs/speed
+    python training/speed.py --out runs/speed \\
+        --variant fast=training/delta_k_ppo_planned_sizes_notime.json@500000 \\
+        --variant today=training/delta_k_ppo_planned_sizes_notime_shipped.json@1000000
 
 For each variant (a train config file, optionally with ``+{JSON overrides}``): the same lanes
 stepped alone with random actions (before and after training), a training run with a
@@ -40,8 +40,10 @@ def log(msg: str) -> None:
     print(f"[{time.strftime('%H:%M:%S')}] {msg}", file=sys.stderr, flush=True)
 
 
-def variant_config(spec: str, out: Path, timesteps: int | None) -> tuple[str, Any]:
+def variant_config(spec: str, out: Path, timesteps: int | None) -> tuple[str, Any, int | None]:
+    """``NAME=FILE[+JSON][@EVERY]``: the variant's name, config and checkpoint spacing."""
     name, _, rest = spec.partition("=")
+    rest, at, every = rest.partition("@")
     path, _, extra = rest.partition("+")
     overrides = json.loads(extra) if extra else {}
     overrides.update(
@@ -49,12 +51,12 @@ def variant_config(spec: str, out: Path, timesteps: int | None) -> tuple[str, An
     )
     if timesteps is not None:
         overrides["timesteps"] = timesteps
-    return name, load_config(path, overrides)
+    return name, load_config(path, overrides), int(every) if at else None
 
 
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--variant", action="append", required=True, metavar="NAME=FILE[+JSON]")
+    p.add_argument("--variant", action="append", required=True, metavar="NAME=FILE[+JSON][@EVERY]")
     p.add_argument("--every", type=int, default=500_000, help="env-steps between checkpoints")
     p.add_argument("--timesteps", type=int, help="override every variant's timesteps")
     p.add_argument("--env-steps", type=int, default=300_000, help="env-steps of env alone")
@@ -86,7 +88,7 @@ def main() -> int:
     result["target_eval"] = eval_success(shipped_model("learned-delta-k-planned"), first)
     result["variants"] = {}
     for spec in args.variant:
-        name, config = variant_config(spec, out, args.timesteps)
+        name, config, every = variant_config(spec, out, args.timesteps)
         hyper = hyperparams(config)
         row: dict[str, Any] = {"config": config.to_dict(), "hyperparams": hyper}
         log(f"{name}: matmul limit")
@@ -96,7 +98,7 @@ def main() -> int:
         log(f"{name}: env alone")
         before = env_alone(config, args.env_steps)
         log(f"{name}: training {config.timesteps} steps")
-        timed = TimedCheckpoints(out / name / "timed", args.every, config)
+        timed = TimedCheckpoints(out / name / "timed", every or args.every, config)
         record = train(config, command=sys.argv, callbacks=[timed])
         after = env_alone(config, args.env_steps)
         env_rate = (before["env_steps_per_s"] + after["env_steps_per_s"]) / 2

@@ -287,9 +287,9 @@ def _train_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--ray",
         metavar="ADDRESS",
-        help="Ray cluster of --backend rllib, --sweep and --seeds: 'auto' or HOST:PORT, or "
-        "'local' (default of rllib and --sweep: a local instance; --seeds runs on Ray only "
-        "with --ray)",
+        help="Ray cluster of --backend rllib and --sweep: 'auto' or HOST:PORT (default: a local "
+        "instance); of --seeds: 'local' (a new local instance), 'auto' or HOST:PORT (without "
+        "--ray the seeds run in local processes)",
     )
     p.add_argument(
         "--seeds",

@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import json
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -137,7 +138,10 @@ def train(
         )
     progress = bool(config.progress_bar) and _has_progress_deps()
     started = time.perf_counter()
-    model.learn(config.timesteps, callback=CallbackList([*own, *callbacks]), progress_bar=progress)
+    with _unchecked_distributions():
+        model.learn(
+            config.timesteps, callback=CallbackList([*own, *callbacks]), progress_bar=progress
+        )
     wall_s = time.perf_counter() - started
 
     stem = out / config.name
@@ -159,6 +163,20 @@ def train(
     train_env.close()
     eval_env.close()
     return record
+
+
+@contextlib.contextmanager
+def _unchecked_distributions() -> Iterator[None]:
+    """torch.distributions without the argument checks while training: the Gaussian of every
+    rollout step and minibatch checked its mean and scale, 15-20 % of the learner's time on
+    this project's machine (docs/experiments/training-speed.md); the numbers are the same. A
+    NaN action still fails, in the env's action check."""
+    checked = torch.distributions.Distribution._validate_args
+    torch.distributions.Distribution.set_default_validate_args(False)
+    try:
+        yield
+    finally:
+        torch.distributions.Distribution.set_default_validate_args(checked)
 
 
 def _has_progress_deps() -> bool:

@@ -64,12 +64,13 @@ def parse_seeds(text: str, flag: str = "--seeds") -> list[int]:
 
 
 def seed_config(config: TrainConfig, seed: int) -> TrainConfig:
-    """``config`` for one seed: ``seed`` set, named ``NAME_seedS``, in ``OUT/seedS``."""
+    """``config`` for one seed: ``seed`` set, named ``NAME_seedS``, in ``OUT/seedS`` (an
+    absolute path: a Ray worker need not share this process's working directory)."""
     return dataclasses.replace(
         config,
         seed=seed,
         name=f"{config.name}_seed{seed}",
-        out_dir=str(Path(config.out_dir) / f"seed{seed}"),
+        out_dir=str(Path(config.out_dir).resolve() / f"seed{seed}"),
         progress_bar=False,
     )
 
