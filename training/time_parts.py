@@ -1,7 +1,7 @@
 """Where ``adapark train`` spends its time: a short run with the parts timed.
 
-    python training/profile.py training/delta_k_ppo_planned_sizes_notime.json 400000
-    python training/profile.py training/delta_k_ppo_planned_sizes_notime_shipped.json 300000 \\
+    python training/time_parts.py training/delta_k_ppo_planned_sizes_notime.json 400000
+    python training/time_parts.py training/delta_k_ppo_planned_sizes_notime_shipped.json 300000 \\
         '{"n_eval_episodes": 64}'
 
 Wraps, for the length of one run, the functions that make up stable-baselines3's PPO loop with
