@@ -24,9 +24,16 @@ Torch threads: on a 2-vCPU machine torch's default of one thread per core makes 
 training about 20× slower than one thread (PPO CartPole measured on this project's machine:
 120 vs 2,417 timesteps/s), so ``torch_threads`` defaults to 1.
 
+Seeds: ``adapark train --config FILE --seeds 0-4`` trains every seed (two at a time on two
+cores, or as Ray tasks), benches them on the validation suite, held-out and unseen and keeps
+the one best on validation (:mod:`~adapark.train.seeds`).
+
 The package: :mod:`~adapark.train.config` (:class:`TrainConfig`, loading and validating it),
 :mod:`~adapark.train.provenance` (what a run records beside its model),
-:mod:`~adapark.train.loop` (the env and the training loop) and :mod:`~adapark.train.cli`.
+:mod:`~adapark.train.loop` (the env and the training loop), :mod:`~adapark.train.seeds` (a
+recipe over seeds), :mod:`~adapark.train.evaluate` (models on bench suites, through ``adapark
+bench``), :mod:`~adapark.train.speed` (the parts of ``training/speed.py``'s measurement) and
+:mod:`~adapark.train.cli`.
 """
 
 from adapark.sb3 import ConcatVecEnv, SeededEvalCallback, UnitActionVecEnv
