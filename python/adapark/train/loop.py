@@ -2,16 +2,17 @@
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import json
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
 import torch
 from stable_baselines3 import PPO, SAC
-from stable_baselines3.common.callbacks import CallbackList, CheckpointCallback
+from stable_baselines3.common.callbacks import BaseCallback, CallbackList, CheckpointCallback
 from stable_baselines3.common.vec_env import VecFrameStack, VecMonitor, VecNormalize
 
 from adapark._adapark import InvalidConfigError
@@ -60,8 +61,15 @@ def build_vec_env(config: TrainConfig, num_envs: int, seed: int) -> Any:
     return venv
 
 
-def train(config: TrainConfig, command: Sequence[str] | None = None) -> dict[str, Any]:
-    """Trains as ``config`` says; returns the provenance written to ``NAME.json``."""
+def train(
+    config: TrainConfig,
+    command: Sequence[str] | None = None,
+    callbacks: Sequence[BaseCallback] = (),
+) -> dict[str, Any]:
+    """Trains as ``config`` says; returns the provenance written to ``NAME.json``.
+
+    ``callbacks`` run after the run's own (evaluation, checkpoints); the speed measurement
+    (:mod:`adapark.train.speed`) adds its timed checkpoints there."""
     config.validate()
     commit = git_commit()
     torch.set_num_threads(config.torch_threads)
@@ -104,10 +112,10 @@ def train(config: TrainConfig, command: Sequence[str] | None = None) -> dict[str
     except TypeError as e:
         raise InvalidConfigError(f"train config: hyperparams: {e}") from None
 
-    callbacks: list[Any] = []
+    own: list[Any] = []
     n = train_env.num_envs
     if config.eval_freq > 0:
-        callbacks.append(
+        own.append(
             SeededEvalCallback(
                 eval_env,
                 config.eval_seed,
@@ -120,7 +128,7 @@ def train(config: TrainConfig, command: Sequence[str] | None = None) -> dict[str
             )
         )
     if config.checkpoint_freq > 0:
-        callbacks.append(
+        own.append(
             CheckpointCallback(
                 max(1, config.checkpoint_freq // n),
                 str(out / "checkpoints"),
@@ -130,7 +138,10 @@ def train(config: TrainConfig, command: Sequence[str] | None = None) -> dict[str
         )
     progress = bool(config.progress_bar) and _has_progress_deps()
     started = time.perf_counter()
-    model.learn(config.timesteps, callback=CallbackList(callbacks), progress_bar=progress)
+    with _unchecked_distributions():
+        model.learn(
+            config.timesteps, callback=CallbackList([*own, *callbacks]), progress_bar=progress
+        )
     wall_s = time.perf_counter() - started
 
     stem = out / config.name
@@ -152,6 +163,20 @@ def train(config: TrainConfig, command: Sequence[str] | None = None) -> dict[str
     train_env.close()
     eval_env.close()
     return record
+
+
+@contextlib.contextmanager
+def _unchecked_distributions() -> Iterator[None]:
+    """torch.distributions without the argument checks while training: the Gaussian of every
+    rollout step and minibatch checked its mean and scale, 15-20 % of the learner's time on
+    this project's machine (docs/experiments/training-speed.md); the numbers are the same. A
+    NaN action still fails, in the env's action check."""
+    checked = torch.distributions.Distribution._validate_args
+    torch.distributions.Distribution.set_default_validate_args(False)
+    try:
+        yield
+    finally:
+        torch.distributions.Distribution.set_default_validate_args(checked)
 
 
 def _has_progress_deps() -> bool:
