@@ -27,6 +27,8 @@ def test_seed_ranges_and_lists(text, seeds):
         ("1-a", "not a seed"),
         ("0-2,2", "given twice"),
         ("1.5", "not a seed"),
+        ("0-1000000000", "more than 1000 seeds"),
+        ("0-999,1000", "more than 1000 seeds"),
     ],
 )
 def test_bad_seed_ranges_name_the_flag(text, why):

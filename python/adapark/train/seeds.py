@@ -28,6 +28,9 @@ from adapark._adapark import InvalidConfigError
 from adapark.train.config import TrainConfig
 from adapark.train.evaluate import success_rates
 
+#: Most seeds one ``--seeds`` may name (each is a whole training run).
+MAX_SEEDS = 1000
+
 #: Files of a run that the kept seed's are copied to (``NAME`` + suffix).
 RUN_FILES = (".zip", ".vecnormalize.pkl", ".json", ".curve.csv")
 
@@ -35,7 +38,7 @@ RUN_FILES = (".zip", ".vecnormalize.pkl", ".json", ".curve.csv")
 def parse_seeds(text: str, flag: str = "--seeds") -> list[int]:
     """``"0-4"`` -> [0, 1, 2, 3, 4], ``"0,2,5"`` -> [0, 2, 5], and both mixed (``"0-2,7"``);
     an ``InvalidConfigError`` naming ``flag`` for anything else (empty, a descending range,
-    a negative seed, a repeated seed, not a number)."""
+    a negative seed, a repeated seed, not a number, more than :data:`MAX_SEEDS` seeds)."""
 
     def bad(why: str) -> InvalidConfigError:
         return InvalidConfigError(
@@ -56,10 +59,14 @@ def parse_seeds(text: str, flag: str = "--seeds") -> list[int]:
         first, last = int(lo), int(hi) if dash else int(lo)
         if last < first:
             raise bad(f"the range {part!r} runs backwards")
+        if len(seeds) + last - first + 1 > MAX_SEEDS:
+            raise bad(f"more than {MAX_SEEDS} seeds")
         seeds.extend(range(first, last + 1))
-    repeated = sorted({s for s in seeds if seeds.count(s) > 1})
-    if repeated:
-        raise bad(f"seed {repeated[0]} is given twice")
+    seen: set[int] = set()
+    for s in seeds:
+        if s in seen:
+            raise bad(f"seed {s} is given twice")
+        seen.add(s)
     return seeds
 
 
