@@ -58,16 +58,23 @@ def _suite(path, name, start):
     return str(path)
 
 
-def test_seeds_train_bench_write_the_table_and_keep_the_best(tmp_path, capsys):
-    """Two tiny seeds in two processes: each trains and is benched on the validation suite
-    and a reported one; the table has both, the mean and spread; the best is kept."""
+def _seed_args(tmp_path, timesteps, num_envs, *extra):
+    """``adapark train`` arguments of a tiny ``delta_k`` run over seeds, benched on a
+    two-episode validation suite (``val-tiny``) and a reported one (``rep-tiny``)."""
     val = _suite(tmp_path / "val.json", "val-tiny", 4_000_000)
     rep = _suite(tmp_path / "rep.json", "rep-tiny", 3_000_000)
     out = tmp_path / "run"
-    args = ["train", "--kind", "delta_k", "--timesteps", "256", "--num-envs", "4"]
-    args += ["--eval-freq", "0", "--checkpoint-freq", "0", "--name", "m", "--out", str(out)]
-    args += ["--seeds", "0,1", "--jobs", "2", "--validation", val, "--report-suites", "none"]
-    args += ["--report-suite-file", rep, "--no-progress"]
+    args = ["train", "--kind", "delta_k", "--timesteps", str(timesteps)]
+    args += ["--num-envs", str(num_envs), "--eval-freq", "0", "--checkpoint-freq", "0"]
+    args += ["--name", "m", "--out", str(out), *extra, "--validation", val]
+    args += ["--report-suites", "none", "--report-suite-file", rep, "--no-progress"]
+    return args, out
+
+
+def test_seeds_train_bench_write_the_table_and_keep_the_best(tmp_path, capsys):
+    """Two tiny seeds in two processes: each trains and is benched on the validation suite
+    and a reported one; the table has both, the mean and spread; the best is kept."""
+    args, out = _seed_args(tmp_path, 256, 4, "--seeds", "0,1", "--jobs", "2")
     assert main(args) == 0
     printed = capsys.readouterr().out
     table = json.loads((out / "seeds.json").read_text())
@@ -95,13 +102,7 @@ def test_seeds_run_as_ray_tasks(tmp_path, capsys):
     """``--ray local``: the seeds train as tasks of a new local Ray instance."""
     ray = pytest.importorskip("ray")
     ray.shutdown()
-    val = _suite(tmp_path / "val.json", "val-tiny", 4_000_000)
-    rep = _suite(tmp_path / "rep.json", "rep-tiny", 3_000_000)
-    out = tmp_path / "run"
-    args = ["train", "--kind", "delta_k", "--timesteps", "128", "--num-envs", "2"]
-    args += ["--eval-freq", "0", "--checkpoint-freq", "0", "--name", "m", "--out", str(out)]
-    args += ["--seeds", "3-4", "--ray", "local", "--validation", val, "--report-suites", "none"]
-    args += ["--report-suite-file", rep, "--no-progress"]
+    args, out = _seed_args(tmp_path, 128, 2, "--seeds", "3-4", "--ray", "local")
     try:
         assert main(args) == 0
     finally:
