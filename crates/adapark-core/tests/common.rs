@@ -27,3 +27,37 @@ pub fn run_with(scenario: &str, vehicle: &str, config: EpisodeConfig, seed: u64)
     ep.run_to_end().expect("tick");
     ep
 }
+
+/// The rectangle of the car with its rear axle at `pose` that meets a body,
+/// as parry's pose and shape: the body's, or against a low body (the kerb,
+/// `Body::low`) the wheels' — a tyre radius beyond each axle and the tyre
+/// inset inside each side. Built here from the spec, apart from the
+/// crate's `Footprint`, so that tests check it independently.
+pub fn car_rect(
+    v: &adapark_core::vehicle::VehicleSpec,
+    pose: adapark_core::vehicle::Pose,
+    low: bool,
+) -> (parry2d_f64::math::Pose, parry2d_f64::shape::Cuboid) {
+    use adapark_core::world::{TYRE_INSET_M, TYRE_RADIUS_M};
+    use parry2d_f64::math::{Pose as PPose, Vector};
+    use parry2d_f64::shape::Cuboid;
+    let (s, c) = pose.heading.sin_cos();
+    let (along, half) = if low {
+        (
+            0.5 * v.wheelbase_m,
+            [
+                0.5 * v.wheelbase_m + TYRE_RADIUS_M,
+                0.5 * v.width_m - TYRE_INSET_M,
+            ],
+        )
+    } else {
+        (v.center_offset_m(), [0.5 * v.length_m, 0.5 * v.width_m])
+    };
+    (
+        PPose::new(
+            Vector::new(pose.x + along * c, pose.y + along * s),
+            pose.heading,
+        ),
+        Cuboid::new(Vector::new(half[0], half[1])),
+    )
+}

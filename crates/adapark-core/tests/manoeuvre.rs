@@ -15,9 +15,7 @@ use adapark_core::control::{ManeuverPlanner, ParkingGoal, Path, Phase, PlannerCo
 use adapark_core::sim::{Episode, EpisodeConfig, Outcome};
 use adapark_core::vehicle::{all_presets, Pose, VehicleSpec};
 use adapark_core::world::{embedded, Appearance, GeneratorConfig, Obstacle, ShapeSpec, World};
-use parry2d_f64::math::{Pose as PPose, Vector};
 use parry2d_f64::query;
-use parry2d_f64::shape::Cuboid;
 use proptest::prelude::*;
 
 #[derive(Debug, Clone)]
@@ -102,13 +100,10 @@ proptest! {
         world.update(0.0, 0.0);
         let heading = c.start.2 + if c.reverse { std::f64::consts::PI } else { 0.0 };
         let start = Pose { x: c.start.0, y: c.start.1, heading };
-        let footprint = Cuboid::new(Vector::new(0.5 * v.length_m, 0.5 * v.width_m));
-        let off = v.center_offset_m();
         let touches = |p: Pose| {
-            let c = [p.x + off * p.heading.cos(), p.y + off * p.heading.sin()];
-            let fp = PPose::new(Vector::new(c[0], c[1]), p.heading);
             world.bodies.iter().filter(|b| b.active).any(|b| {
-                query::intersection_test(&fp, &footprint, &b.pose(), b.parry.as_ref())
+                let (at, shape) = common::car_rect(&v, p, b.low);
+                query::intersection_test(&at, &shape, &b.pose(), b.parry.as_ref())
                     .map(|r| r.intersecting)
                     .unwrap_or(false)
             })
@@ -138,7 +133,7 @@ proptest! {
             let end = path.end().unwrap();
             let e = (end.heading - goal.heading).sin().abs();
             prop_assert!(e < 1e-3, "{:?} {:?}", c, end);
-            let cx = end.x + off * end.heading.cos();
+            let cx = end.x + v.center_offset_m() * end.heading.cos();
             let s = &sc.slot;
             prop_assert!(cx - 0.5 * v.length_m >= s.x_min_m - 1e-9, "{:?} {:?}", c, end);
             prop_assert!(cx + 0.5 * v.length_m <= s.x_max_m + 1e-9, "{:?} {:?}", c, end);
@@ -204,10 +199,6 @@ fn bounded(extra_share: f64, v: &VehicleSpec, seed: u64) -> adapark_core::world:
     g.generate_for(seed, v.length_m).unwrap()
 }
 
-/// Cars wider than this (metres) are not required to park in every slot of
-/// 1.4 L: the Range Rover (2.22 m).
-const WIDE_M: f64 = 2.1;
-
 /// A pickup in a tight slot forward: a join whose first move was 2 cm long
 /// ended where it started, and the replan made the same plan until the
 /// episode's search budget ran out (no plan).
@@ -245,19 +236,6 @@ fn every_preset_parks_between_parked_cars_in_a_slot_of_1_4_l_both_ways() {
                 };
                 let mut ep = Episode::new(sc, v.clone(), config, seed).unwrap();
                 ep.run_to_end().unwrap();
-                if v.width_m > WIDE_M {
-                    // The widest cars turn out of a 2.5 m slot only as far
-                    // as the kerb lets the rear corner swing: some such
-                    // slots have no plan (docs/parking.md).
-                    assert_ne!(
-                        ep.outcome,
-                        Outcome::Collision,
-                        "{}: {:?}",
-                        v.name,
-                        ep.metrics
-                    );
-                    continue;
-                }
                 assert_eq!(
                     ep.outcome,
                     Outcome::Parked,

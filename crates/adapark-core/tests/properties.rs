@@ -15,6 +15,8 @@
 //! Case counts are kept small so the file runs in a few seconds in release;
 //! `PROPTEST_CASES` raises them for a longer search.
 
+mod common;
+
 use std::sync::Arc;
 
 use adapark_core::batch::{ActionBounds, ActionMode, DEFAULT_ETA_MAX};
@@ -24,9 +26,7 @@ use adapark_core::sim::{
 };
 use adapark_core::vehicle::{advance, VehicleSpec};
 use adapark_core::world::{GeneratorConfig, World};
-use parry2d_f64::math::{Pose as PPose, Vector};
 use parry2d_f64::query;
-use parry2d_f64::shape::Cuboid;
 use proptest::prelude::*;
 
 /// One generated case.
@@ -236,16 +236,6 @@ fn penetration(
     pose: adapark_core::vehicle::Pose,
     present: &[bool],
 ) -> f64 {
-    let off = ep.vehicle.center_offset_m();
-    let (s, c) = pose.heading.sin_cos();
-    let fp = PPose::new(
-        Vector::new(pose.x + off * c, pose.y + off * s),
-        pose.heading,
-    );
-    let cuboid = Cuboid::new(Vector::new(
-        0.5 * ep.vehicle.length_m,
-        0.5 * ep.vehicle.width_m,
-    ));
     let mut deepest: f64 = 0.0;
     for (body, _) in world
         .bodies
@@ -253,6 +243,7 @@ fn penetration(
         .zip(present)
         .filter(|(b, p)| b.active && **p)
     {
+        let (fp, cuboid) = common::car_rect(&ep.vehicle, pose, body.low);
         if let Ok(Some(contact)) =
             query::contact(&fp, &cuboid, &body.pose(), body.parry.as_ref(), 0.0)
         {
@@ -264,15 +255,8 @@ fn penetration(
 
 /// Whether the footprint of `ep` now touches any active body.
 fn touching(ep: &Episode) -> bool {
-    let fp = {
-        let c = ep.center();
-        PPose::new(Vector::new(c[0], c[1]), ep.pose.heading)
-    };
-    let cuboid = Cuboid::new(Vector::new(
-        0.5 * ep.vehicle.length_m,
-        0.5 * ep.vehicle.width_m,
-    ));
     ep.world.bodies.iter().filter(|b| b.active).any(|b| {
+        let (fp, cuboid) = common::car_rect(&ep.vehicle, ep.pose, b.low);
         query::intersection_test(&fp, &cuboid, &b.pose(), b.parry.as_ref())
             .map(|r| r.intersecting)
             .unwrap_or(false)

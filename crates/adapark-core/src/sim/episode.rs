@@ -171,10 +171,10 @@ impl Episode {
             y: scenario.start.y_m - off * heading.sin(),
             heading,
         };
-        let planner = Planner::new(config.planner.clone(), &scenario, &vehicle, config.reverse);
+        let mut planner = Planner::new(config.planner.clone(), &scenario, &vehicle, config.reverse);
+        planner.parking.tick_s = config.dt_s;
         let sensors = UltrasonicArray::new(config.sensors.clone(), &vehicle);
-        let footprint =
-            Footprint::new(vehicle.length_m, vehicle.width_m, vehicle.center_offset_m());
+        let footprint = Footprint::of(&vehicle);
         let max_obstacle_speed = scenario
             .obstacles
             .iter()
@@ -706,22 +706,33 @@ mod tests {
                 heading: (rnd() - 0.5) * 6.0,
             };
             let fp = ep.footprint_pose_reference();
+            // Against the kerb only the wheels' rectangle counts.
+            let ([wl, ww], shift) = ep.footprint.wheels();
+            let wheels = parry2d_f64::shape::Cuboid::new(Vector::new(wl, ww));
+            let (s, c) = ep.pose.heading.sin_cos();
+            let wheels_at = PPose::new(
+                parry2d_f64::math::Vector::new(
+                    fp.translation.x + shift * c,
+                    fp.translation.y + shift * s,
+                ),
+                ep.pose.heading,
+            );
             let mut all = f64::INFINITY;
             let mut hit = None;
             for (i, body) in ep.world.bodies.iter().enumerate().filter(|(_, b)| b.active) {
-                let d =
-                    query::distance(&fp, &ep.footprint.shape, &body.pose(), body.parry.as_ref())
-                        .unwrap()
-                        .distance;
+                let (at, shape) = if body.low {
+                    (&wheels_at, &wheels)
+                } else {
+                    (&fp, &ep.footprint.shape)
+                };
+                let d = query::distance(at, shape, &body.pose(), body.parry.as_ref())
+                    .unwrap()
+                    .distance;
                 all = all.min(d);
-                let touching = query::intersection_test(
-                    &fp,
-                    &ep.footprint.shape,
-                    &body.pose(),
-                    body.parry.as_ref(),
-                )
-                .unwrap()
-                .intersecting;
+                let touching =
+                    query::intersection_test(at, shape, &body.pose(), body.parry.as_ref())
+                        .unwrap()
+                        .intersecting;
                 if touching && hit.is_none() {
                     hit = Some(i);
                 }

@@ -11,14 +11,14 @@ mod shape;
 mod world;
 
 pub use error::ScenarioError;
-pub use footprint::Footprint;
+pub use footprint::{Footprint, TYRE_INSET_M, TYRE_RADIUS_M};
 pub use generator::{GeneratorConfig, REFERENCE_CAR_LENGTH_M};
 pub use scenario::{
     Appearance, Obstacle, ParkingSlot, PathMotion, Scenario, StartPose, Wall, WorldBounds,
     MAX_FILE_BYTES, MAX_ITEMS, MAX_OBSTACLE_SPEED_M_S, MAX_WAYPOINTS, SCENARIO_VERSION,
 };
 pub use shape::{ConvexShape, ShapeSpec, MAX_COORDINATE_M, MAX_POLYGON_VERTICES, MIN_THICKNESS_M};
-pub use world::{position_on_path, Body, World, BOUNDARY_THICKNESS_M};
+pub use world::{is_kerb, position_on_path, Body, World, BOUNDARY_THICKNESS_M};
 
 const EMBEDDED: &[(&str, &str)] = &[
     ("empty", include_str!("../../scenarios/empty.json")),

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use parry2d_f64::math::Pose;
 use parry2d_f64::shape::SharedShape;
 
-use super::{Appearance, ConvexShape, Scenario, Wall};
+use super::{Appearance, ConvexShape, ParkingSlot, Scenario, Wall};
 
 /// Thickness of the boundary walls that close the world, metres.
 pub const BOUNDARY_THICKNESS_M: f64 = 0.5;
@@ -30,7 +30,24 @@ pub struct Body {
     pub obstacle: Option<usize>,
     /// Moves at some time.
     pub moving: bool,
+    /// A kerb ([`is_kerb`]): low, so only the car's wheels meet it and the
+    /// body overhangs it (see [`Footprint`](super::Footprint)).
+    pub low: bool,
     appear_time_s: f64,
+}
+
+/// True when a wall with bounding box `bbox` (x min, y min, x max, y max,
+/// metres) is the slot's kerb: it lies on the far side of the kerb line
+/// from the lane and reaches to within 0.3 m of the line (from at most 0.5
+/// m short of it).
+pub fn is_kerb(slot: &ParkingSlot, lane_y_m: f64, bbox: [f64; 4]) -> bool {
+    let [_, y0, _, y1] = bbox;
+    let k = slot.kerb_y_m;
+    if lane_y_m >= k {
+        y0 <= k + 1e-6 && y1 >= k - 0.5 && y1 <= k + 0.3
+    } else {
+        y1 >= k - 1e-6 && y0 <= k + 0.5 && y0 >= k - 0.3
+    }
 }
 
 impl Body {
@@ -44,6 +61,7 @@ impl Body {
             active,
             obstacle,
             moving,
+            low: false,
             appear_time_s: 0.0,
         }
     }
@@ -84,15 +102,8 @@ impl World {
             Some(_) if body.moving => "moving_obstacle",
             Some(k) if self.scenario.obstacles[k].name.starts_with("parked car") => "parked_car",
             Some(_) => "obstacle",
-            None => {
-                let s = &self.scenario.slot;
-                let [_, y0, _, y1] = body.shape.bounding_box();
-                if y0 <= s.kerb_y_m + 1e-6 && y1 >= s.kerb_y_m - 0.5 && y1 <= s.kerb_y_m + 0.3 {
-                    "kerb"
-                } else {
-                    "wall"
-                }
-            }
+            None if body.low => "kerb",
+            None => "wall",
         }
     }
 
@@ -156,7 +167,11 @@ impl World {
             })
             .chain(scenario.walls.iter().copied())
             .filter_map(|wall| ConvexShape::from_spec(&wall.to_shape()))
-            .map(|shape| Body::new(shape, None, true, false))
+            .map(|shape| {
+                let mut body = Body::new(shape, None, true, false);
+                body.low = is_kerb(&scenario.slot, scenario.lane_y_m, body.shape.bounding_box());
+                body
+            })
             .collect();
         let first_obstacle = bodies.len();
         let mut obstacle_bodies = Vec::with_capacity(scenario.obstacles.len());

@@ -30,7 +30,7 @@ pub fn pose_clear_in(
     pose: Pose,
     margin_m: f64,
 ) -> bool {
-    let footprint = Footprint::new(vehicle.length_m, vehicle.width_m, vehicle.center_offset_m());
+    let footprint = Footprint::of(vehicle);
     let (s, c) = pose.heading.sin_cos();
     let center = footprint.center(pose.x, pose.y, (s, c));
     let at = || PPose::new(Vector::new(center[0], center[1]), pose.heading);
@@ -68,8 +68,7 @@ impl<'a> Clearance<'a> {
         vehicle: &VehicleSpec,
         keep: impl Fn(usize, &Body) -> bool,
     ) -> Self {
-        let footprint =
-            Footprint::new(vehicle.length_m, vehicle.width_m, vehicle.center_offset_m());
+        let footprint = Footprint::of(vehicle);
         let [hl, hw] = footprint.half;
         let bodies: Vec<&Body> = world
             .bodies

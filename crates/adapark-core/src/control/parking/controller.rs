@@ -55,13 +55,15 @@ pub const HANDOVER_TRIES: u32 = 4;
 /// Ticks between two tries at the hand-over.
 pub const HANDOVER_RETRY_TICKS: u32 = 10;
 /// Least clearance from a known body that the car's pose a moment ahead
-/// (see [`GUARD_TIME_S`]) may come to before the car stops and plans again
-/// from where it stands, metres.
+/// may come to before the car stops (and, in the manoeuvre, plans again
+/// from where it stands), metres. In the manoeuvre the guard looks one
+/// tick ahead, exactly as the episode will move the car; before a plan
+/// exists, [`GUARD_TIME_S`] ahead.
 pub const GUARD_MARGIN_M: f64 = 0.01;
-/// How far ahead the guard looks, seconds of driving at the speed asked
-/// (at least [`GUARD_MIN_M`]).
+/// How far ahead the approach's guard looks, seconds of driving at the
+/// speed asked (at least [`GUARD_MIN_M`]).
 pub const GUARD_TIME_S: f64 = 0.15;
-/// Shortest look ahead of the guard, metres.
+/// Shortest look ahead of the approach's guard, metres.
 pub const GUARD_MIN_M: f64 = 0.05;
 
 /// Which phase of the episode the parking controller is in.
@@ -120,6 +122,9 @@ pub struct ParkingController {
     nodes_left: usize,
     /// Where the last plan since the hand-over was made.
     last_plan_pose: Option<Pose>,
+    /// The episode's tick, seconds: the manoeuvre's guard predicts the
+    /// car's next tick exactly (the episode sets it from its `dt_s`).
+    pub tick_s: f64,
 }
 
 /// Segments grouped into moves (runs of one gear), leaving out those
@@ -160,6 +165,7 @@ impl ParkingController {
             handed_over: false,
             nodes_left: EPISODE_NODES,
             last_plan_pose: None,
+            tick_s: 0.05,
         }
     }
 
@@ -417,10 +423,17 @@ impl ParkingController {
                 0.0
             };
             // Tracking error must not carry the car into a body: where the
-            // car will be a moment from now, at the wheels' present angle.
+            // car will be at the end of this tick (the wheels turning
+            // towards the command at their rate limit, then held, as the
+            // episode moves the car).
             if speed > 0.0 {
-                let ahead = (speed * GUARD_TIME_S).max(GUARD_MIN_M);
-                let next = drive(pose, cmd.gear * ahead, steer_rad.tan() / v.wheelbase_m);
+                let turn = v.max_steer_rate_rad_s * self.tick_s;
+                let steer = steer_rad + (cmd.steer_rad - steer_rad).clamp(-turn, turn);
+                let next = drive(
+                    pose,
+                    cmd.gear * speed * self.tick_s,
+                    steer.tan() / v.wheelbase_m,
+                );
                 let known = &self.supervisor.known;
                 let safe = pose_clear_in(
                     world,
