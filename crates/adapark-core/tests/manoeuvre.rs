@@ -335,3 +335,60 @@ fn every_preset_parks_on_the_open_road_in_a_few_moves_both_ways() {
         }
     }
 }
+
+/// A search cut into short budgets in one kept tree (the hand-over's
+/// retries) finds a plan where one long search does, without starting
+/// again: together its pieces expand about as many nodes as the long one.
+#[test]
+fn a_search_goes_on_in_its_kept_tree() {
+    use adapark_core::control::parking::search::Tree;
+    let mut tried = 0;
+    for v in all_presets() {
+        for seed in 0..6 {
+            let sc = bounded(0.3, &v, seed);
+            let mut world = World::new(Arc::new(sc.clone()));
+            world.update(0.0, 0.0);
+            let goal = ParkingGoal::new(&sc, &v, false);
+            let planner = ManeuverPlanner::new(goal, sc.slot, &v, sc.lane_y_m);
+            let clear = Clearance::new(&world, &v);
+            let roots = planner.all_roots(&clear, planner.margin_m());
+            // Poses the approach may leave the car in: in the lane before,
+            // beside or past the slot, straight or turned.
+            for (k, heading) in [0.0, 0.3, -0.3].into_iter().enumerate() {
+                for dx in [-3.0, 0.0, 2.0] {
+                    let start = Pose {
+                        x: sc.slot.x_min_m + dx + 0.5 * k as f64,
+                        y: sc.lane_y_m + 0.2 * k as f64,
+                        heading,
+                    };
+                    let (whole, n) =
+                        planner.plan_from(start, &clear, &roots, &mut Tree::default(), 20_000);
+                    if whole.is_none() || n < 60 || tried >= 6 {
+                        continue;
+                    }
+                    tried += 1;
+                    let mut tree = Tree::default();
+                    let (mut found, mut total) = (None, 0);
+                    for _ in 0..40 {
+                        let (plan, used) =
+                            planner.plan_from(start, &clear, &roots, &mut tree, n / 4);
+                        total += used;
+                        if plan.is_some() {
+                            found = plan;
+                            break;
+                        }
+                    }
+                    let plan =
+                        found.unwrap_or_else(|| panic!("{} seed {seed}: none in {total}", v.name));
+                    assert!(
+                        total <= 2 * n,
+                        "{} seed {seed}: {total} nodes, {n} in one",
+                        v.name
+                    );
+                    assert!(clear.path_clear(&plan.path, 0.0));
+                }
+            }
+        }
+    }
+    assert!(tried > 0, "no case needed the search");
+}

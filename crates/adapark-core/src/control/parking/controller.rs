@@ -20,7 +20,7 @@ use super::clearance::pose_clear_in;
 use super::goal::{aligned_in_slot, ManoeuvreFailure, ParkingCommand, ParkingGoal};
 use super::moves::{Path, Segment};
 use super::planner::{ManeuverPlanner, Plan, Root};
-use super::search::{HANDOVER_NODES, MAX_NODES};
+use super::search::{Tree, HANDOVER_NODES, MAX_NODES};
 use super::supervisor::Supervisor;
 use super::tracker::{PathTracker, STEER_READY_RAD};
 use crate::vehicle::{drive, wrap_angle, Pose, VehicleSpec};
@@ -116,6 +116,8 @@ pub struct ParkingController {
     wait: u32,
     /// The roots of the planner among the bodies known then.
     roots: Option<(Vec<bool>, Vec<Root>)>,
+    /// The search tree grown from those roots (see [`Tree`]).
+    tree: Tree,
     /// A plan has been found since the hand-over.
     handed_over: bool,
     /// Search nodes left to the episode's plans.
@@ -162,6 +164,7 @@ impl ParkingController {
             lookahead_m: LOOKAHEAD_FACTOR * vehicle.min_turn_radius_m(),
             wait: 0,
             roots: None,
+            tree: Tree::default(),
             handed_over: false,
             nodes_left: EPISODE_NODES,
             last_plan_pose: None,
@@ -212,17 +215,23 @@ impl ParkingController {
             if self.roots.as_ref().is_none_or(|(k, _)| k != known) {
                 let margin = self.planner.margin_m();
                 self.roots = Some((known.clone(), self.planner.all_roots(&clear, margin)));
+                self.tree = Tree::default();
             }
             let roots = self.roots.as_ref().map_or(&[][..], |(_, r)| r.as_slice());
-            // While the approach could still go on, a short search.
-            let nodes = if self.handed_over || self.plans >= HANDOVER_TRIES {
+            // Before the hand-over, short searches that go on growing one
+            // tree while the bodies known stay the same.
+            let nodes = if self.handed_over {
                 MAX_NODES
             } else {
                 HANDOVER_NODES
             };
-            let (plan, used) =
-                self.planner
-                    .plan_from(pose, &clear, roots, nodes.min(self.nodes_left));
+            let (plan, used) = self.planner.plan_from(
+                pose,
+                &clear,
+                roots,
+                &mut self.tree,
+                nodes.min(self.nodes_left),
+            );
             self.nodes_left = self.nodes_left.saturating_sub(used);
             plan
         };

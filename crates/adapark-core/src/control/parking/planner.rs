@@ -504,18 +504,27 @@ impl ManeuverPlanner {
     /// or `None` when neither a join nor the search finds one.
     pub fn plan(&self, start: Pose, clear: &Clearance) -> Option<Plan> {
         let roots = self.all_roots(clear, self.margin_m());
-        self.plan_from(start, clear, &roots, search::MAX_NODES).0
+        self.plan_from(
+            start,
+            clear,
+            &roots,
+            &mut search::Tree::default(),
+            search::MAX_NODES,
+        )
+        .0
     }
 
     /// [`plan`](Self::plan) with the roots [`all_roots`](Self::all_roots)
     /// gave for the same bodies and [`margin_m`](Self::margin_m) (kept
     /// between plans while the bodies known are the same), the search
-    /// expanding at most `max_nodes` nodes; with the nodes it expanded.
+    /// growing `tree` (kept with the roots: see [`search::Tree`]) by at
+    /// most `max_nodes` nodes; with the nodes it expanded.
     pub fn plan_from(
         &self,
         start: Pose,
         clear: &Clearance,
         roots: &[Root],
+        tree: &mut search::Tree,
         max_nodes: usize,
     ) -> (Option<Plan>, usize) {
         // A car already nearer a body than the margin plans with what it has.
@@ -541,7 +550,7 @@ impl ManeuverPlanner {
         let mut nodes = 0;
         let mut plan = checked(self.join(start, roots, clear, margin, DIRECT_CHECKS));
         if plan.is_none() {
-            let (found, n) = search::search(self, start, roots, clear, margin, max_nodes);
+            let (found, n) = search::search_in(tree, self, start, roots, clear, margin, max_nodes);
             nodes = n;
             plan = checked(found);
         }

@@ -11,7 +11,9 @@
 //! heuristic the straight-line distance to the car. A node nearer the car
 //! than every node that tried before (by [`JOIN_STEP_M`]), and every
 //! [`JOIN_EVERY`]-th node, tries the Reeds-Shepp words from the car to it;
-//! the first free one ends the search. At most [`MAX_NODES`] nodes.
+//! the first free one ends the search. At most [`MAX_NODES`] nodes a
+//! search; a [`Tree`] kept between the searches of one episode among the
+//! same bodies lets a later search go on where an earlier one stopped.
 
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -137,10 +139,104 @@ pub trait Space {
     ) -> Option<(Vec<Segment>, f64)>;
 }
 
+/// Expanded nodes nearest a new start that try the Reeds-Shepp words from
+/// it when a search goes on in a kept [`Tree`].
+pub const RESUME_JOINS: usize = 4;
+
+/// The tree a search grows backwards from the roots, kept for the next
+/// search among the same roots and bodies at the same margin: the tree
+/// does not depend on the car's pose (only the order of its growth does),
+/// so a search from where the car has moved since goes on growing it
+/// instead of starting again.
+#[derive(Debug, Clone, Default)]
+pub struct Tree {
+    nodes: Vec<Node>,
+    open: BinaryHeap<Open>,
+    best: FxHashMap<(i32, i32, i32, bool), f64>,
+    /// Per root: its tail (an escape made of runs checked every
+    /// RUN_STEP_M) passes the check the whole plan passes; asked the first
+    /// time a join would end the search through it.
+    tail_ok: Vec<Option<bool>>,
+    /// The margin it was grown with, metres, and the number of roots.
+    grown_for: Option<(f64, usize)>,
+}
+
+impl Tree {
+    /// A tree to be grown from `roots` at `margin_m`, ordered for `start`:
+    /// this one when it was grown for them (its open nodes reordered),
+    /// else a new one. True when it was kept.
+    fn prepare(&mut self, roots: &[Root], margin_m: f64, h: impl Fn(Pose) -> f64) -> bool {
+        if self.grown_for == Some((margin_m, roots.len())) && !self.nodes.is_empty() {
+            let open = std::mem::take(&mut self.open).into_vec();
+            self.open = open
+                .into_iter()
+                .map(|o| Open {
+                    f: self.nodes[o.index].cost + h(self.nodes[o.index].pose),
+                    index: o.index,
+                })
+                .collect();
+            return true;
+        }
+        *self = Tree {
+            grown_for: Some((margin_m, roots.len())),
+            tail_ok: vec![None; roots.len()],
+            ..Tree::default()
+        };
+        for (i, r) in roots.iter().enumerate() {
+            self.nodes.push(Node {
+                pose: r.pose,
+                cost: r.cost,
+                gear: r.next_gear,
+                parent: None,
+                step: None,
+                root: i,
+            });
+            self.open.push(Open {
+                f: r.cost + h(r.pose),
+                index: self.nodes.len() - 1,
+            });
+        }
+        false
+    }
+
+    /// Nodes in the tree, expanded or not.
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// True before the tree is first grown.
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+}
+
 /// A plan from `start` into one of `roots` through the search, with its
 /// cost (`None` when none is found within `max_nodes` nodes), and the
-/// nodes it expanded.
+/// nodes it expanded: [`search_in`] a new tree.
 pub fn search(
+    planner: &impl Space,
+    start: Pose,
+    roots: &[Root],
+    clear: &Clearance,
+    margin_m: f64,
+    max_nodes: usize,
+) -> (Option<(Vec<Segment>, f64)>, usize) {
+    search_in(
+        &mut Tree::default(),
+        planner,
+        start,
+        roots,
+        clear,
+        margin_m,
+        max_nodes,
+    )
+}
+
+/// [`search`] growing `tree` on (see [`Tree`]): at most `max_nodes` nodes
+/// expanded by this search. `clear` must know the same bodies as when
+/// `tree` was grown (the caller starts a new tree when they change).
+pub fn search_in(
+    tree: &mut Tree,
     planner: &impl Space,
     start: Pose,
     roots: &[Root],
@@ -150,30 +246,62 @@ pub fn search(
 ) -> (Option<(Vec<Segment>, f64)>, usize) {
     let kappa = 1.0 / planner.radius_m();
     let h = |p: Pose| HEURISTIC_WEIGHT * (p.x - start.x).hypot(p.y - start.y);
-    let mut nodes: Vec<Node> = Vec::new();
-    let mut open = BinaryHeap::new();
-    let mut best: FxHashMap<(i32, i32, i32, bool), f64> = FxHashMap::default();
-    for (i, r) in roots.iter().enumerate() {
-        nodes.push(Node {
-            pose: r.pose,
-            cost: r.cost,
-            gear: r.next_gear,
-            parent: None,
-            step: None,
-            root: i,
-        });
-        open.push(Open {
-            f: r.cost + h(r.pose),
-            index: nodes.len() - 1,
-        });
-    }
+    let kept = tree.prepare(roots, margin_m, h);
+    let Tree {
+        nodes,
+        open,
+        best,
+        tail_ok,
+        ..
+    } = tree;
     let mut expanded = 0;
     let mut nearest = f64::INFINITY;
-    // Per root: its tail (an escape made of runs checked every
-    // RUN_STEP_M) passes the check the whole plan passes; asked the first
-    // time a join would end the search through it.
-    let mut tail_ok: Vec<Option<bool>> = vec![None; roots.len()];
-    while let Some(Open { index, .. }) = open.pop() {
+    // In a kept tree, the nodes nearest the new start try to join it first
+    // (they tried only the old start when they were expanded).
+    if kept {
+        let mut near: Vec<(f64, usize)> = nodes
+            .iter()
+            .enumerate()
+            .filter(|(_, n)| n.parent.is_some())
+            .map(|(i, n)| ((n.pose.x - start.x).hypot(n.pose.y - start.y), i))
+            .collect();
+        let k = RESUME_JOINS.min(near.len());
+        if k > 0 {
+            near.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0));
+            near.truncate(k);
+            near.sort_by(|a, b| a.0.total_cmp(&b.0));
+        }
+        for &(d, index) in &near {
+            nearest = nearest.min(d);
+            let node = &nodes[index];
+            if tail_ok[node.root] == Some(false) {
+                continue;
+            }
+            let here = Root {
+                pose: node.pose,
+                cost: node.cost,
+                tail: Vec::new(),
+                next_gear: node.gear,
+            };
+            if let Some((mut segs, cost)) = planner.join(
+                start,
+                std::slice::from_ref(&here),
+                clear,
+                margin_m,
+                JOIN_CHECKS,
+            ) {
+                let root = &roots[node.root];
+                let ok =
+                    *tail_ok[node.root].get_or_insert_with(|| root.tail_clear(clear, margin_m));
+                if ok {
+                    segs.extend(way_in(nodes, roots, index));
+                    return (Some((segs, cost)), expanded);
+                }
+            }
+        }
+    }
+    while let Some(top) = open.pop() {
+        let index = top.index;
         let node = nodes[index].clone();
         if tail_ok[node.root] == Some(false) {
             continue;
@@ -184,6 +312,8 @@ pub fn search(
             continue;
         }
         if expanded >= max_nodes {
+            // Left for the next search in this tree.
+            open.push(top);
             return (None, expanded);
         }
         expanded += 1;
@@ -211,7 +341,7 @@ pub fn search(
                 let ok =
                     *tail_ok[node.root].get_or_insert_with(|| root.tail_clear(clear, margin_m));
                 if ok {
-                    segs.extend(way_in(&nodes, roots, index));
+                    segs.extend(way_in(nodes, roots, index));
                     return (Some((segs, cost)), expanded);
                 }
                 continue;
