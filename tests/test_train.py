@@ -49,6 +49,11 @@ def test_config_from_json_and_toml_with_overrides(tmp_path):
         ({"reward": "sparse"}, r"train config: reward must be one of \['shaped', 'success'\]"),
         ({"reward": {"succes": 1.0}}, r"train config: reward: unknown weights \['succes'\]"),
         ({"reward": {"success": -1}}, r"train config: reward\.success must be"),
+        (
+            {"hyperparams": {"policy_kwargs": {"activation_fn": "gelu"}}},
+            r"hyperparams\.policy_kwargs\.activation_fn must be one of \['relu', 'tanh'\]",
+        ),
+        ({"hyperparams": {"policy_kwargs": [64]}}, "hyperparams.policy_kwargs must be a table"),
     ],
 )
 def test_bad_configs_name_the_field(fields, message):
@@ -178,6 +183,27 @@ def test_delta_k_and_steer_models_save_load_and_bench(kind, algo, dim, tmp_path,
     (described,) = [p for p in report["planners"] if p["name"] == "mine"]
     assert described["kind"] == kind and described["trained"]["timesteps"] == meta["timesteps"]
     assert {r["planner"] for r in report["rows"]} == {"static", "mine"}
+
+
+def test_relu_policy_trains_records_its_name_loads_and_predicts(tmp_path, tiny_delta_k):
+    """``"activation_fn": "relu"`` in a config's ``policy_kwargs``: the model's MLPs use ReLU,
+    the run's JSON records the name (not a torch class), and ``load_policy`` loads it."""
+    kwargs = {"net_arch": [16, 16], "activation_fn": "relu"}
+    cfg = tiny_delta_k(
+        tmp_path,
+        eval_freq=0,
+        checkpoint_freq=0,
+        hyperparams={"n_steps": 32, "batch_size": 64, "policy_kwargs": kwargs},
+    )
+    meta = train.train(cfg)
+    assert meta["hyperparams"]["policy_kwargs"] == kwargs
+    assert json.loads((tmp_path / "m.json").read_text())["hyperparams"]["policy_kwargs"] == kwargs
+    pol = policy.load_policy(tmp_path / "m.zip")
+    layers = {type(m).__name__ for m in pol.model.policy.mlp_extractor.modules()}
+    assert "ReLU" in layers and "Tanh" not in layers
+    obs = np.random.default_rng(0).uniform(0, 5, (8, 26)).astype(np.float32)
+    actions, _ = pol.predict(obs)
+    assert actions.shape == (8, 3) and np.all(np.isfinite(actions))
 
 
 def tiny_initial_k(tmp_path, **fields):

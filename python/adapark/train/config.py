@@ -40,6 +40,12 @@ DEFAULT_HYPERPARAMS: dict[str, dict[str, Any]] = {
     },
 }
 
+#: Activation functions of the policy and value MLPs that a config can name, as
+#: ``hyperparams.policy_kwargs.activation_fn``; the torch
+#: module is put in when the model is built (:func:`activation_class`), the name is recorded.
+#: SB3's defaults: tanh for PPO, ReLU for SAC.
+ACTIVATIONS = {"tanh": "Tanh", "relu": "ReLU"}
+
 #: What the agent can control (``kind``): the kinds of :data:`adapark.policy.KINDS`.
 KINDS = tuple(policy.KINDS)
 
@@ -143,6 +149,15 @@ class TrainConfig:
         for name in ("generator", "hyperparams"):
             if not isinstance(getattr(self, name), dict):
                 raise bad(name, f"must be a table/object, got {getattr(self, name)!r}")
+        policy_kwargs = self.hyperparams.get("policy_kwargs", {})
+        if not isinstance(policy_kwargs, dict):
+            raise bad("hyperparams.policy_kwargs", f"must be a table/object, got {policy_kwargs!r}")
+        activation = policy_kwargs.get("activation_fn", "tanh")
+        if activation not in ACTIVATIONS:
+            raise bad(
+                "hyperparams.policy_kwargs.activation_fn",
+                f"must be one of {sorted(ACTIVATIONS)}, got {activation!r}",
+            )
         if not isinstance(self.directions, list):
             raise bad("directions", f"must be a list, got {self.directions!r}")
         if not self.directions or any(d not in ("forward", "reverse") for d in self.directions):
@@ -205,6 +220,13 @@ def _drop_parking(value: Any) -> None:
         DeprecationWarning,
         stacklevel=3,
     )
+
+
+def activation_class(name: str) -> Any:
+    """The torch module of an activation named in :data:`ACTIVATIONS`."""
+    import torch
+
+    return getattr(torch.nn, ACTIVATIONS[name])
 
 
 def vehicle_choices(spec: Any, seed: int) -> Any:

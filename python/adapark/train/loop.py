@@ -20,6 +20,7 @@ from adapark.sb3 import ConcatVecEnv, ParkingVecEnv, SeededEvalCallback, UnitAct
 from adapark.train.config import (
     DEFAULT_HYPERPARAMS,
     TrainConfig,
+    activation_class,
     env_id,
     env_kwargs,
     vehicle_choices,
@@ -107,7 +108,7 @@ def train(
             verbose=0,
             device="cpu",
             tensorboard_log=tb_log,
-            **hyper,
+            **_model_hyperparams(hyper),
         )
     except TypeError as e:
         raise InvalidConfigError(f"train config: hyperparams: {e}") from None
@@ -163,6 +164,16 @@ def train(
     train_env.close()
     eval_env.close()
     return record
+
+
+def _model_hyperparams(hyper: dict[str, Any]) -> dict[str, Any]:
+    """``hyper`` as the model takes it: an activation named in ``policy_kwargs`` (the
+    config's and the record's JSON) becomes its torch module."""
+    policy_kwargs = hyper.get("policy_kwargs")
+    if not isinstance(policy_kwargs, dict) or "activation_fn" not in policy_kwargs:
+        return hyper
+    name = policy_kwargs["activation_fn"]
+    return {**hyper, "policy_kwargs": {**policy_kwargs, "activation_fn": activation_class(name)}}
 
 
 @contextlib.contextmanager
