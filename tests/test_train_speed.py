@@ -6,12 +6,14 @@ from pathlib import Path
 import pytest
 import torch
 from adapark import policy, train
+from adapark.sb3 import SeededEvalCallback
 from adapark.train.speed import (
     TimedCheckpoints,
     env_alone,
     eval_success,
     learner_flops_per_step,
     matmul_gflops,
+    timed_evaluations,
 )
 
 
@@ -32,6 +34,18 @@ def test_timed_checkpoints_load_and_evaluate(tmp_path, tiny_delta_k):
     assert meta["timesteps"] == record["timesteps"] and meta["kind"] == "delta_k"
     assert policy.load_policy(last).kind == "delta_k"
     assert 0.0 <= eval_success(last, config) <= 1.0
+
+
+def test_timed_evaluations_count_the_runs_evaluations(tmp_path, tiny_delta_k):
+    """The evaluations at 0, 128 and 256 steps are counted with the seconds they took, and
+    the callback is itself again afterwards."""
+    config = tiny_delta_k(tmp_path, eval_freq=128, checkpoint_freq=0, timesteps=256)
+    original = SeededEvalCallback._on_step
+    with timed_evaluations() as spent:
+        record = train.train(config)
+    assert SeededEvalCallback._on_step is original
+    assert spent["evaluations"] == len(record["curve"]) == 3
+    assert spent["seconds"] > 0.0
 
 
 def test_env_alone_and_matmul_give_rates(tiny_delta_k, tmp_path):

@@ -33,6 +33,7 @@ from adapark.train.speed import (
     hyperparams,
     learner_flops_per_step,
     matmul_gflops,
+    timed_evaluations,
 )
 
 
@@ -99,9 +100,11 @@ def main() -> int:
         before = env_alone(config, args.env_steps)
         log(f"{name}: training {config.timesteps} steps")
         timed = TimedCheckpoints(out / name / "timed", every or args.every, config)
-        record = train(config, command=sys.argv, callbacks=[timed])
+        with timed_evaluations() as evaluations:
+            record = train(config, command=sys.argv, callbacks=[timed])
         after = env_alone(config, args.env_steps)
         env_rate = (before["env_steps_per_s"] + after["env_steps_per_s"]) / 2
+        learning_s = record["wall_time_s"] - evaluations["seconds"]
         row.update(
             {
                 "env_alone_steps_per_s": [before["env_steps_per_s"], after["env_steps_per_s"]],
@@ -109,6 +112,10 @@ def main() -> int:
                 "train_wall_s": record["wall_time_s"],
                 "timesteps": record["timesteps"],
                 "train_vs_env": record["timesteps_per_s"] / env_rate,
+                "eval_s": evaluations["seconds"],
+                "evaluations": evaluations["evaluations"],
+                "train_steps_per_s_without_eval": record["timesteps"] / learning_s,
+                "train_vs_env_without_eval": record["timesteps"] / learning_s / env_rate,
                 "curve": record["curve"],
                 "checkpoints": timed.rows,
             }
@@ -154,16 +161,19 @@ def markdown(result: dict[str, Any]) -> str:
         f"targets, the shipped model in this run: validation suite {target:.1f} %, the run's "
         f"evaluation episodes {100 * result['target_eval']:.1f} %",
         "",
-        "| variant | train env-steps/s | env alone env-steps/s | train / env | "
-        "learner GFLOP/s | matmul GFLOP/s (batch, 1 thread) | learner / matmul | "
+        "| variant | wall s | evaluations: n, s | train env-steps/s | env alone env-steps/s | "
+        "train / env | without the evaluations | learner GFLOP/s | "
+        "matmul GFLOP/s (batch, 1 thread) | learner / matmul | "
         "wall to eval target | wall to validation target | eval % at the end |",
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for name, r in result["variants"].items():
         env = sum(r["env_alone_steps_per_s"]) / 2
         lines.append(
-            f"| {name} | {r['train_steps_per_s']:,.0f} | {env:,.0f} | "
-            f"{100 * r['train_vs_env']:.1f} % | {r['learner_gflops']:.2f} | "
+            f"| {name} | {r['train_wall_s']:,.0f} | {r['evaluations']}, {r['eval_s']:.0f} | "
+            f"{r['train_steps_per_s']:,.0f} | {env:,.0f} | "
+            f"{100 * r['train_vs_env']:.1f} % | {100 * r['train_vs_env_without_eval']:.1f} % | "
+            f"{r['learner_gflops']:.2f} | "
             f"{r['matmul_gflops_batch']:.1f} | {100 * r['learner_vs_matmul_batch']:.1f} % | "
             f"{_to(r, 'target_eval')} | {_to(r, 'target')} | "
             f"{100 * r['checkpoints'][-1]['eval']:.1f} |"

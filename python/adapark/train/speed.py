@@ -14,13 +14,18 @@ vary by 2× from hour to hour; compare ratios within a run, never rates across r
   (:func:`learner_flops_per_step`: the rollout's forward pass and ``n_epochs`` forward and
   backward passes of the policy and value MLPs; 3× the forward's multiply-adds for forward
   plus backward).
+
+The training's rate includes its own evaluations (a user waits for them);
+:func:`timed_evaluations` gives the seconds they took, for the rate without them.
 """
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import json
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -30,6 +35,7 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.vec_env import VecNormalize
 
 from adapark.policy import MODEL_FORMAT
+from adapark.sb3 import SeededEvalCallback
 from adapark.train.config import DEFAULT_HYPERPARAMS, TrainConfig, env_id, env_kwargs
 
 
@@ -90,6 +96,30 @@ class TimedCheckpoints(BaseCallback):
         )
         self._next = self.num_timesteps + self.every
         self._saving_s += time.perf_counter() - t
+
+
+@contextlib.contextmanager
+def timed_evaluations() -> Iterator[dict[str, float]]:
+    """While open, the seconds spent in :class:`adapark.sb3.SeededEvalCallback`'s steps (its
+    evaluations; the steps between them cost microseconds) add up in the yielded dict's
+    ``"seconds"``, and its evaluations (those logged) are counted in ``"evaluations"``."""
+    spent = {"seconds": 0.0, "evaluations": 0}
+    original = SeededEvalCallback._on_step
+
+    def on_step(callback: SeededEvalCallback) -> bool:
+        t = time.perf_counter()
+        logged = len(callback.evaluations_timesteps)
+        try:
+            return original(callback)
+        finally:
+            spent["seconds"] += time.perf_counter() - t
+            spent["evaluations"] += len(callback.evaluations_timesteps) - logged
+
+    SeededEvalCallback._on_step = on_step  # type: ignore[method-assign]
+    try:
+        yield spent
+    finally:
+        SeededEvalCallback._on_step = original  # type: ignore[method-assign]
 
 
 def env_alone(config: TrainConfig, steps: int, seed: int = 0) -> dict[str, float]:
