@@ -210,31 +210,48 @@ impl Tree {
     }
 }
 
-/// A plan from `start` into one of `roots` through the search, with its
-/// cost (`None` when none is found within `max_nodes` nodes), and the
-/// nodes it expanded: [`search_in`] a new tree.
-pub fn search(
+/// A join from `start` to node `index` of the tree: `None` when no word
+/// reaches it, `Some(None)` when one does but the root's tail fails the
+/// check the whole plan passes, else the plan through it (its segments and
+/// cost).
+#[allow(clippy::too_many_arguments)]
+fn join_at(
     planner: &impl Space,
     start: Pose,
+    nodes: &[Node],
     roots: &[Root],
+    tail_ok: &mut [Option<bool>],
+    index: usize,
     clear: &Clearance,
     margin_m: f64,
-    max_nodes: usize,
-) -> (Option<(Vec<Segment>, f64)>, usize) {
-    search_in(
-        &mut Tree::default(),
-        planner,
+) -> Option<Option<(Vec<Segment>, f64)>> {
+    let node = &nodes[index];
+    let here = Root {
+        pose: node.pose,
+        cost: node.cost,
+        tail: Vec::new(),
+        next_gear: node.gear,
+    };
+    let (mut segs, cost) = planner.join(
         start,
-        roots,
+        std::slice::from_ref(&here),
         clear,
         margin_m,
-        max_nodes,
-    )
+        JOIN_CHECKS,
+    )?;
+    let root = &roots[node.root];
+    let ok = *tail_ok[node.root].get_or_insert_with(|| root.tail_clear(clear, margin_m));
+    Some(ok.then(|| {
+        segs.extend(way_in(nodes, roots, index));
+        (segs, cost)
+    }))
 }
 
-/// [`search`] growing `tree` on (see [`Tree`]): at most `max_nodes` nodes
-/// expanded by this search. `clear` must know the same bodies as when
-/// `tree` was grown (the caller starts a new tree when they change).
+/// A plan from `start` into one of `roots` through the search, with its
+/// cost (`None` when none is found within `max_nodes` nodes expanded by
+/// this search), and the nodes it expanded; the search grows `tree` on
+/// (see [`Tree`]). `clear` must know the same bodies as when `tree` was
+/// grown (the caller starts a new tree when they change).
 pub fn search_in(
     tree: &mut Tree,
     planner: &impl Space,
@@ -273,30 +290,13 @@ pub fn search_in(
         }
         for &(d, index) in &near {
             nearest = nearest.min(d);
-            let node = &nodes[index];
-            if tail_ok[node.root] == Some(false) {
+            if tail_ok[nodes[index].root] == Some(false) {
                 continue;
             }
-            let here = Root {
-                pose: node.pose,
-                cost: node.cost,
-                tail: Vec::new(),
-                next_gear: node.gear,
-            };
-            if let Some((mut segs, cost)) = planner.join(
-                start,
-                std::slice::from_ref(&here),
-                clear,
-                margin_m,
-                JOIN_CHECKS,
+            if let Some(Some(plan)) = join_at(
+                planner, start, nodes, roots, tail_ok, index, clear, margin_m,
             ) {
-                let root = &roots[node.root];
-                let ok =
-                    *tail_ok[node.root].get_or_insert_with(|| root.tail_clear(clear, margin_m));
-                if ok {
-                    segs.extend(way_in(nodes, roots, index));
-                    return (Some((segs, cost)), expanded);
-                }
+                return (Some(plan), expanded);
             }
         }
     }
@@ -323,28 +323,13 @@ pub fn search_in(
         let nearer = d < nearest - JOIN_STEP_M;
         if node.parent.is_some() && (nearer || expanded % JOIN_EVERY == 0) {
             nearest = nearest.min(d);
-            let here = Root {
-                pose: node.pose,
-                cost: node.cost,
-                tail: Vec::new(),
-                next_gear: node.gear,
-            };
-            let joined = planner.join(
-                start,
-                std::slice::from_ref(&here),
-                clear,
-                margin_m,
-                JOIN_CHECKS,
-            );
-            if let Some((mut segs, cost)) = joined {
-                let root = &roots[node.root];
-                let ok =
-                    *tail_ok[node.root].get_or_insert_with(|| root.tail_clear(clear, margin_m));
-                if ok {
-                    segs.extend(way_in(nodes, roots, index));
-                    return (Some((segs, cost)), expanded);
-                }
-                continue;
+            match join_at(
+                planner, start, nodes, roots, tail_ok, index, clear, margin_m,
+            ) {
+                Some(Some(plan)) => return (Some(plan), expanded),
+                // A join that the root's tail refuses: no growth from here.
+                Some(None) => continue,
+                None => {}
             }
         }
         let step_m = if near { SLOT_STEP_M } else { STEP_M };
