@@ -198,16 +198,6 @@ impl Tree {
         }
         false
     }
-
-    /// Nodes in the tree, expanded or not.
-    pub fn len(&self) -> usize {
-        self.nodes.len()
-    }
-
-    /// True before the tree is first grown.
-    pub fn is_empty(&self) -> bool {
-        self.nodes.is_empty()
-    }
 }
 
 /// A join from `start` to node `index` of the tree: `None` when no word
