@@ -113,7 +113,7 @@ impl<'a> Clearance<'a> {
     /// at least `margin_m` metres from every body (parry's distance, asked
     /// only where the separating-axis bound does not already decide).
     pub fn pose_clear(&self, pose: Pose, margin_m: f64) -> bool {
-        self.pose_clear_among(&self.bodies, pose, margin_m)
+        self.quick_clear(pose, pose.heading.sin_cos(), margin_m)
     }
 
     /// Distance from the footprint of the car whose rear axle is at `pose`
@@ -127,22 +127,6 @@ impl<'a> Clearance<'a> {
             .iter()
             .map(|body| self.footprint.distance(&fp, body).unwrap_or(0.0))
             .fold(f64::INFINITY, f64::min)
-    }
-
-    fn pose_clear_among(&self, bodies: &[&Body], pose: Pose, margin_m: f64) -> bool {
-        let (s, c) = pose.heading.sin_cos();
-        let center = self.footprint.center(pose.x, pose.y, (s, c));
-        // parry's pose of the footprint, made once for every body that
-        // needs it.
-        let mut fp: Option<PPose> = None;
-        bodies.iter().all(|body| {
-            let at = || {
-                *fp.get_or_insert_with(|| {
-                    PPose::new(Vector::new(center[0], center[1]), pose.heading)
-                })
-            };
-            self.footprint.keeps(body, center, [c, s], at, margin_m)
-        })
     }
 
     /// A lower bound of the clearance of the footprint centred at `center`
@@ -175,9 +159,22 @@ impl<'a> Clearance<'a> {
     /// [`pose_clear`](Self::pose_clear), the bounding boxes first; `sc` the
     /// sine and cosine of `pose.heading`.
     fn quick_clear(&self, pose: Pose, sc: (f64, f64), margin_m: f64) -> bool {
+        self.quick_clear_among(self.bodies.iter().copied().zip(&self.boxes), pose, sc, margin_m)
+    }
+
+    /// [`quick_clear`](Self::quick_clear) against `bodies` (each with its
+    /// bounding box) only: a body whose box is at least `margin_m` from the
+    /// footprint's needs no finer test.
+    fn quick_clear_among<'b>(
+        &self,
+        mut bodies: impl Iterator<Item = (&'b Body, &'b [f64; 4])>,
+        pose: Pose,
+        sc: (f64, f64),
+        margin_m: f64,
+    ) -> bool {
         let (s, c) = sc;
         let center = self.footprint.center(pose.x, pose.y, (s, c));
-        self.bodies.iter().zip(&self.boxes).all(|(body, aabb)| {
+        bodies.all(|(body, aabb)| {
             self.box_gap(center, [c, s], aabb) >= margin_m
                 || self
                     .body_clearance((body, aabb), center, pose.heading, [c, s], margin_m)
@@ -311,11 +308,12 @@ impl<'a> Clearance<'a> {
         }
         let [hl, hw] = self.footprint.half;
         let reach = self.footprint.center_offset.abs() + hl.hypot(hw) + margin_m;
-        let near: Vec<&Body> = self
+        let near: Vec<(&Body, &[f64; 4])> = self
             .bodies
             .iter()
             .copied()
-            .filter(|b| {
+            .zip(&self.boxes)
+            .filter(|(b, _)| {
                 let (c, r) = b.shape.bounding_circle();
                 let dx = (lo[0] - c[0]).max(c[0] - hi[0]).max(0.0);
                 let dy = (lo[1] - c[1]).max(c[1] - hi[1]).max(0.0);
@@ -327,7 +325,14 @@ impl<'a> Clearance<'a> {
         }
         samples
             .into_iter()
-            .all(|s| self.pose_clear_among(&near, s.pose, margin_m))
+            .all(|s| {
+                self.quick_clear_among(
+                    near.iter().copied(),
+                    s.pose,
+                    s.pose.heading.sin_cos(),
+                    margin_m,
+                )
+            })
     }
 
     /// True when the whole path keeps `margin_m` metres from every body.

@@ -88,8 +88,8 @@ fn tau_omega(u: f64, v: f64, xi: f64, eta: f64, phi: f64) -> (f64, f64) {
 // The base formulas, in the frame of the start with unit radius; each gives
 // the signed lengths of its letters (negative: reverse).
 
-fn lp_sp_lp(x: f64, y: f64, phi: f64) -> Option<[f64; 3]> {
-    let (u, t) = polar(x - phi.sin(), y - 1.0 + phi.cos());
+fn lp_sp_lp(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f64; 3]> {
+    let (u, t) = polar(x - sphi, y - 1.0 + cphi);
     if t >= -ZERO {
         let v = mod2pi(phi - t);
         if v >= -ZERO {
@@ -99,8 +99,8 @@ fn lp_sp_lp(x: f64, y: f64, phi: f64) -> Option<[f64; 3]> {
     None
 }
 
-fn lp_sp_rp(x: f64, y: f64, phi: f64) -> Option<[f64; 3]> {
-    let (u1, t1) = polar(x + phi.sin(), y - 1.0 - phi.cos());
+fn lp_sp_rp(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f64; 3]> {
+    let (u1, t1) = polar(x + sphi, y - 1.0 - cphi);
     let u1 = u1 * u1;
     if u1 >= 4.0 {
         let u = (u1 - 4.0).sqrt();
@@ -114,8 +114,8 @@ fn lp_sp_rp(x: f64, y: f64, phi: f64) -> Option<[f64; 3]> {
     None
 }
 
-fn lp_rm_l(x: f64, y: f64, phi: f64) -> Option<[f64; 3]> {
-    let (u1, theta) = polar(x - phi.sin(), y - 1.0 + phi.cos());
+fn lp_rm_l(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f64; 3]> {
+    let (u1, theta) = polar(x - sphi, y - 1.0 + cphi);
     if u1 <= 4.0 {
         let u = -2.0 * (0.25 * u1).asin();
         let t = mod2pi(theta + 0.5 * u + PI);
@@ -127,8 +127,8 @@ fn lp_rm_l(x: f64, y: f64, phi: f64) -> Option<[f64; 3]> {
     None
 }
 
-fn lp_rup_lum_rm(x: f64, y: f64, phi: f64) -> Option<[f64; 3]> {
-    let (xi, eta) = (x + phi.sin(), y - 1.0 - phi.cos());
+fn lp_rup_lum_rm(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f64; 3]> {
+    let (xi, eta) = (x + sphi, y - 1.0 - cphi);
     let rho = 0.25 * (2.0 + xi.hypot(eta));
     if rho <= 1.0 {
         let u = rho.acos();
@@ -140,8 +140,8 @@ fn lp_rup_lum_rm(x: f64, y: f64, phi: f64) -> Option<[f64; 3]> {
     None
 }
 
-fn lp_rum_lum_rp(x: f64, y: f64, phi: f64) -> Option<[f64; 3]> {
-    let (xi, eta) = (x + phi.sin(), y - 1.0 - phi.cos());
+fn lp_rum_lum_rp(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f64; 3]> {
+    let (xi, eta) = (x + sphi, y - 1.0 - cphi);
     let rho = (20.0 - xi * xi - eta * eta) / 16.0;
     if (0.0..=1.0).contains(&rho) {
         let u = -rho.acos();
@@ -155,8 +155,8 @@ fn lp_rum_lum_rp(x: f64, y: f64, phi: f64) -> Option<[f64; 3]> {
     None
 }
 
-fn lp_rm_sm_lm(x: f64, y: f64, phi: f64) -> Option<[f64; 3]> {
-    let (rho, theta) = polar(x - phi.sin(), y - 1.0 + phi.cos());
+fn lp_rm_sm_lm(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f64; 3]> {
+    let (rho, theta) = polar(x - sphi, y - 1.0 + cphi);
     if rho >= 2.0 {
         let r = (rho * rho - 4.0).sqrt();
         let u = 2.0 - r;
@@ -169,8 +169,8 @@ fn lp_rm_sm_lm(x: f64, y: f64, phi: f64) -> Option<[f64; 3]> {
     None
 }
 
-fn lp_rm_sm_rm(x: f64, y: f64, phi: f64) -> Option<[f64; 3]> {
-    let (xi, eta) = (x + phi.sin(), y - 1.0 - phi.cos());
+fn lp_rm_sm_rm(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f64; 3]> {
+    let (xi, eta) = (x + sphi, y - 1.0 - cphi);
     let (rho, theta) = polar(-eta, xi);
     if rho >= 2.0 {
         let t = theta;
@@ -183,8 +183,8 @@ fn lp_rm_sm_rm(x: f64, y: f64, phi: f64) -> Option<[f64; 3]> {
     None
 }
 
-fn lp_rm_s_lm_rp(x: f64, y: f64, phi: f64) -> Option<[f64; 3]> {
-    let (xi, eta) = (x + phi.sin(), y - 1.0 - phi.cos());
+fn lp_rm_s_lm_rp(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f64; 3]> {
+    let (xi, eta) = (x + sphi, y - 1.0 - cphi);
     let (rho, _) = polar(xi, eta);
     if rho >= 2.0 {
         let u = 4.0 - (rho * rho - 4.0).sqrt();
@@ -207,36 +207,40 @@ struct Word {
     lengths: [f64; 5],
 }
 
+/// A base formula: the goal's x, y and heading in the start's frame (unit
+/// radius) and the sine and cosine of that heading.
+type Base = fn(f64, f64, f64, (f64, f64)) -> Option<[f64; 3]>;
+
 /// Calls `f` for a base formula with the four symmetric goals: as given,
 /// time-flipped (lengths negated), reflected (left and right swapped) and
 /// both.
 fn symmetric(
     out: &mut Vec<Word>,
-    (x, y, phi): (f64, f64, f64),
-    base: fn(f64, f64, f64) -> Option<[f64; 3]>,
+    (x, y, phi, sphi, cphi): (f64, f64, f64, f64, f64),
+    base: Base,
     families: (usize, usize),
     lengths: impl Fn([f64; 3]) -> [f64; 5],
 ) {
     let neg = |l: [f64; 5]| l.map(|v| -v);
-    if let Some(r) = base(x, y, phi) {
+    if let Some(r) = base(x, y, phi, (sphi, cphi)) {
         out.push(Word {
             family: families.0,
             lengths: lengths(r),
         });
     }
-    if let Some(r) = base(-x, y, -phi) {
+    if let Some(r) = base(-x, y, -phi, (-sphi, cphi)) {
         out.push(Word {
             family: families.0,
             lengths: neg(lengths(r)),
         });
     }
-    if let Some(r) = base(x, -y, -phi) {
+    if let Some(r) = base(x, -y, -phi, (-sphi, cphi)) {
         out.push(Word {
             family: families.1,
             lengths: lengths(r),
         });
     }
-    if let Some(r) = base(-x, -y, phi) {
+    if let Some(r) = base(-x, -y, phi, (sphi, cphi)) {
         out.push(Word {
             family: families.1,
             lengths: neg(lengths(r)),
@@ -246,10 +250,10 @@ fn symmetric(
 
 fn all_words(x: f64, y: f64, phi: f64) -> Vec<Word> {
     let mut out = Vec::with_capacity(48);
-    let g = (x, y, phi);
-    let (c, s) = (phi.cos(), phi.sin());
+    let (s, c) = phi.sin_cos();
+    let g = (x, y, phi, s, c);
     // The goal seen backwards (for the families read from their end).
-    let b = (x * c + y * s, x * s - y * c, phi);
+    let b = (x * c + y * s, x * s - y * c, phi, s, c);
     // CSC
     symmetric(&mut out, g, lp_sp_lp, (14, 15), |[t, u, v]| {
         [t, u, v, 0.0, 0.0]
@@ -342,55 +346,60 @@ pub fn ranked(
     let y = (-s * dx + c * dy) / radius_m;
     let phi = wrap_angle(goal.heading - start.heading);
     let kappa = 1.0 / radius_m;
-    // Every word's segments in a fixed array (no allocation), with its cost.
-    let mut all: Vec<(f64, [Segment; 5], usize)> = all_words(x, y, phi)
-        .into_iter()
-        .map(|w| {
-            let mut segments = [Segment {
-                gear: 1.0,
-                curvature: 0.0,
-                length_m: 0.0,
-            }; 5];
-            let mut n = 0;
-            for (letter, l) in FAMILIES[w.family].iter().zip(w.lengths) {
-                if l.abs() * radius_m > 1e-9 {
-                    segments[n] = Segment {
-                        gear: l.signum(),
-                        curvature: match letter {
-                            L => kappa,
-                            S => 0.0,
-                            R => -kappa,
-                        },
-                        length_m: l.abs() * radius_m,
-                    };
-                    n += 1;
-                }
+    // Every word's segments in a fixed array, with its cost; then the
+    // cheapest first (ties in the order made), driven to verify them until
+    // `k` are kept.
+    let words = all_words(x, y, phi);
+    let mut made: Vec<([Segment; 5], usize)> = Vec::with_capacity(words.len());
+    let mut order: Vec<(f64, usize)> = Vec::with_capacity(words.len());
+    for w in &words {
+        let mut segments = [Segment {
+            gear: 1.0,
+            curvature: 0.0,
+            length_m: 0.0,
+        }; 5];
+        let mut n = 0;
+        for (letter, &l) in FAMILIES[w.family].iter().zip(&w.lengths) {
+            if l.abs() * radius_m > 1e-9 {
+                segments[n] = Segment {
+                    gear: l.signum(),
+                    curvature: match letter {
+                        L => kappa,
+                        S => 0.0,
+                        R => -kappa,
+                    },
+                    length_m: l.abs() * radius_m,
+                };
+                n += 1;
             }
-            (cost(&segments[..n]), segments, n)
-        })
-        .collect();
-    all.sort_by(|a, b| a.0.total_cmp(&b.0));
-    all.into_iter()
-        .filter(|(_, segments, n)| {
-            let end = segments[..*n].iter().fold(start, |p, seg| {
-                drive(p, seg.gear * seg.length_m, seg.curvature)
-            });
-            let miss = (end.x - goal.x).hypot(end.y - goal.y);
-            let turn = wrap_angle(end.heading - goal.heading).abs();
-            miss <= END_TOLERANCE_M * (1.0 + radius_m) && turn <= END_TOLERANCE_M
-        })
-        .take(k)
-        .map(|(c, segments, n)| {
-            let segments = segments[..n].to_vec();
-            (
+        }
+        order.push((cost(&segments[..n]), made.len()));
+        made.push((segments, n));
+    }
+    order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let mut out = Vec::with_capacity(k.min(order.len()));
+    for (c, i) in order {
+        if out.len() >= k {
+            break;
+        }
+        let (segments, n) = &made[i];
+        let segments = &segments[..*n];
+        let end = segments.iter().fold(start, |p, seg| {
+            drive(p, seg.gear * seg.length_m, seg.curvature)
+        });
+        let miss = (end.x - goal.x).hypot(end.y - goal.y);
+        let turn = wrap_angle(end.heading - goal.heading).abs();
+        if miss <= END_TOLERANCE_M * (1.0 + radius_m) && turn <= END_TOLERANCE_M {
+            out.push((
                 c,
                 ReedsShepp {
                     length_m: segments.iter().map(|s| s.length_m).sum(),
-                    segments,
+                    segments: segments.to_vec(),
                 },
-            )
-        })
-        .collect()
+            ));
+        }
+    }
+    out
 }
 
 /// The shortest Reeds-Shepp path from `start` to `goal` with arcs of
