@@ -44,6 +44,13 @@ pub fn body_box(body: &Body) -> [f64; 4] {
     body.shape.bounding_box()
 }
 
+/// The check of a start pose that [`Clearance::segments_clear_from`] keeps
+/// between calls from that pose: per body, the odometer (metres) up to
+/// which its clearance there vouches for it, and the least of them; `None`
+/// inside when a body is nearer than the margin; empty until asked.
+#[derive(Debug, Clone, Default)]
+pub struct StartCheck(Option<Option<(Vec<f64>, f64)>>);
+
 /// Slack kept when a clearance bound lets samples go unchecked, metres
 /// (rounding).
 const SKIP_SLACK_M: f64 = 1e-9;
@@ -229,6 +236,20 @@ impl<'a> Clearance<'a> {
         segments: &[Segment],
         margin_m: f64,
     ) -> Option<Option<Pose>> {
+        self.segments_clear_from(start, segments, margin_m, &mut StartCheck::default())
+    }
+
+    /// [`segments_clear`](Self::segments_clear) keeping the check of the
+    /// start pose in `start_check` for the next call from the same `start`
+    /// with the same `margin_m` (the search grows several steps from each
+    /// node): the same answer, the start's bodies checked once.
+    pub fn segments_clear_from(
+        &self,
+        start: Pose,
+        segments: &[Segment],
+        margin_m: f64,
+        start_check: &mut StartCheck,
+    ) -> Option<Option<Pose>> {
         // A path of no move has no sample.
         if !segments.iter().any(|s| s.length_m > 1e-3) {
             return Some(None);
@@ -254,9 +275,15 @@ impl<'a> Clearance<'a> {
             pose = end;
             sc = end_sc;
         }
-        let mut until = vec![f64::NEG_INFINITY; self.bodies.len()];
         let start_sc = start.heading.sin_cos();
-        let mut horizon = self.refresh(start, start_sc, margin_m, 0.0, 0.0, &mut until)?;
+        let first = start_check.0.get_or_insert_with(|| {
+            let mut until = vec![f64::NEG_INFINITY; self.bodies.len()];
+            self.refresh(start, start_sc, margin_m, 0.0, 0.0, &mut until)
+                .map(|horizon| (until, horizon))
+        });
+        let (until0, horizon0) = first.as_ref()?;
+        let mut until = until0.clone();
+        let mut horizon = *horizon0;
         let mut odometer = 0.0;
         let mut pose = start;
         let mut sc = start_sc;

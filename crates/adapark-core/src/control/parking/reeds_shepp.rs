@@ -100,9 +100,11 @@ fn lp_sp_lp(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f64; 
 }
 
 fn lp_sp_rp(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f64; 3]> {
-    let (u1, t1) = polar(x + sphi, y - 1.0 - cphi);
+    let (px, py) = (x + sphi, y - 1.0 - cphi);
+    let u1 = px.hypot(py);
     let u1 = u1 * u1;
     if u1 >= 4.0 {
+        let t1 = py.atan2(px);
         let u = (u1 - 4.0).sqrt();
         let theta = 2.0f64.atan2(u);
         let t = mod2pi(t1 + theta);
@@ -115,8 +117,10 @@ fn lp_sp_rp(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f64; 
 }
 
 fn lp_rm_l(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f64; 3]> {
-    let (u1, theta) = polar(x - sphi, y - 1.0 + cphi);
+    let (px, py) = (x - sphi, y - 1.0 + cphi);
+    let u1 = px.hypot(py);
     if u1 <= 4.0 {
+        let theta = py.atan2(px);
         let u = -2.0 * (0.25 * u1).asin();
         let t = mod2pi(theta + 0.5 * u + PI);
         let v = mod2pi(phi - t + u);
@@ -156,8 +160,10 @@ fn lp_rum_lum_rp(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[
 }
 
 fn lp_rm_sm_lm(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f64; 3]> {
-    let (rho, theta) = polar(x - sphi, y - 1.0 + cphi);
+    let (px, py) = (x - sphi, y - 1.0 + cphi);
+    let rho = px.hypot(py);
     if rho >= 2.0 {
+        let theta = py.atan2(px);
         let r = (rho * rho - 4.0).sqrt();
         let u = 2.0 - r;
         let t = mod2pi(theta + r.atan2(-2.0));
@@ -171,9 +177,9 @@ fn lp_rm_sm_lm(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f6
 
 fn lp_rm_sm_rm(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f64; 3]> {
     let (xi, eta) = (x + sphi, y - 1.0 - cphi);
-    let (rho, theta) = polar(-eta, xi);
+    let rho = (-eta).hypot(xi);
     if rho >= 2.0 {
-        let t = theta;
+        let t = xi.atan2(-eta);
         let u = 2.0 - rho;
         let v = mod2pi(t + HALF_PI - phi);
         if t >= -ZERO && u <= ZERO && v <= ZERO {
@@ -185,7 +191,7 @@ fn lp_rm_sm_rm(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f6
 
 fn lp_rm_s_lm_rp(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f64; 3]> {
     let (xi, eta) = (x + sphi, y - 1.0 - cphi);
-    let (rho, _) = polar(xi, eta);
+    let rho = xi.hypot(eta);
     if rho >= 2.0 {
         let u = 4.0 - (rho * rho - 4.0).sqrt();
         if u <= ZERO {

@@ -20,7 +20,7 @@ use std::collections::BinaryHeap;
 
 use rustc_hash::FxHashMap;
 
-use super::clearance::Clearance;
+use super::clearance::{Clearance, StartCheck};
 use super::moves::Segment;
 use super::roots::{reversed, Root, CUSP_COST_M};
 use crate::vehicle::{drive, wrap_angle, Pose};
@@ -323,6 +323,7 @@ pub fn search_in(
             }
         }
         let step_m = if near { SLOT_STEP_M } else { STEP_M };
+        let mut start_check = StartCheck::default();
         for gear in [1.0, -1.0] {
             for curvature in [kappa, 0.0, -kappa] {
                 let step = Segment {
@@ -348,7 +349,9 @@ pub fn search_in(
                 {
                     continue;
                 }
-                let Some(Some(pose)) = clear.segments_clear(node.pose, &[step], margin_m) else {
+                let Some(Some(pose)) =
+                    clear.segments_clear_from(node.pose, &[step], margin_m, &mut start_check)
+                else {
                     continue;
                 };
                 let key = cell(pose, planner.near_slot(pose));
