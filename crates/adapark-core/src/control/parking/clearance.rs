@@ -353,12 +353,7 @@ impl<'a> Clearance<'a> {
         samples
             .into_iter()
             .all(|s| {
-                self.quick_clear_among(
-                    near.iter().copied(),
-                    s.pose,
-                    s.pose.heading.sin_cos(),
-                    margin_m,
-                )
+                self.quick_clear_among(near.iter().copied(), s.pose, s.sin_cos, margin_m)
             })
     }
 

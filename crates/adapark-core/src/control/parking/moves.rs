@@ -33,6 +33,9 @@ pub struct PathSample {
     pub curvature: f64,
     /// Distance from the move's start, metres.
     pub s_m: f64,
+    /// Sine and cosine of the pose's heading, bit for bit as `sin_cos`
+    /// gives them (kept for the clearance checks of the path).
+    pub sin_cos: (f64, f64),
 }
 
 /// A run in one gear, from one standstill to the next.
@@ -71,6 +74,7 @@ impl Path {
     pub fn from_segments(start: Pose, segments: &[Segment]) -> Path {
         let mut moves: Vec<Move> = Vec::new();
         let mut pose = start;
+        let mut sc = start.heading.sin_cos();
         for seg in segments.iter().filter(|s| s.length_m > 1e-3) {
             let same_gear = moves.last().is_some_and(|m| m.gear == seg.gear);
             if !same_gear {
@@ -80,6 +84,7 @@ impl Path {
                         pose,
                         curvature: seg.curvature,
                         s_m: 0.0,
+                        sin_cos: sc,
                     }],
                 });
             }
@@ -90,15 +95,15 @@ impl Path {
             }
             let steps = (seg.length_m / SAMPLE_STEP_M).ceil().max(1.0) as usize;
             mv.samples.reserve(steps);
-            let from = pose;
-            let sc = from.heading.sin_cos();
+            let (from, from_sc) = (pose, sc);
             for k in 1..=steps {
                 let d = (k as f64 * SAMPLE_STEP_M).min(seg.length_m);
-                pose = drive_with(from, sc, seg.gear * d, seg.curvature).0;
+                (pose, sc) = drive_with(from, from_sc, seg.gear * d, seg.curvature);
                 mv.samples.push(PathSample {
                     pose,
                     curvature: seg.curvature,
                     s_m: base + d,
+                    sin_cos: sc,
                 });
             }
         }

@@ -28,7 +28,7 @@
 
 use std::collections::BinaryHeap;
 
-use super::clearance::Clearance;
+use super::clearance::{Clearance, StartCheck};
 use super::goal::ParkingGoal;
 use super::moves::{Path, Segment};
 use super::reeds_shepp;
@@ -304,6 +304,7 @@ impl ManeuverPlanner {
                     });
                     let exit = drive(pose, g * d, curvature);
                     exits.push(self.root_from(root, exit, &escape));
+                    let mut start_check = StartCheck::default();
                     for &straight in OUT_STRAIGHTS_M.iter() {
                         let out_way = [
                             Segment {
@@ -317,7 +318,9 @@ impl ManeuverPlanner {
                                 length_m: t / kappa,
                             },
                         ];
-                        if let Some(Some(end)) = clear.segments_clear(exit, &out_way, margin_m) {
+                        if let Some(Some(end)) =
+                            clear.segments_clear_from(exit, &out_way, margin_m, &mut start_check)
+                        {
                             let mut all = escape.clone();
                             all.extend(out_way);
                             exits.push(self.root_from(root, end, &all));

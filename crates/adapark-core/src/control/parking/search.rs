@@ -342,11 +342,11 @@ pub fn search_in(
                     };
                 // A cell already reached as cheaply needs no check of the
                 // step against the bodies.
+                // (The check below ends the step at this same pose, bit
+                // for bit.)
                 let end = drive(node.pose, gear * step_m, curvature);
-                if best
-                    .get(&cell(end, planner.near_slot(end)))
-                    .is_some_and(|&c| c <= cost)
-                {
+                let key = cell(end, planner.near_slot(end));
+                if best.get(&key).is_some_and(|&c| c <= cost) {
                     continue;
                 }
                 let Some(Some(pose)) =
@@ -354,10 +354,7 @@ pub fn search_in(
                 else {
                     continue;
                 };
-                let key = cell(pose, planner.near_slot(pose));
-                if best.get(&key).is_some_and(|&c| c <= cost) {
-                    continue;
-                }
+                debug_assert_eq!(pose, end);
                 best.insert(key, cost);
                 nodes.push(Node {
                     pose,
