@@ -187,7 +187,12 @@ impl ManeuverPlanner {
     /// True when the body centre of a car whose rear axle is at `pose` is
     /// inside the slot: where the search takes short steps on a fine grid.
     pub fn near_slot(&self, pose: Pose) -> bool {
-        let (s, c) = pose.heading.sin_cos();
+        self.near_slot_with(pose, pose.heading.sin_cos())
+    }
+
+    /// [`near_slot`](Self::near_slot) given the sine and cosine of
+    /// `pose.heading`.
+    pub fn near_slot_with(&self, pose: Pose, (s, c): (f64, f64)) -> bool {
         let off = self.goal.center_x - self.goal.axle_x;
         let off = off.abs();
         let (x, y) = (pose.x + off * c, pose.y + off * s);
@@ -566,8 +571,8 @@ impl search::Space for ManeuverPlanner {
         self.radius_m
     }
 
-    fn near_slot(&self, pose: Pose) -> bool {
-        ManeuverPlanner::near_slot(self, pose)
+    fn near_slot(&self, pose: Pose, sin_cos: (f64, f64)) -> bool {
+        ManeuverPlanner::near_slot_with(self, pose, sin_cos)
     }
 
     fn join(

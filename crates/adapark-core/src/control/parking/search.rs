@@ -23,7 +23,7 @@ use rustc_hash::FxHashMap;
 use super::clearance::{Clearance, StartCheck};
 use super::moves::Segment;
 use super::roots::{reversed, Root, CUSP_COST_M};
-use crate::vehicle::{drive, wrap_angle, Pose};
+use crate::vehicle::{drive_with, wrap_angle, Pose};
 
 /// Length of one expansion, metres.
 pub const STEP_M: f64 = 0.6;
@@ -125,8 +125,9 @@ fn way_in(nodes: &[Node], roots: &[Root], mut i: usize) -> Vec<Segment> {
 pub trait Space {
     /// Radius of the arcs, metres.
     fn radius_m(&self) -> f64;
-    /// True where the search takes short steps on the fine grid.
-    fn near_slot(&self, pose: Pose) -> bool;
+    /// True where the search takes short steps on the fine grid (given the
+    /// sine and cosine of `pose.heading`).
+    fn near_slot(&self, pose: Pose, sin_cos: (f64, f64)) -> bool;
     /// The cheapest free join from `start` to one of `roots`, checking at
     /// most `checks` words: its segments and cost (metres).
     fn join(
@@ -296,7 +297,8 @@ pub fn search_in(
         if tail_ok[node.root] == Some(false) {
             continue;
         }
-        let near = planner.near_slot(node.pose);
+        let node_sc = node.pose.heading.sin_cos();
+        let near = planner.near_slot(node.pose, node_sc);
         let key = cell(node.pose, near);
         if best.get(&key).is_some_and(|&c| c < node.cost - 1e-12) {
             continue;
@@ -344,8 +346,8 @@ pub fn search_in(
                 // step against the bodies.
                 // (The check below ends the step at this same pose, bit
                 // for bit.)
-                let end = drive(node.pose, gear * step_m, curvature);
-                let key = cell(end, planner.near_slot(end));
+                let (end, end_sc) = drive_with(node.pose, node_sc, gear * step_m, curvature);
+                let key = cell(end, planner.near_slot(end, end_sc));
                 if best.get(&key).is_some_and(|&c| c <= cost) {
                     continue;
                 }
