@@ -145,8 +145,8 @@ proptest! {
         }
     }
 
-    /// The pruned check of segments gives the answer of the check of every
-    /// sample of the path they make, and its end.
+    /// The pruned checks of segments and of a path's samples give the
+    /// answer of the check of every sample of the path, and its end.
     #[test]
     fn segments_clear_agrees_with_the_path_check(
         start in (0.5..19.0f64, 5.2..11.8f64, -3.2..3.2f64),
@@ -182,7 +182,9 @@ proptest! {
             .map(|&(gear, curvature, length_m)| Segment { gear, curvature, length_m })
             .collect();
         let path = Path::from_segments(pose, &segments);
-        let expected = clear.path_clear(&path, margin).then(|| path.end());
+        let every = path.samples().all(|s| clear.pose_clear(s.pose, margin));
+        prop_assert_eq!(clear.path_clear(&path, margin), every);
+        let expected = every.then(|| path.end());
         prop_assert_eq!(clear.segments_clear(pose, &segments, margin), expected);
     }
 }

@@ -350,11 +350,44 @@ impl<'a> Clearance<'a> {
         if near.is_empty() {
             return true;
         }
-        samples
-            .into_iter()
-            .all(|s| {
-                self.quick_clear_among(near.iter().copied(), s.pose, s.sin_cos, margin_m)
-            })
+        // As in segments_clear: a body's clearance beyond the margin vouches
+        // for it until no point of the footprint can have moved that far
+        // (the odometer, each sample's distance on from the one before times
+        // `1 + |curvature| axle_reach`); a sample that starts a move again
+        // (its distance less than the one before) is checked against every
+        // body.
+        let mut until = vec![f64::NEG_INFINITY; near.len()];
+        let mut odometer = 0.0;
+        let mut before: Option<&PathSample> = None;
+        for sample in samples {
+            match before {
+                Some(b) if sample.s_m >= b.s_m => {
+                    odometer +=
+                        (sample.s_m - b.s_m) * (1.0 + b.curvature.abs() * self.axle_reach);
+                }
+                Some(_) => until.fill(f64::NEG_INFINITY),
+                None => {}
+            }
+            before = Some(sample);
+            let (s, c) = sample.sin_cos;
+            let pose = sample.pose;
+            let center = self.footprint.center(pose.x, pose.y, (s, c));
+            for (&(body, aabb), u) in near.iter().zip(until.iter_mut()) {
+                if *u >= odometer {
+                    continue;
+                }
+                let gap = self.box_gap(center, [c, s], aabb);
+                if gap >= margin_m {
+                    *u = odometer + gap - margin_m - SKIP_SLACK_M;
+                    continue;
+                }
+                match self.body_clearance((body, aabb), center, pose.heading, [c, s], margin_m) {
+                    Some(d) => *u = odometer + d - margin_m - SKIP_SLACK_M,
+                    None => return false,
+                }
+            }
+        }
+        true
     }
 
     /// True when the whole path keeps `margin_m` metres from every body.
