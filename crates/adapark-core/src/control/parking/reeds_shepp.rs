@@ -11,6 +11,7 @@
 //! misses the goal by more than [`END_TOLERANCE_M`] is dropped, so a word
 //! can never lead the car somewhere else.
 
+use std::cell::OnceCell;
 use std::f64::consts::PI;
 
 use super::moves::Segment;
@@ -66,9 +67,50 @@ fn mod2pi(a: f64) -> f64 {
     }
 }
 
-#[inline]
-fn polar(x: f64, y: f64) -> (f64, f64) {
-    (x.hypot(y), y.atan2(x))
+/// The goal of a base formula (x, y and heading in the start's frame, unit
+/// radius): its heading and the two offsets the formulas measure, their
+/// lengths and angles made once (most formulas share them) when first
+/// asked.
+struct Goal {
+    phi: f64,
+    /// `(x − sin φ, y − 1 + cos φ)`.
+    a: (f64, f64),
+    /// `(x + sin φ, y − 1 − cos φ)`.
+    b: (f64, f64),
+    a_len: OnceCell<f64>,
+    a_angle: OnceCell<f64>,
+    b_len: OnceCell<f64>,
+    b_angle: OnceCell<f64>,
+}
+
+impl Goal {
+    fn new(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Self {
+        Goal {
+            phi,
+            a: (x - sphi, y - 1.0 + cphi),
+            b: (x + sphi, y - 1.0 - cphi),
+            a_len: OnceCell::new(),
+            a_angle: OnceCell::new(),
+            b_len: OnceCell::new(),
+            b_angle: OnceCell::new(),
+        }
+    }
+
+    fn a_len(&self) -> f64 {
+        *self.a_len.get_or_init(|| self.a.0.hypot(self.a.1))
+    }
+
+    fn a_angle(&self) -> f64 {
+        *self.a_angle.get_or_init(|| self.a.1.atan2(self.a.0))
+    }
+
+    fn b_len(&self) -> f64 {
+        *self.b_len.get_or_init(|| self.b.0.hypot(self.b.1))
+    }
+
+    fn b_angle(&self) -> f64 {
+        *self.b_angle.get_or_init(|| self.b.1.atan2(self.b.0))
+    }
 }
 
 fn tau_omega(u: f64, v: f64, xi: f64, eta: f64, phi: f64) -> (f64, f64) {
@@ -88,8 +130,8 @@ fn tau_omega(u: f64, v: f64, xi: f64, eta: f64, phi: f64) -> (f64, f64) {
 // The base formulas, in the frame of the start with unit radius; each gives
 // the signed lengths of its letters (negative: reverse).
 
-fn lp_sp_lp(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f64; 3]> {
-    let (u, t) = polar(x - sphi, y - 1.0 + cphi);
+fn lp_sp_lp(g: &Goal) -> Option<[f64; 3]> {
+    let (u, t, phi) = (g.a_len(), g.a_angle(), g.phi);
     if t >= -ZERO {
         let v = mod2pi(phi - t);
         if v >= -ZERO {
@@ -99,12 +141,12 @@ fn lp_sp_lp(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f64; 
     None
 }
 
-fn lp_sp_rp(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f64; 3]> {
-    let (px, py) = (x + sphi, y - 1.0 - cphi);
-    let u1 = px.hypot(py);
+fn lp_sp_rp(g: &Goal) -> Option<[f64; 3]> {
+    let phi = g.phi;
+    let u1 = g.b_len();
     let u1 = u1 * u1;
     if u1 >= 4.0 {
-        let t1 = py.atan2(px);
+        let t1 = g.b_angle();
         let u = (u1 - 4.0).sqrt();
         let theta = 2.0f64.atan2(u);
         let t = mod2pi(t1 + theta);
@@ -116,11 +158,11 @@ fn lp_sp_rp(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f64; 
     None
 }
 
-fn lp_rm_l(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f64; 3]> {
-    let (px, py) = (x - sphi, y - 1.0 + cphi);
-    let u1 = px.hypot(py);
+fn lp_rm_l(g: &Goal) -> Option<[f64; 3]> {
+    let phi = g.phi;
+    let u1 = g.a_len();
     if u1 <= 4.0 {
-        let theta = py.atan2(px);
+        let theta = g.a_angle();
         let u = -2.0 * (0.25 * u1).asin();
         let t = mod2pi(theta + 0.5 * u + PI);
         let v = mod2pi(phi - t + u);
@@ -131,9 +173,9 @@ fn lp_rm_l(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f64; 3
     None
 }
 
-fn lp_rup_lum_rm(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f64; 3]> {
-    let (xi, eta) = (x + sphi, y - 1.0 - cphi);
-    let rho = 0.25 * (2.0 + xi.hypot(eta));
+fn lp_rup_lum_rm(g: &Goal) -> Option<[f64; 3]> {
+    let ((xi, eta), phi) = (g.b, g.phi);
+    let rho = 0.25 * (2.0 + g.b_len());
     if rho <= 1.0 {
         let u = rho.acos();
         let (t, v) = tau_omega(u, -u, xi, eta, phi);
@@ -144,8 +186,8 @@ fn lp_rup_lum_rm(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[
     None
 }
 
-fn lp_rum_lum_rp(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f64; 3]> {
-    let (xi, eta) = (x + sphi, y - 1.0 - cphi);
+fn lp_rum_lum_rp(g: &Goal) -> Option<[f64; 3]> {
+    let ((xi, eta), phi) = (g.b, g.phi);
     let rho = (20.0 - xi * xi - eta * eta) / 16.0;
     if (0.0..=1.0).contains(&rho) {
         let u = -rho.acos();
@@ -159,11 +201,11 @@ fn lp_rum_lum_rp(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[
     None
 }
 
-fn lp_rm_sm_lm(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f64; 3]> {
-    let (px, py) = (x - sphi, y - 1.0 + cphi);
-    let rho = px.hypot(py);
+fn lp_rm_sm_lm(g: &Goal) -> Option<[f64; 3]> {
+    let phi = g.phi;
+    let rho = g.a_len();
     if rho >= 2.0 {
-        let theta = py.atan2(px);
+        let theta = g.a_angle();
         let r = (rho * rho - 4.0).sqrt();
         let u = 2.0 - r;
         let t = mod2pi(theta + r.atan2(-2.0));
@@ -175,8 +217,8 @@ fn lp_rm_sm_lm(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f6
     None
 }
 
-fn lp_rm_sm_rm(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f64; 3]> {
-    let (xi, eta) = (x + sphi, y - 1.0 - cphi);
+fn lp_rm_sm_rm(g: &Goal) -> Option<[f64; 3]> {
+    let ((xi, eta), phi) = (g.b, g.phi);
     let rho = (-eta).hypot(xi);
     if rho >= 2.0 {
         let t = xi.atan2(-eta);
@@ -189,9 +231,9 @@ fn lp_rm_sm_rm(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f6
     None
 }
 
-fn lp_rm_s_lm_rp(x: f64, y: f64, phi: f64, (sphi, cphi): (f64, f64)) -> Option<[f64; 3]> {
-    let (xi, eta) = (x + sphi, y - 1.0 - cphi);
-    let rho = xi.hypot(eta);
+fn lp_rm_s_lm_rp(g: &Goal) -> Option<[f64; 3]> {
+    let ((xi, eta), phi) = (g.b, g.phi);
+    let rho = g.b_len();
     if rho >= 2.0 {
         let u = 4.0 - (rho * rho - 4.0).sqrt();
         if u <= ZERO {
@@ -213,53 +255,48 @@ struct Word {
     lengths: [f64; 5],
 }
 
-/// A base formula: the goal's x, y and heading in the start's frame (unit
-/// radius) and the sine and cosine of that heading.
-type Base = fn(f64, f64, f64, (f64, f64)) -> Option<[f64; 3]>;
+/// A base formula: the signed lengths of its letters to `goal`.
+type Base = fn(&Goal) -> Option<[f64; 3]>;
 
-/// Calls `f` for a base formula with the four symmetric goals: as given,
+/// Calls `base` for the four symmetric goals `goals`: as given,
 /// time-flipped (lengths negated), reflected (left and right swapped) and
 /// both.
 fn symmetric(
     out: &mut Vec<Word>,
-    (x, y, phi, sphi, cphi): (f64, f64, f64, f64, f64),
+    goals: &[Goal; 4],
     base: Base,
     families: (usize, usize),
     lengths: impl Fn([f64; 3]) -> [f64; 5],
 ) {
     let neg = |l: [f64; 5]| l.map(|v| -v);
-    if let Some(r) = base(x, y, phi, (sphi, cphi)) {
-        out.push(Word {
-            family: families.0,
-            lengths: lengths(r),
-        });
+    for (k, goal) in goals.iter().enumerate() {
+        if let Some(r) = base(goal) {
+            let l = lengths(r);
+            out.push(Word {
+                family: if k < 2 { families.0 } else { families.1 },
+                lengths: if k % 2 == 1 { neg(l) } else { l },
+            });
+        }
     }
-    if let Some(r) = base(-x, y, -phi, (-sphi, cphi)) {
-        out.push(Word {
-            family: families.0,
-            lengths: neg(lengths(r)),
-        });
-    }
-    if let Some(r) = base(x, -y, -phi, (-sphi, cphi)) {
-        out.push(Word {
-            family: families.1,
-            lengths: lengths(r),
-        });
-    }
-    if let Some(r) = base(-x, -y, phi, (sphi, cphi)) {
-        out.push(Word {
-            family: families.1,
-            lengths: neg(lengths(r)),
-        });
-    }
+}
+
+/// The four symmetric goals of `(x, y, phi)` (see [`symmetric`]), `sc` the
+/// sine and cosine of `phi`.
+fn goals(x: f64, y: f64, phi: f64, (s, c): (f64, f64)) -> [Goal; 4] {
+    [
+        Goal::new(x, y, phi, (s, c)),
+        Goal::new(-x, y, -phi, (-s, c)),
+        Goal::new(x, -y, -phi, (-s, c)),
+        Goal::new(-x, -y, phi, (s, c)),
+    ]
 }
 
 fn all_words(x: f64, y: f64, phi: f64) -> Vec<Word> {
     let mut out = Vec::with_capacity(48);
     let (s, c) = phi.sin_cos();
-    let g = (x, y, phi, s, c);
+    let g = &goals(x, y, phi, (s, c));
     // The goal seen backwards (for the families read from their end).
-    let b = (x * c + y * s, x * s - y * c, phi, s, c);
+    let b = &goals(x * c + y * s, x * s - y * c, phi, (s, c));
     // CSC
     symmetric(&mut out, g, lp_sp_lp, (14, 15), |[t, u, v]| {
         [t, u, v, 0.0, 0.0]
