@@ -20,7 +20,7 @@ use super::clearance::pose_clear_in;
 use super::goal::{aligned_in_slot, ManoeuvreFailure, ParkingCommand, ParkingGoal};
 use super::moves::{Path, Segment};
 use super::planner::{ManeuverPlanner, Plan, Root};
-use super::search::{Tree, HANDOVER_NODES, MAX_NODES};
+use super::search::{Tree, FIRST_HANDOVER_NODES, HANDOVER_NODES, MAX_NODES};
 use super::supervisor::Supervisor;
 use super::tracker::{PathTracker, STEER_READY_RAD};
 use crate::vehicle::{drive, wrap_angle, Pose, VehicleSpec};
@@ -51,7 +51,7 @@ pub const MAX_PLANS: u32 = 12;
 pub const EPISODE_NODES: usize = 20000;
 /// Plans tried at the hand-over, one every [`HANDOVER_RETRY_TICKS`] while
 /// the approach goes on, before the episode ends with no plan.
-pub const HANDOVER_TRIES: u32 = 4;
+pub const HANDOVER_TRIES: u32 = 5;
 /// Ticks between two tries at the hand-over.
 pub const HANDOVER_RETRY_TICKS: u32 = 10;
 /// Least clearance from a known body that the car's pose a moment ahead
@@ -219,9 +219,12 @@ impl ParkingController {
             }
             let roots = self.roots.as_ref().map_or(&[][..], |(_, r)| r.as_slice());
             // Before the hand-over, short searches that go on growing one
-            // tree while the bodies known stay the same.
+            // tree while the bodies known stay the same, the first the
+            // shortest.
             let nodes = if self.handed_over {
                 MAX_NODES
+            } else if self.plans == 1 {
+                FIRST_HANDOVER_NODES
             } else {
                 HANDOVER_NODES
             };

@@ -43,6 +43,12 @@ pub const MAX_NODES: usize = 10000;
 /// Most nodes expanded by a search at the hand-over, while the approach
 /// could still go on and try again.
 pub const HANDOVER_NODES: usize = 2500;
+/// Most nodes expanded by the first search at the hand-over: the car is
+/// often still where a plan is hard to join (beside the slot's start, at
+/// cruise speed), and the next try, a little farther on, goes on growing
+/// the same tree (measured: parked shares within half a point on every
+/// table of docs/parking.md, 7 % fewer instructions on `episode_cost`).
+pub const FIRST_HANDOVER_NODES: usize = 500;
 /// Nodes between two join attempts that are not nearer the car.
 pub const JOIN_EVERY: usize = 25;
 /// How much nearer the car than every join before a node must be for a
