@@ -166,7 +166,12 @@ impl<'a> Clearance<'a> {
     /// [`pose_clear`](Self::pose_clear), the bounding boxes first; `sc` the
     /// sine and cosine of `pose.heading`.
     fn quick_clear(&self, pose: Pose, sc: (f64, f64), margin_m: f64) -> bool {
-        self.quick_clear_among(self.bodies.iter().copied().zip(&self.boxes), pose, sc, margin_m)
+        self.quick_clear_among(
+            self.bodies.iter().copied().zip(&self.boxes),
+            pose,
+            sc,
+            margin_m,
+        )
     }
 
     /// [`quick_clear`](Self::quick_clear) against `bodies` (each with its
@@ -362,8 +367,7 @@ impl<'a> Clearance<'a> {
         for sample in samples {
             match before {
                 Some(b) if sample.s_m >= b.s_m => {
-                    odometer +=
-                        (sample.s_m - b.s_m) * (1.0 + b.curvature.abs() * self.axle_reach);
+                    odometer += (sample.s_m - b.s_m) * (1.0 + b.curvature.abs() * self.axle_reach);
                 }
                 Some(_) => until.fill(f64::NEG_INFINITY),
                 None => {}
