@@ -40,8 +40,8 @@ pub const SLOT_CELL_M: f64 = 0.08;
 pub const SLOT_CELL_RAD: f64 = 2.5 * std::f64::consts::PI / 180.0;
 /// Most nodes expanded by a search of the manoeuvre.
 pub const MAX_NODES: usize = 10000;
-/// Most nodes expanded by a search at the hand-over, while the approach
-/// could still go on and try again.
+/// Most nodes expanded by each search at the hand-over after the first,
+/// while the approach could still go on and try again.
 pub const HANDOVER_NODES: usize = 2500;
 /// Most nodes expanded by the first search at the hand-over: the car is
 /// often still where a plan is hard to join (beside the slot's start, at
