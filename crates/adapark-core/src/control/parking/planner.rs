@@ -374,6 +374,7 @@ impl ManeuverPlanner {
     pub fn lifts(&self, root: &Root, gear: f64, clear: &Clearance, margin_m: f64) -> Vec<Root> {
         let kappa = 1.0 / self.radius_m;
         let out = self.lane_side * root.pose.heading.cos().signum() * kappa;
+        let mut start_check = StartCheck::default();
         LIFT_TURNS_RAD
             .iter()
             .filter_map(|&t| {
@@ -390,7 +391,8 @@ impl ManeuverPlanner {
                         length_m: d,
                     },
                 ];
-                let end = clear.segments_clear(root.pose, &escape, margin_m)??;
+                let end =
+                    clear.segments_clear_from(root.pose, &escape, margin_m, &mut start_check)??;
                 let tail = reversed(&escape);
                 Some(Root {
                     pose: end,
