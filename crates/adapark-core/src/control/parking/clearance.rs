@@ -106,6 +106,11 @@ impl<'a> Clearance<'a> {
         (gx * gx + gy * gy).sqrt()
     }
 
+    /// The bodies checked, each with its bounding box.
+    fn with_boxes(&self) -> impl Iterator<Item = (&'a Body, &[f64; 4])> {
+        self.bodies.iter().copied().zip(&self.boxes)
+    }
+
     /// Number of bodies checked.
     pub fn len(&self) -> usize {
         self.bodies.len()
@@ -166,12 +171,7 @@ impl<'a> Clearance<'a> {
     /// [`pose_clear`](Self::pose_clear), the bounding boxes first; `sc` the
     /// sine and cosine of `pose.heading`.
     fn quick_clear(&self, pose: Pose, sc: (f64, f64), margin_m: f64) -> bool {
-        self.quick_clear_among(
-            self.bodies.iter().copied().zip(&self.boxes),
-            pose,
-            sc,
-            margin_m,
-        )
+        self.quick_clear_among(self.with_boxes(), pose, sc, margin_m)
     }
 
     /// [`quick_clear`](Self::quick_clear) against `bodies` (each with its
@@ -196,12 +196,15 @@ impl<'a> Clearance<'a> {
 
     /// At the rear-axle pose `pose`, where the footprint has moved at most
     /// `odometer` metres (any point of it) since the check began: checks
-    /// again every body whose entry of `until` (the odometer up to which
-    /// its last clearance vouches for it) is below `wanted`, and returns
-    /// the least entry, or `None` when a body is nearer than `margin_m`.
-    /// `sc` is the sine and cosine of `pose.heading`.
-    fn refresh(
+    /// again every body of `bodies` (each with its bounding box) whose entry
+    /// of `until` (the odometer up to which its last clearance vouches for
+    /// it) is below `wanted`, and returns the least entry, or `None` when a
+    /// body is nearer than `margin_m`. `sc` is the sine and cosine of
+    /// `pose.heading`.
+    #[allow(clippy::too_many_arguments)]
+    fn refresh<'b>(
         &self,
+        bodies: impl Iterator<Item = (&'b Body, &'b [f64; 4])>,
         pose: Pose,
         sc: (f64, f64),
         margin_m: f64,
@@ -212,7 +215,7 @@ impl<'a> Clearance<'a> {
         let (s, c) = sc;
         let center = self.footprint.center(pose.x, pose.y, (s, c));
         let mut least = f64::INFINITY;
-        for ((body, aabb), u) in self.bodies.iter().zip(&self.boxes).zip(until.iter_mut()) {
+        for ((body, aabb), u) in bodies.zip(until.iter_mut()) {
             if *u < wanted {
                 let d =
                     self.body_clearance((body, aabb), center, pose.heading, [c, s], margin_m)?;
@@ -283,8 +286,16 @@ impl<'a> Clearance<'a> {
         let start_sc = start.heading.sin_cos();
         let first = start_check.0.get_or_insert_with(|| {
             let mut until = vec![f64::NEG_INFINITY; self.bodies.len()];
-            self.refresh(start, start_sc, margin_m, 0.0, 0.0, &mut until)
-                .map(|horizon| (until, horizon))
+            self.refresh(
+                self.with_boxes(),
+                start,
+                start_sc,
+                margin_m,
+                0.0,
+                0.0,
+                &mut until,
+            )
+            .map(|horizon| (until, horizon))
         });
         let (until0, horizon0) = first.as_ref()?;
         let mut until = until0.clone();
@@ -312,8 +323,15 @@ impl<'a> Clearance<'a> {
                 let d = (j as f64 * SAMPLE_STEP_M).min(len);
                 let (p, psc) = drive_with(from, from_sc, seg.gear * d, seg.curvature);
                 let at = odometer + d * rate;
-                horizon =
-                    self.refresh(p, psc, margin_m, at, at + SAMPLE_STEP_M * rate, &mut until)?;
+                horizon = self.refresh(
+                    self.with_boxes(),
+                    p,
+                    psc,
+                    margin_m,
+                    at,
+                    at + SAMPLE_STEP_M * rate,
+                    &mut until,
+                )?;
                 k = j;
                 if j == steps {
                     end = Some((p, psc));
@@ -373,22 +391,18 @@ impl<'a> Clearance<'a> {
                 None => {}
             }
             before = Some(sample);
-            let (s, c) = sample.sin_cos;
-            let pose = sample.pose;
-            let center = self.footprint.center(pose.x, pose.y, (s, c));
-            for (&(body, aabb), u) in near.iter().zip(until.iter_mut()) {
-                if *u >= odometer {
-                    continue;
-                }
-                let gap = self.box_gap(center, [c, s], aabb);
-                if gap >= margin_m {
-                    *u = odometer + gap - margin_m - SKIP_SLACK_M;
-                    continue;
-                }
-                match self.body_clearance((body, aabb), center, pose.heading, [c, s], margin_m) {
-                    Some(d) => *u = odometer + d - margin_m - SKIP_SLACK_M,
-                    None => return false,
-                }
+            let (pose, sc) = (sample.pose, sample.sin_cos);
+            let checked = self.refresh(
+                near.iter().copied(),
+                pose,
+                sc,
+                margin_m,
+                odometer,
+                odometer,
+                &mut until,
+            );
+            if checked.is_none() {
+                return false;
             }
         }
         true
