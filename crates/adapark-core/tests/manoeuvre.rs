@@ -296,6 +296,40 @@ fn the_supervisor_stops_for_a_body_the_plan_did_not_know() {
     }
 }
 
+/// Generated scenes (the generator's defaults) where a box shuttles across
+/// the van's manoeuvre forward, found with `examples/parking obstacles`:
+/// before the supervisor predicted moving bodies it stood in the box's way
+/// and was hit (seeds 150 and 169). Now it waits for the box, plans again
+/// around where the box travels once it has seen both ends of its travel,
+/// and is never hit.
+#[test]
+fn the_supervisor_waits_for_a_moving_body_and_plans_around_where_it_travels() {
+    let v = adapark_core::vehicle::preset("van").unwrap();
+    for (seed, parks) in [(150, true), (169, false)] {
+        let sc = Arc::new(
+            GeneratorConfig::default()
+                .generate_for(seed, v.length_m)
+                .unwrap(),
+        );
+        assert!(sc.obstacles.iter().any(|o| o.motion.is_some()));
+        let mut ep = Episode::new(sc, v.clone(), EpisodeConfig::default(), seed).unwrap();
+        ep.run_to_end().unwrap();
+        let m = &ep.metrics;
+        assert_eq!(m.failure_phase.is_some(), !parks, "seed {seed}: {m:?}");
+        assert_ne!(ep.outcome, Outcome::Collision, "seed {seed}: {m:?}");
+        assert!(m.plans >= 2, "seed {seed}: {m:?}");
+        if parks {
+            assert_eq!(ep.outcome, Outcome::Parked, "seed {seed}: {m:?}");
+        } else {
+            assert_eq!(
+                m.failure_cause.as_deref(),
+                Some("blocked"),
+                "seed {seed}: {m:?}"
+            );
+        }
+    }
+}
+
 #[test]
 fn the_removed_reactive_controller_gets_a_clear_error() {
     let c: PlannerConfig = serde_json::from_str(r#"{"parking": "planned"}"#).unwrap();

@@ -66,6 +66,13 @@ impl Body {
         }
     }
 
+    /// A static, active body of `shape` that belongs to no obstacle of the
+    /// scenario (a stand-in the parking supervisor plans around: where a
+    /// moving body travels).
+    pub fn fixed(shape: ConvexShape) -> Body {
+        Body::new(shape, None, true, false)
+    }
+
     /// Current pose of the parry shape.
     #[inline]
     pub fn pose(&self) -> Pose {

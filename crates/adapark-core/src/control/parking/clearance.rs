@@ -93,6 +93,13 @@ impl<'a> Clearance<'a> {
         }
     }
 
+    /// These bodies and `extra` too.
+    pub fn and(mut self, extra: &'a [Body]) -> Self {
+        self.bodies.extend(extra.iter());
+        self.boxes.extend(extra.iter().map(body_box));
+        self
+    }
+
     /// A lower bound of the distance between the footprint centred at
     /// `center` with axis `axis` and the body of bounding box `b`: the gap
     /// between their bounding boxes, metres.
@@ -126,6 +133,12 @@ impl<'a> Clearance<'a> {
     /// only where the separating-axis bound does not already decide).
     pub fn pose_clear(&self, pose: Pose, margin_m: f64) -> bool {
         self.quick_clear(pose, pose.heading.sin_cos(), margin_m)
+    }
+
+    /// [`pose_clear`](Self::pose_clear) given the sine and cosine of the
+    /// pose's heading, `sin_cos`.
+    pub fn pose_clear_with(&self, pose: Pose, sin_cos: (f64, f64), margin_m: f64) -> bool {
+        self.quick_clear(pose, sin_cos, margin_m)
     }
 
     /// Distance from the footprint of the car whose rear axle is at `pose`

@@ -21,7 +21,7 @@ use super::goal::{aligned_in_slot, ManoeuvreFailure, ParkingCommand, ParkingGoal
 use super::moves::{Path, Segment};
 use super::planner::{ManeuverPlanner, Plan, Root};
 use super::search::{Tree, FIRST_HANDOVER_NODES, HANDOVER_NODES, MAX_NODES};
-use super::supervisor::Supervisor;
+use super::supervisor::{Supervisor, REPLAN_WAIT_TICKS};
 use super::tracker::{PathTracker, STEER_READY_RAD};
 use crate::vehicle::{drive, wrap_angle, Pose, VehicleSpec};
 use crate::world::{ParkingSlot, Scenario, World};
@@ -49,6 +49,8 @@ pub const MAX_CORRECTIONS: u32 = 4;
 pub const MAX_PLANS: u32 = 12;
 /// Search nodes all the plans of one episode may expand together.
 pub const EPISODE_NODES: usize = 20000;
+/// Search budget of a plan around where moving bodies travel, nodes.
+pub const TRAVEL_NODES: usize = 1000;
 /// Plans tried at the hand-over, one every [`HANDOVER_RETRY_TICKS`] while
 /// the approach goes on, before the episode ends with no plan.
 pub const HANDOVER_TRIES: u32 = 5;
@@ -115,7 +117,7 @@ pub struct ParkingController {
     /// Ticks to the next try at the hand-over.
     wait: u32,
     /// The roots of the planner among the bodies known then.
-    roots: Option<(Vec<bool>, Vec<Root>)>,
+    roots: Option<(Knowledge, Vec<Root>)>,
     /// The search tree grown from those roots (see [`Tree`]).
     tree: Tree,
     /// A plan has been found since the hand-over.
@@ -128,6 +130,10 @@ pub struct ParkingController {
     /// car's next tick exactly (the episode sets it from its `dt_s`).
     pub tick_s: f64,
 }
+
+/// What the plan knows: per body of the world whether it is known, and
+/// how many travels of moving bodies (see [`Supervisor::travels`]).
+type Knowledge = (Vec<bool>, usize);
 
 /// Segments grouped into moves (runs of one gear), leaving out those
 /// shorter than a millimetre as [`Path::from_segments`] does.
@@ -185,6 +191,12 @@ impl ParkingController {
         )
     }
 
+    /// What the plan knows: the bodies, and how many travels of moving
+    /// ones.
+    fn knowledge(&self) -> Knowledge {
+        (self.supervisor.known.clone(), self.supervisor.travels.len())
+    }
+
     fn follow(&mut self, start: Pose, segments: &[Segment]) {
         self.moves = by_move(segments);
         self.tracker = Some(PathTracker::new(Path::from_segments(start, segments)));
@@ -193,6 +205,11 @@ impl ParkingController {
     /// Plans from `pose` among the bodies the plan knows; a failure ends
     /// the manoeuvre.
     fn plan(&mut self, pose: Pose, world: &World) {
+        self.plan_within(pose, world, usize::MAX);
+    }
+
+    /// [`plan`](Self::plan) with a search of at most `max_nodes` nodes.
+    fn plan_within(&mut self, pose: Pose, world: &World, max_nodes: usize) {
         // From where the last plan was made, among the same bodies, the
         // planner gives that plan again: the car would go round in a loop.
         if self.handed_over
@@ -200,7 +217,7 @@ impl ParkingController {
             && self
                 .roots
                 .as_ref()
-                .is_some_and(|(k, _)| *k == self.supervisor.known)
+                .is_some_and(|(k, _)| *k == self.knowledge())
         {
             self.tracker = None;
             self.failure = Some(ManoeuvreFailure::Stalled);
@@ -210,11 +227,11 @@ impl ParkingController {
         let plan = if self.plans > MAX_PLANS {
             None
         } else {
+            let knowledge = self.knowledge();
             let clear = self.supervisor.clearance(world, &self.vehicle);
-            let known = &self.supervisor.known;
-            if self.roots.as_ref().is_none_or(|(k, _)| k != known) {
+            if self.roots.as_ref().is_none_or(|(k, _)| *k != knowledge) {
                 let margin = self.planner.margin_m();
-                self.roots = Some((known.clone(), self.planner.all_roots(&clear, margin)));
+                self.roots = Some((knowledge, self.planner.all_roots(&clear, margin)));
                 self.tree = Tree::default();
             }
             let roots = self.roots.as_ref().map_or(&[][..], |(_, r)| r.as_slice());
@@ -233,7 +250,7 @@ impl ParkingController {
                 &clear,
                 roots,
                 &mut self.tree,
-                nodes.min(self.nodes_left),
+                nodes.min(max_nodes).min(self.nodes_left),
             );
             self.nodes_left = self.nodes_left.saturating_sub(used);
             plan
@@ -249,6 +266,24 @@ impl ParkingController {
                 self.tracker = None;
                 self.failure = Some(ManoeuvreFailure::NoPlan);
             }
+        }
+    }
+
+    /// A plan from `pose` that keeps clear of where the moving bodies
+    /// travel (a search of at most [`TRAVEL_NODES`]); the plan driven so
+    /// far stays when there is none.
+    fn plan_around_travels(&mut self, pose: Pose, world: &World) {
+        let before = self.supervisor.travels.len();
+        if !self.supervisor.avoid_travels(world) {
+            return;
+        }
+        let (tracker, moves) = (self.tracker.clone(), self.moves.clone());
+        self.plan_within(pose, world, TRAVEL_NODES);
+        if self.failure.is_some() {
+            self.supervisor.travels.truncate(before);
+            self.failure = None;
+            self.tracker = tracker;
+            self.moves = moves;
         }
     }
 
@@ -387,6 +422,7 @@ impl ParkingController {
                 self.plan(pose, world);
             }
         }
+        self.supervisor.track(world, seen, self.tick_s);
         if self.failure.is_some() {
             return self.stop(steer_rad, 0.0);
         }
@@ -395,15 +431,19 @@ impl ParkingController {
         let Some(tracker) = self.tracker.as_mut() else {
             return self.stop(steer_rad, 0.0);
         };
-        if self.supervisor.moving_in_the_way(world, seen, &v, tracker) {
+        if self
+            .supervisor
+            .moving_in_the_way(world, &v, pose, tracker, cruise)
+        {
             self.supervisor.waited += 1;
             if self.supervisor.waited > super::supervisor::MAX_WAIT_TICKS {
                 self.failure = Some(ManoeuvreFailure::Blocked);
+            } else if self.supervisor.waited % REPLAN_WAIT_TICKS == 0 {
+                self.plan_around_travels(pose, world);
             }
             self.stopped = true;
             return self.stop(steer_rad, 0.0);
         }
-        self.supervisor.waited = 0;
         if let Some(cmd) = tracker.command(pose, cruise, steer_rad, &v, self.lookahead_m) {
             if cmd.remaining_m <= STOP_DISTANCE_M {
                 tracker.next_move();

@@ -79,6 +79,14 @@ impl PathTracker {
         self.sample_index = 0;
     }
 
+    /// Samples of the current move from the car's present one on (empty
+    /// once the path is finished).
+    pub fn current_samples(&self) -> &[PathSample] {
+        self.current().map_or(&[], |m| {
+            &m.samples[self.sample_index.min(m.samples.len())..]
+        })
+    }
+
     /// Samples of the moves not yet finished, from the current one on.
     pub fn remaining_samples(&self) -> impl Iterator<Item = &PathSample> + Clone {
         let skip = self.sample_index;
