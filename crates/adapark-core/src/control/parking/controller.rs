@@ -22,15 +22,11 @@ use super::moves::{Path, Segment};
 use super::planner::{ManeuverPlanner, Plan, Root};
 use super::search::{Tree, FIRST_HANDOVER_NODES, HANDOVER_NODES, MAX_NODES};
 use super::supervisor::{Supervisor, REPLAN_WAIT_TICKS};
+pub use super::tracker::{move_speed, CREEP_SPEED_M_S, STOP_GAIN};
 use super::tracker::{PathTracker, STEER_READY_RAD};
 use crate::vehicle::{drive, wrap_angle, Pose, VehicleSpec};
 use crate::world::{ParkingSlot, Scenario, World};
 
-/// Slowest speed of a move before its stop, metres per second.
-pub const CREEP_SPEED_M_S: f64 = 0.25;
-/// Deceleration gain towards a stop: speed = gain × remaining distance,
-/// per second.
-pub const STOP_GAIN: f64 = 1.5;
 /// Distance to a move's end below which the car stops, metres.
 pub const STOP_DISTANCE_M: f64 = 0.03;
 /// Pursuit distance of the bearing given to the avoidance controller, as a
@@ -468,9 +464,7 @@ impl ParkingController {
                 self.stopped = false;
             }
             let speed = if ready || tracker.started() {
-                (STOP_GAIN * cmd.remaining_m)
-                    .min(cmd.speed_limit_m_s)
-                    .clamp(CREEP_SPEED_M_S, cruise)
+                move_speed(cmd.remaining_m, cruise).min(cmd.speed_limit_m_s.max(CREEP_SPEED_M_S))
             } else {
                 0.0
             };

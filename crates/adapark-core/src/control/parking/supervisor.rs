@@ -21,8 +21,7 @@
 //!   most [`MAX_WAIT_TICKS`].
 
 use super::clearance::{body_box, Clearance};
-use super::controller::{CREEP_SPEED_M_S, STOP_GAIN};
-use super::tracker::PathTracker;
+use super::tracker::{move_speed, PathTracker};
 use crate::vehicle::{Pose, VehicleSpec};
 use crate::world::{Body, ConvexShape, Footprint, ParkingSlot, ShapeSpec, World};
 
@@ -285,8 +284,7 @@ impl Supervisor {
             } else {
                 (samples[k].pose, samples[k].sin_cos)
             });
-            let speed =
-                (STOP_GAIN * (total - s)).clamp(CREEP_SPEED_M_S, cruise_m_s.max(CREEP_SPEED_M_S));
+            let speed = move_speed(total - s, cruise_m_s);
             s = (s + speed * PREDICTION_STEP_S).min(total);
         }
         // The tracked bodies that can come near the car over the horizon:

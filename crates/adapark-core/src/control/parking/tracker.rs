@@ -3,6 +3,19 @@
 use super::moves::{Move, Path, PathSample, SAMPLE_STEP_M};
 use crate::vehicle::{wrap_angle, Pose, VehicleSpec};
 
+/// Slowest speed of a move before its stop, metres per second.
+pub const CREEP_SPEED_M_S: f64 = 0.25;
+/// Deceleration gain towards a stop: speed = gain × remaining distance,
+/// per second.
+pub const STOP_GAIN: f64 = 1.5;
+
+/// The speed a move is driven at with `remaining_m` metres of it left and
+/// the car's cruise speed `cruise_m_s`, metres per second: slowing to its
+/// stop, never below [`CREEP_SPEED_M_S`].
+pub fn move_speed(remaining_m: f64, cruise_m_s: f64) -> f64 {
+    (STOP_GAIN * remaining_m).clamp(CREEP_SPEED_M_S, cruise_m_s.max(CREEP_SPEED_M_S))
+}
+
 /// Gain on the lateral error of the tracking law, 1/metres².
 pub const TRACK_LATERAL_GAIN: f64 = 1.2;
 /// Gain on the heading error of the tracking law, 1/metres.
