@@ -12,13 +12,16 @@
 //!   shorter than the plan's world predicts there) makes it known; when the
 //!   rest of the plan no longer clears it the car stops and replans;
 //! - a moving body the sensors have returned from is tracked (its place
-//!   read every tick, its velocity from the last two), and its course is
-//!   predicted at that velocity over the next [`PREDICTION_S`]: the car
-//!   stops when driving on would bring its footprint within
-//!   [`MOVING_MARGIN_M`] of the body sooner than standing still would
-//!   (a body crossing the move ahead), and drives on when standing would
-//!   be met first (a body coming at the car where it stands); it waits at
-//!   most [`MAX_WAIT_TICKS`].
+//!   read every tick, its velocity from the last two, the ends of its
+//!   travel where it turned back), and its course is predicted over the
+//!   next [`PREDICTION_S`]: when the body, on its course, would meet the
+//!   car where it stands ([`CONTACT_MARGIN_M`]) the car drives on if that
+//!   meets it later or never; otherwise it stands while driving on would
+//!   come within [`MOVING_MARGIN_M`] of the body, going on or turned back;
+//! - after every [`REPLAN_WAIT_TICKS`] of waiting the car plans around
+//!   where the bodies travel (once known at both ends), keeping its plan
+//!   if there is none; [`MAX_WAIT_TICKS`] of waiting in all end the
+//!   manoeuvre (`blocked`).
 
 use super::clearance::{body_box, Clearance};
 use super::tracker::{move_speed, PathTracker};
