@@ -132,7 +132,7 @@ impl<'a> Clearance<'a> {
     /// at least `margin_m` metres from every body (parry's distance, asked
     /// only where the separating-axis bound does not already decide).
     pub fn pose_clear(&self, pose: Pose, margin_m: f64) -> bool {
-        self.quick_clear(pose, pose.heading.sin_cos(), margin_m)
+        self.pose_clear_with(pose, pose.heading.sin_cos(), margin_m)
     }
 
     /// [`pose_clear`](Self::pose_clear) given the sine and cosine of the

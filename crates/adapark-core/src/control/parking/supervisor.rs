@@ -226,10 +226,12 @@ impl Supervisor {
     }
 
     /// True when the car whose rear axle is at `pose`, following `tracker`
-    /// at most at `cruise_m_s` (metres per second), should stand: driving
-    /// on along the current move would come within [`MOVING_MARGIN_M`] of a
-    /// tracked moving body (its course predicted at its velocity over
-    /// [`PREDICTION_S`]) sooner than standing at `pose` would.
+    /// at most at `cruise_m_s` (metres per second), should stand, the
+    /// tracked moving bodies' courses predicted over [`PREDICTION_S`]: when
+    /// a body on its course would meet the car standing at `pose` (within
+    /// [`CONTACT_MARGIN_M`]), only if driving on along the current move
+    /// meets it no later; otherwise when driving on would come within
+    /// [`MOVING_MARGIN_M`] of a body going on or turned back.
     pub fn moving_in_the_way(
         &self,
         world: &World,
