@@ -143,6 +143,15 @@ pub struct Episode {
     gear: f64,
     /// Per body of the world: some reading has returned from it or its obstacle.
     seen: Vec<bool>,
+    /// The pose (bits of x, y, heading) and [`World::changes`] of the last
+    /// readings when the sensors are noise-free: the same pose among the
+    /// same bodies reads the same.
+    sensed_at: Option<([u64; 3], u64)>,
+}
+
+/// The bits of a pose, to tell an unchanged pose exactly.
+fn pose_bits(p: Pose) -> [u64; 3] {
+    [p.x.to_bits(), p.y.to_bits(), p.heading.to_bits()]
 }
 
 impl Episode {
@@ -210,6 +219,7 @@ impl Episode {
             reading_order: ReadingOrder::default(),
             gear: 0.0,
             seen: Vec::new(),
+            sensed_at: None,
             config,
         };
         ep.seen = vec![false; ep.world.bodies.len()];
@@ -353,7 +363,11 @@ impl Episode {
                 }
             }
         }
-        PointBounds { center: c, bounds }
+        let sensed = PointBounds { center: c, bounds };
+        let cfg = &self.sensors.config;
+        self.sensed_at = (cfg.noise_std_m == 0.0 && cfg.dropout_probability == 0.0)
+            .then(|| (pose_bits(self.pose), self.world.changes()));
+        sensed
     }
 
     /// Moves the rear axle along the arc of signed `curvature`
@@ -544,12 +558,17 @@ impl Episode {
         if self.mode == Mode::Avoiding {
             self.metrics.avoiding_ticks += 1;
         }
-        let sensed = self.sense();
-        self.metrics.min_clearance_m = if collided.is_some() {
-            self.metrics.min_clearance_m.min(0.0)
-        } else {
-            self.clearance_below_from(self.metrics.min_clearance_m, Some(&sensed))
-        };
+        // A car standing among bodies that stayed where they were reads
+        // what it read, at the clearance it had.
+        let unchanged = self.sensed_at == Some((pose_bits(self.pose), self.world.changes()));
+        if collided.is_some() {
+            self.sense();
+            self.metrics.min_clearance_m = self.metrics.min_clearance_m.min(0.0);
+        } else if !unchanged {
+            let sensed = self.sense();
+            self.metrics.min_clearance_m =
+                self.clearance_below_from(self.metrics.min_clearance_m, Some(&sensed));
+        }
 
         let w = &self.config.reward;
         let after = self.goal_distance();
@@ -621,6 +640,27 @@ mod tests {
     fn episode() -> Episode {
         let s = Arc::new(crate::world::embedded("paper-static").unwrap());
         Episode::new(s, preset("i20").unwrap(), EpisodeConfig::default(), 0).unwrap()
+    }
+
+    #[test]
+    fn a_standing_car_reads_what_sensing_again_would() {
+        for (name, moving) in [("paper-static", false), ("valet-oncoming", true)] {
+            let s = Arc::new(crate::world::embedded(name).unwrap());
+            let config = EpisodeConfig::default();
+            let mut ep = Episode::new(s, preset("i20").unwrap(), config, 0).unwrap();
+            let changes = ep.world.changes();
+            for k in 0..40 {
+                let steer = if k < 20 { 0.5 } else { -0.5 };
+                ep.tick(Control::Direct { steer, speed: 0.0 }).unwrap();
+                let mut fresh = ep.clone();
+                fresh.sensed_at = None;
+                fresh.sense();
+                assert_eq!(fresh.readings, ep.readings, "{name} tick {k}");
+                assert_eq!(fresh.groups, ep.groups, "{name} tick {k}");
+                assert_eq!(fresh.seen, ep.seen, "{name} tick {k}");
+            }
+            assert_eq!(ep.world.changes() > changes, moving, "{name}");
+        }
     }
 
     #[test]

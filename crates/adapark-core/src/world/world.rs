@@ -93,6 +93,8 @@ pub struct World {
     pub bodies: Vec<Body>,
     /// Largest distance any obstacle moved in the last update, metres.
     pub last_max_displacement_m: f64,
+    /// Updates so far in which a body appeared or moved.
+    changes: u64,
     first_obstacle: usize,
     /// Per scenario obstacle, its bodies: `bodies[start..end]`.
     obstacle_bodies: Vec<[u32; 2]>,
@@ -194,6 +196,7 @@ impl World {
             scenario,
             bodies,
             last_max_displacement_m: 0.0,
+            changes: 0,
             first_obstacle,
             obstacle_bodies,
         }
@@ -205,6 +208,7 @@ impl World {
     /// of the obstacle's anchor), so they move as one.
     pub fn update(&mut self, time_s: f64, car_x_m: f64) {
         self.last_max_displacement_m = 0.0;
+        let mut changed = false;
         let obstacles = &self.scenario.obstacles;
         for body in &mut self.bodies[self.first_obstacle..] {
             let Some(i) = body.obstacle else { continue };
@@ -217,6 +221,7 @@ impl World {
                 };
                 if body.active {
                     body.appeared_at(time_s);
+                    changed = true;
                 }
             }
             if !(body.active && body.moving) {
@@ -239,8 +244,16 @@ impl World {
                 body.offset = [target[0] - anchor[0], target[1] - anchor[1]];
                 let moved = (delta[0] * delta[0] + delta[1] * delta[1]).sqrt();
                 self.last_max_displacement_m = self.last_max_displacement_m.max(moved);
+                changed |= delta != [0.0, 0.0];
             }
         }
+        self.changes += u64::from(changed);
+    }
+
+    /// How many updates so far a body appeared or moved in: while it stays
+    /// the same, so do the bodies.
+    pub fn changes(&self) -> u64 {
+        self.changes
     }
 
     /// The active bodies.

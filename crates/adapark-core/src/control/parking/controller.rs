@@ -18,7 +18,7 @@
 use super::approach::Approach;
 use super::clearance::pose_clear_in;
 use super::goal::{aligned_in_slot, ManoeuvreFailure, ParkingCommand, ParkingGoal};
-use super::moves::{Path, Segment};
+use super::moves::{one_move, refit, Path, Segment};
 use super::planner::{ManeuverPlanner, Plan, Root};
 use super::search::{Tree, FIRST_HANDOVER_NODES, HANDOVER_NODES, MAX_NODES};
 use super::supervisor::{Supervisor, REPLAN_WAIT_TICKS};
@@ -38,6 +38,9 @@ pub const REANCHOR_MARGIN_SHARE: f64 = 0.5;
 /// Shortest arc left after the heading error at a stop is taken up,
 /// metres.
 pub const MIN_ARC_M: f64 = 0.02;
+/// How near the end of the plan the rest refitted at a stop must come
+/// (the heading error counted at the turning radius), metres.
+pub const REFIT_TOLERANCE_M: f64 = 0.005;
 /// Most plans made again after the whole plan was driven and the car is not
 /// parked.
 pub const MAX_CORRECTIONS: u32 = 4;
@@ -137,7 +140,7 @@ fn by_move(segments: &[Segment]) -> Vec<Vec<Segment>> {
     let mut out: Vec<Vec<Segment>> = Vec::new();
     for s in segments.iter().filter(|s| s.length_m > 1e-3) {
         match out.last_mut() {
-            Some(m) if m[0].gear == s.gear => m.push(*s),
+            Some(m) if m.last().is_some_and(|l| one_move(l, s)) => m.push(*s),
             _ => out.push(vec![*s]),
         }
     }
@@ -285,8 +288,9 @@ impl ParkingController {
 
     /// At a stop with the rear axle at `pose` and moves `next..` left: the
     /// same moves driven from where the car stands, the last arc's length
-    /// changed to take up the heading error, when they clear the known
-    /// bodies and end parked; else a new plan.
+    /// changed to take up the heading error, or else all their lengths
+    /// refitted to end where the plan ends ([`refit`]), when they clear the
+    /// known bodies and end parked; else a new plan.
     fn at_stop(&mut self, pose: Pose, world: &World) {
         let Some(t) = self.tracker.as_ref() else {
             return;
@@ -299,10 +303,14 @@ impl ParkingController {
         else {
             return;
         };
-        let mut rest: Vec<Segment> = self.moves.iter().skip(next).flatten().copied().collect();
-        if rest.is_empty() {
+        let planned: Vec<Segment> = self.moves.iter().skip(next).flatten().copied().collect();
+        let Some(goal) = t.path.end() else {
+            return;
+        };
+        if planned.is_empty() {
             return;
         }
+        let mut rest = planned.clone();
         let error = wrap_angle(end.heading - pose.heading);
         if let Some(arc) = rest.iter_mut().rev().find(|s| s.curvature != 0.0) {
             let longer = error / (arc.gear * arc.curvature);
@@ -315,16 +323,32 @@ impl ParkingController {
         // the tracking error still to come.
         let margin =
             (REANCHOR_MARGIN_SHARE * self.planner.margin_m()).min(clear.distance(pose) - 0.005);
-        let path = Path::from_segments(pose, &rest);
-        if margin > 0.0
-            && clear.path_clear(&path, margin)
-            && path.end().is_some_and(|e| self.aligned(e))
-        {
-            self.moves = by_move(&rest);
-            self.tracker = Some(PathTracker::new(path));
-        } else {
-            self.plan(pose, world);
+        let fits = |segments: &[Segment]| {
+            let path = Path::from_segments(pose, segments);
+            (margin > 0.0
+                && clear.path_clear(&path, margin)
+                && path.end().is_some_and(|e| self.aligned(e)))
+            .then_some(path)
+        };
+        // The rest with the heading error taken up by its last arc, else
+        // with all its lengths refitted to end where the plan ends.
+        let mut found = fits(&rest).map(|path| (rest, path));
+        if found.is_none() {
+            found = refit(
+                pose,
+                &planned,
+                goal,
+                self.planner.radius_m,
+                REFIT_TOLERANCE_M,
+            )
+            .and_then(|r| fits(&r).map(|path| (r, path)));
         }
+        if let Some((segments, path)) = found {
+            self.moves = by_move(&segments);
+            self.tracker = Some(PathTracker::new(path));
+            return;
+        }
+        self.plan(pose, world);
     }
 
     /// The hand-over: the slot as measured becomes known, and the first

@@ -7,7 +7,7 @@ use crate::vehicle::{wrap_angle, Pose, VehicleSpec};
 pub const CREEP_SPEED_M_S: f64 = 0.25;
 /// Deceleration gain towards a stop: speed = gain × remaining distance,
 /// per second.
-pub const STOP_GAIN: f64 = 1.5;
+pub const STOP_GAIN: f64 = 2.5;
 
 /// The speed a move is driven at with `remaining_m` metres of it left and
 /// the car's cruise speed `cruise_m_s`, metres per second: slowing to its
