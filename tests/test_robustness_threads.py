@@ -115,22 +115,27 @@ def test_one_native_batch_from_two_threads_gets_a_clear_error():
         assert clashes > 0
 
 
+# Lanes of the long-step vector envs: a standing car among bodies that do not move is not
+# read again, so a tick costs little and the lanes make the step long (10 ms or more).
+LANES = 16
+
+
 def _long_step_vector_env(sb3=False):
     kwargs = {
         "action_mode": "steer",
         "scenario": "empty",
-        "ticks_per_step": 5_000,
+        "ticks_per_step": 10_000,
         "config": {"max_ticks": 10**7},
         "max_episode_steps": None,
     }
     if sb3:
         from adapark.sb3 import ParkingVecEnv
 
-        env = ParkingVecEnv(2, **kwargs)
+        env = ParkingVecEnv(LANES, **kwargs)
         env.seed(0)
         env.reset()
         return env
-    env = gym.make_vec(PARKING, num_envs=2, **kwargs)
+    env = gym.make_vec(PARKING, num_envs=LANES, **kwargs)
     env.reset(seed=0)
     return env
 
@@ -167,7 +172,7 @@ def _assert_each_clashes_with_a_step(env, still, reference, others):
 
 def test_one_vector_env_from_two_threads_gets_a_clear_error():
     env = _long_step_vector_env()
-    still = np.zeros((2, 2), np.float32)
+    still = np.zeros((LANES, 2), np.float32)
     reference = _long_step_vector_env().step(still)
     others = [
         lambda: env.step(still),
@@ -187,7 +192,7 @@ def test_one_vector_env_from_two_threads_gets_a_clear_error():
 def test_one_sb3_vec_env_from_two_threads_gets_a_clear_error():
     pytest.importorskip("stable_baselines3")
     env = _long_step_vector_env(sb3=True)
-    still = np.zeros((2, 2), np.float32)
+    still = np.zeros((LANES, 2), np.float32)
     reference = _long_step_vector_env(sb3=True).step(still)
     others = [
         lambda: env.step(still),
