@@ -38,8 +38,9 @@ pub const REANCHOR_MARGIN_SHARE: f64 = 0.5;
 /// Shortest arc left after the heading error at a stop is taken up,
 /// metres.
 pub const MIN_ARC_M: f64 = 0.02;
-/// How near the end of the plan the rest refitted at a stop must come
-/// (the heading error counted at the turning radius), metres.
+/// How near the end of the plan a rest refitted at a stop comes before
+/// [`refit`] stops its steps (the heading error counted at the turning
+/// radius), metres.
 pub const REFIT_TOLERANCE_M: f64 = 0.005;
 /// Most plans made again after the whole plan was driven and the car is not
 /// parked.

@@ -2,8 +2,9 @@
 //! sampled densely for tracking and collision checks.
 //!
 //! A [`Path`] is a list of [`Move`]s; within a move the gear is fixed, and
-//! between two moves the car stops and changes gear (a gear change in the
-//! episode's metrics). Each move holds the rear-axle poses every
+//! between two moves the car stops: to change gear (a gear change in the
+//! episode's metrics) or, in the same gear, to turn the wheels from one
+//! lock to the other (see [`one_move`]). Each move holds the rear-axle poses every
 //! [`SAMPLE_STEP_M`] along it with the curvature driven there, so that the
 //! tracker and the collision check read the same poses.
 
@@ -53,7 +54,7 @@ pub struct PathSample {
     pub sin_cos: (f64, f64),
 }
 
-/// A run in one gear, from one standstill to the next.
+/// A run in one gear from one standstill to the next (see [`one_move`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Move {
     /// +1 in forward gear, −1 in reverse.
@@ -246,11 +247,13 @@ fn ends(start: Pose, segments: &[Segment]) -> Vec<Pose> {
 
 /// `segments` (gears and curvatures kept) with their lengths changed as
 /// little as possible, in the least-squares sense, so that driven from
-/// `start` they end at `end` to within `tolerance_m` (the heading counted
-/// as its error times `radius_m`, metres); `None` when no such lengths
-/// exist (none negative). This is how a plan's rest is re-anchored where
-/// the car really stopped: the error of the move just driven is shared
-/// out over the moves still to come.
+/// `start` they end at `end`: across its heading and in heading (counted
+/// as its error times `radius_m`) to within `tolerance_m` (metres), or as
+/// near as their lengths can bring it once the steps settle; an error
+/// along `end`'s heading counts a tenth (the slot has room there). `None`
+/// when a length would turn negative or the steps do not settle. This is
+/// how a plan's rest is re-anchored where the car really stopped: the
+/// error of the move just driven is shared out over the moves to come.
 pub fn refit(
     start: Pose,
     segments: &[Segment],
