@@ -18,7 +18,7 @@
 use super::approach::Approach;
 use super::clearance::pose_clear_in;
 use super::goal::{aligned_in_slot, ManoeuvreFailure, ParkingCommand, ParkingGoal};
-use super::moves::{one_move, refit, Path, Segment};
+use super::moves::{by_move, refit, Path, Segment};
 use super::planner::{ManeuverPlanner, Plan, Root};
 use super::search::{Tree, FIRST_HANDOVER_NODES, HANDOVER_NODES, MAX_NODES};
 use super::supervisor::{Supervisor, REPLAN_WAIT_TICKS};
@@ -134,19 +134,6 @@ pub struct ParkingController {
 /// What the plan knows: per body of the world whether it is known, and
 /// how many travels of moving bodies (see [`Supervisor::travels`]).
 type Knowledge = (Vec<bool>, usize);
-
-/// Segments grouped into moves (runs of one gear), leaving out those
-/// shorter than a millimetre as [`Path::from_segments`] does.
-fn by_move(segments: &[Segment]) -> Vec<Vec<Segment>> {
-    let mut out: Vec<Vec<Segment>> = Vec::new();
-    for s in segments.iter().filter(|s| s.length_m > 1e-3) {
-        match out.last_mut() {
-            Some(m) if m.last().is_some_and(|l| one_move(l, s)) => m.push(*s),
-            _ => out.push(vec![*s]),
-        }
-    }
-    out
-}
 
 impl ParkingController {
     /// The controller for `vehicle` in `scenario`, in reverse when

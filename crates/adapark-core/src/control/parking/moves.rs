@@ -24,6 +24,20 @@ pub fn one_move(segment: &Segment, next: &Segment) -> bool {
             || segment.length_m.min(next.length_m) < INFLECTION_STOP_MIN_M)
 }
 
+/// `segments` grouped into the moves [`Path::from_segments`] makes of them
+/// (split where [`one_move`] is false), leaving out those shorter than a
+/// millimetre as it does.
+pub fn by_move(segments: &[Segment]) -> Vec<Vec<Segment>> {
+    let mut out: Vec<Vec<Segment>> = Vec::new();
+    for s in segments.iter().filter(|s| s.length_m > 1e-3) {
+        match out.last_mut() {
+            Some(m) if m.last().is_some_and(|l| one_move(l, s)) => m.push(*s),
+            _ => out.push(vec![*s]),
+        }
+    }
+    out
+}
+
 /// Shortest arcs on either side of an inflection at which the car stops to
 /// turn the wheels, metres (over a shorter arc the swing costs little).
 pub const INFLECTION_STOP_MIN_M: f64 = 0.1;
