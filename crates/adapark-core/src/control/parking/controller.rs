@@ -27,8 +27,12 @@ use super::tracker::{PathTracker, STEER_READY_RAD};
 use crate::vehicle::{drive, wrap_angle, Pose, VehicleSpec};
 use crate::world::{ParkingSlot, Scenario, World};
 
-/// Distance to a move's end below which the car stops, metres.
-pub const STOP_DISTANCE_M: f64 = 0.03;
+/// Distance to a move's end below which the car stops, metres (the last
+/// tick of a move is driven at the speed that ends it there).
+pub const STOP_DISTANCE_M: f64 = 0.002;
+/// Distance to the end of the last move within which the car stops once
+/// it is parked, metres.
+pub const FINAL_STOP_M: f64 = 0.03;
 /// Pursuit distance of the bearing given to the avoidance controller, as a
 /// multiple of the smallest turning radius.
 pub const LOOKAHEAD_FACTOR: f64 = 0.3;
@@ -453,7 +457,18 @@ impl ParkingController {
             return self.stop(steer_rad, 0.0);
         }
         if let Some(cmd) = tracker.command(pose, cruise, steer_rad, &v, self.lookahead_m) {
-            if cmd.remaining_m <= STOP_DISTANCE_M {
+            let last = tracker.move_index + 1 >= tracker.path.moves.len();
+            if cmd.remaining_m <= STOP_DISTANCE_M
+                || (last
+                    && cmd.remaining_m <= FINAL_STOP_M
+                    && aligned_in_slot(
+                        pose,
+                        self.goal.heading,
+                        &self.slot,
+                        v.center_offset_m(),
+                        [0.5 * v.length_m, 0.5 * v.width_m],
+                    ))
+            {
                 tracker.next_move();
                 self.stopped = true;
                 self.at_stop(pose, world);
@@ -476,7 +491,9 @@ impl ParkingController {
                 self.stopped = false;
             }
             let speed = if ready || tracker.started() {
-                move_speed(cmd.remaining_m, cruise).min(cmd.speed_limit_m_s.max(CREEP_SPEED_M_S))
+                move_speed(cmd.remaining_m, cruise)
+                    .min(cmd.speed_limit_m_s.max(CREEP_SPEED_M_S))
+                    .min(cmd.remaining_m / self.tick_s)
             } else {
                 0.0
             };

@@ -83,9 +83,8 @@ pub const EXIT_TURNS_RAD: [f64; 5] = [
 /// Straights between an exit and the counter-arc that turns the car back
 /// parallel to the lane, metres.
 pub const OUT_STRAIGHTS_M: [f64; 3] = [0.0, 1.0, 2.5];
-/// Shortest move of an escape or a join, metres: a shorter one would end
-/// as it starts (the tracker stops within
-/// [`STOP_DISTANCE_M`](super::controller::STOP_DISTANCE_M)).
+/// Shortest move of an escape or a join, metres: a shorter one costs a
+/// stop and a turn of the wheels for next to no travel.
 pub const MIN_MOVE_M: f64 = 0.05;
 /// Joins checked against the bodies before the search starts.
 pub const DIRECT_CHECKS: usize = 250;
