@@ -1,7 +1,8 @@
 //! The planned manoeuvre: a plan never brings the footprint into a body
 //! (checked by parry on every sample, independently of the planner's own
 //! pruned check), over random slots, cars, start poses and parked cars;
-//! every preset parks between parked cars; the supervisor stops for a body
+//! every preset parks between parked cars, in tight slots in at most three
+//! plans; the supervisor stops for a body
 //! the plan did not know; old configurations naming the removed reactive
 //! controller get a clear error.
 
@@ -247,6 +248,46 @@ fn every_preset_parks_between_parked_cars_in_a_slot_of_1_4_l_both_ways() {
                 );
                 assert!(ep.metrics.gear_changes <= 8, "{}: {:?}", v.name, ep.metrics);
                 assert!(ep.metrics.min_clearance_m > 0.0);
+            }
+        }
+    }
+}
+
+/// In tight slots (L + 1 m to 1.4 L) every preset parks in at most three
+/// plans both ways: each move ends where it was planned to end, so the rest
+/// of the plan is driven from there as planned (stopping 2-3 cm short, the
+/// Range Rover planned again at most stops, up to 8 plans in one episode).
+#[test]
+fn every_preset_parks_in_a_tight_slot_in_at_most_three_plans() {
+    let g = GeneratorConfig {
+        obstacle_count: [0, 0],
+        parked_cars_probability: 1.0,
+        bounded_slot_roomy_factor: 1.4,
+        ..Default::default()
+    };
+    for v in all_presets() {
+        for reverse in [false, true] {
+            for seed in [24, 34, 35, 48] {
+                let sc = Arc::new(g.generate_for(seed, v.length_m).unwrap());
+                assert!(sc.slot.length_m() < 1.4 * v.length_m);
+                let config = EpisodeConfig {
+                    reverse,
+                    ..Default::default()
+                };
+                let mut ep = Episode::new(sc, v.clone(), config, seed).unwrap();
+                ep.run_to_end().unwrap();
+                let m = &ep.metrics;
+                assert_eq!(
+                    ep.outcome,
+                    Outcome::Parked,
+                    "{} {reverse} {seed}: {m:?}",
+                    v.name
+                );
+                assert!(
+                    m.plans <= 3,
+                    "{} reverse={reverse} seed {seed}: {m:?}",
+                    v.name
+                );
             }
         }
     }
