@@ -10,7 +10,7 @@
 //! radius behind the rear axle to a tyre radius ahead of the front one
 //! (never beyond the body) and [`TYRE_INSET_M`] inside each side.
 
-use parry2d_f64::math::{Pose as PPose, Vector};
+use parry2d_f64::math::{Pose as PPose, Rotation, Vector};
 use parry2d_f64::query;
 use parry2d_f64::shape::Cuboid;
 
@@ -22,6 +22,18 @@ use crate::vehicle::VehicleSpec;
 pub const TYRE_RADIUS_M: f64 = 0.3;
 /// How far the outer face of a tyre lies inside the body's side, metres.
 pub const TYRE_INSET_M: f64 = 0.05;
+
+/// The parry pose of a rectangle centred at `center` (metres) whose axis is
+/// `axis`, the cosine and sine of its heading: exactly `PPose::new(..,
+/// heading)` when `axis` is the heading's `sin_cos`, without computing it
+/// again.
+#[inline]
+pub fn parry_pose(center: [f64; 2], axis: [f64; 2]) -> PPose {
+    PPose::from_parts(
+        Vector::new(center[0], center[1]),
+        Rotation::from_cos_sin_unchecked(axis[0], axis[1]),
+    )
+}
 
 /// A rectangle of the car: half length and width, and its centre's
 /// distance ahead of the body centre along the heading.

@@ -11,7 +11,7 @@ mod shape;
 mod world;
 
 pub use error::ScenarioError;
-pub use footprint::{Footprint, TYRE_INSET_M, TYRE_RADIUS_M};
+pub use footprint::{parry_pose, Footprint, TYRE_INSET_M, TYRE_RADIUS_M};
 pub use generator::{GeneratorConfig, REFERENCE_CAR_LENGTH_M};
 pub use scenario::{
     Appearance, Obstacle, ParkingSlot, PathMotion, Scenario, StartPose, Wall, WorldBounds,

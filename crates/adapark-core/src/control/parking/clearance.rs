@@ -1,11 +1,9 @@
 //! Clearance of a planned footprint from the bodies the plan knows: the
 //! check every candidate move passes before the car may drive it.
 
-use parry2d_f64::math::{Pose as PPose, Vector};
-
 use super::moves::{Path, PathSample, Segment, SAMPLE_STEP_M};
 use crate::vehicle::{drive_with, Pose, VehicleSpec};
-use crate::world::{Body, Footprint, World};
+use crate::world::{parry_pose, Body, Footprint, World};
 
 /// The static bodies of the world that a planned footprint must keep clear
 /// of, with the footprint.
@@ -33,7 +31,7 @@ pub fn pose_clear_in(
     let footprint = Footprint::of(vehicle);
     let (s, c) = pose.heading.sin_cos();
     let center = footprint.center(pose.x, pose.y, (s, c));
-    let at = || PPose::new(Vector::new(center[0], center[1]), pose.heading);
+    let at = || parry_pose(center, [c, s]);
     world.bodies.iter().enumerate().all(|(i, body)| {
         !body.active || !keep(i, body) || footprint.keeps(body, center, [c, s], at, margin_m)
     })
@@ -144,10 +142,9 @@ impl<'a> Clearance<'a> {
     /// Distance from the footprint of the car whose rear axle is at `pose`
     /// to the nearest body, metres (infinite with no body).
     pub fn distance(&self, pose: Pose) -> f64 {
-        let center = self
-            .footprint
-            .center(pose.x, pose.y, pose.heading.sin_cos());
-        let fp = PPose::new(Vector::new(center[0], center[1]), pose.heading);
+        let (s, c) = pose.heading.sin_cos();
+        let center = self.footprint.center(pose.x, pose.y, (s, c));
+        let fp = parry_pose(center, [c, s]);
         self.bodies
             .iter()
             .map(|body| self.footprint.distance(&fp, body).unwrap_or(0.0))
@@ -155,7 +152,7 @@ impl<'a> Clearance<'a> {
     }
 
     /// A lower bound of the clearance of the footprint centred at `center`
-    /// with heading `heading` (`axis` its cosine and sine) from `body`,
+    /// and axis `axis` (its heading's cosine and sine) from `body`,
     /// metres, when it keeps `margin_m` (the test of
     /// [`pose_clear`](Self::pose_clear)); `None` when it does not. A body
     /// more than [`FAR_M`] beyond the margin by its bounding box is bounded
@@ -164,7 +161,6 @@ impl<'a> Clearance<'a> {
         &self,
         (body, aabb): (&Body, &[f64; 4]),
         center: [f64; 2],
-        heading: f64,
         axis: [f64; 2],
         margin_m: f64,
     ) -> Option<f64> {
@@ -176,7 +172,7 @@ impl<'a> Clearance<'a> {
         if bound >= margin_m {
             return Some(bound.max(gap));
         }
-        let fp = PPose::new(Vector::new(center[0], center[1]), heading);
+        let fp = parry_pose(center, axis);
         let d = self.footprint.distance(&fp, body).unwrap_or(0.0);
         (d >= margin_m).then_some(d)
     }
@@ -202,7 +198,7 @@ impl<'a> Clearance<'a> {
         bodies.all(|(body, aabb)| {
             self.box_gap(center, [c, s], aabb) >= margin_m
                 || self
-                    .body_clearance((body, aabb), center, pose.heading, [c, s], margin_m)
+                    .body_clearance((body, aabb), center, [c, s], margin_m)
                     .is_some()
         })
     }
@@ -230,8 +226,7 @@ impl<'a> Clearance<'a> {
         let mut least = f64::INFINITY;
         for ((body, aabb), u) in bodies.zip(until.iter_mut()) {
             if *u < wanted {
-                let d =
-                    self.body_clearance((body, aabb), center, pose.heading, [c, s], margin_m)?;
+                let d = self.body_clearance((body, aabb), center, [c, s], margin_m)?;
                 *u = odometer + d - margin_m - SKIP_SLACK_M;
             }
             least = least.min(*u);

@@ -2,7 +2,9 @@
 //! clearance of an episode's car (the bounds that let most bodies go
 //! untested by parry, and parry's exact distance for the rest).
 
-use parry2d_f64::math::{Pose as PPose, Rotation, Vector};
+use parry2d_f64::math::Pose as PPose;
+
+use crate::world::parry_pose;
 
 use super::{Episode, PointBounds, BOUNDED_BODIES, BOUND_MARGIN_M};
 
@@ -13,13 +15,7 @@ impl Episode {
     pub(super) fn footprint_frame(&self) -> (PPose, [f64; 2], [f64; 2]) {
         let (s, co) = self.heading_sin_cos();
         let c = self.center_with(s, co);
-        // Exactly `PPose::new(.., heading)`, whose rotation is the heading's
-        // `sin_cos`.
-        let pose = PPose::from_parts(
-            Vector::new(c[0], c[1]),
-            Rotation::from_cos_sin_unchecked(co, s),
-        );
-        (pose, c, [co, s])
+        (parry_pose(c, [co, s]), c, [co, s])
     }
 
     /// A lower bound of the distance from the footprint (centre `c`, unit
