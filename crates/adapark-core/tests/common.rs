@@ -31,8 +31,9 @@ pub fn run_with(scenario: &str, vehicle: &str, config: EpisodeConfig, seed: u64)
 /// The rectangle of the car with its rear axle at `pose` that meets a body,
 /// as parry's pose and shape: the body's, or against a low body (the kerb,
 /// `Body::low`) the wheels' — a tyre radius beyond each axle and the tyre
-/// inset inside each side. Built here from the spec, apart from the
-/// crate's `Footprint`, so that tests check it independently.
+/// inset inside each side, within the body. Built here from the spec,
+/// apart from the crate's `Footprint`, so that tests check it
+/// independently.
 pub fn car_rect(
     v: &adapark_core::vehicle::VehicleSpec,
     pose: adapark_core::vehicle::Pose,
@@ -43,11 +44,18 @@ pub fn car_rect(
     use parry2d_f64::shape::Cuboid;
     let (s, c) = pose.heading.sin_cos();
     let (along, half) = if low {
+        // From a tyre radius behind the rear axle to one ahead of the front
+        // axle, 5 cm inside each side, but never beyond the body (a car
+        // shorter than its wheelbase and two tyre radii).
+        let rear = (-TYRE_RADIUS_M).max(-v.rear_overhang_m);
+        let front = (v.wheelbase_m + TYRE_RADIUS_M)
+            .min(v.length_m - v.rear_overhang_m)
+            .max(rear);
         (
-            0.5 * v.wheelbase_m,
+            0.5 * (front + rear),
             [
-                0.5 * v.wheelbase_m + TYRE_RADIUS_M,
-                0.5 * v.width_m - TYRE_INSET_M,
+                0.5 * (front - rear),
+                (0.5 * v.width_m - TYRE_INSET_M).max(0.25 * v.width_m),
             ],
         )
     } else {

@@ -24,7 +24,7 @@ use adapark_core::control::k_bounds;
 use adapark_core::sim::{
     Control, Episode, EpisodeConfig, Outcome, SimError, MAX_SUBSTEP_M, OBS_SIZE,
 };
-use adapark_core::vehicle::{advance, VehicleSpec};
+use adapark_core::vehicle::{advance, Pose, VehicleSpec};
 use adapark_core::world::{GeneratorConfig, World};
 use parry2d_f64::query;
 use proptest::prelude::*;
@@ -263,13 +263,21 @@ fn touching(ep: &Episode) -> bool {
     })
 }
 
-/// The motion of the tick from `before` to `after` sampled every 5 mm (and
-/// the obstacles with it): the car must never be more than one sub-step
-/// deep in a body that was present when the tick began.
+/// The motion of the tick from `before` to `after` sampled every 5 mm of
+/// the car's travel and of the fastest obstacle's (the obstacles moving
+/// with it): the car must never be more than one sub-step deep in a body
+/// that was present when the tick began.
 fn check_sweep(before: &Episode, after: &Episode) -> Result<(), TestCaseError> {
     let dt = before.config.dt_s;
     let present: Vec<bool> = before.world.bodies.iter().map(|b| b.active).collect();
-    let distance = after.speed_m_s.abs() * dt;
+    let obstacle_speed = before
+        .world
+        .scenario
+        .obstacles
+        .iter()
+        .filter_map(|o| o.motion.as_ref().map(|m| m.speed_m_s))
+        .fold(0.0, f64::max);
+    let distance = (after.speed_m_s.abs() + obstacle_speed) * dt;
     let samples = ((distance / 0.005).ceil() as usize).clamp(4, 4000);
     let mut world = before.world.clone();
     for j in 1..=samples {
@@ -354,6 +362,39 @@ proptest! {
     #[test]
     fn episodes_stay_finite_bounded_and_never_tunnel(c in case()) {
         run(&c)?;
+    }
+}
+
+/// The wheels' rectangle the property checks against the kerb is the
+/// crate's, also for a car shorter than its wheelbase and two tyre radii
+/// (found by the property above: a 1.0 m × 0.6 m car whose unclipped wheels
+/// reached past its body "touched" the kerb the episode rightly missed).
+#[test]
+fn the_checked_wheels_are_the_footprints_for_any_car() {
+    use adapark_core::world::Footprint;
+    for (length_m, width_m) in [(1.0, 0.6), (2.0, 1.0), (4.0, 1.8), (6.2, 2.3)] {
+        let v = VehicleSpec::from_length_width(length_m, width_m).unwrap();
+        let pose = Pose {
+            x: 3.0,
+            y: 2.0,
+            heading: 0.4,
+        };
+        let (at, cuboid) = common::car_rect(&v, pose, true);
+        let fp = Footprint::of(&v);
+        let ([hl, hw], shift) = fp.wheels();
+        assert!(
+            (cuboid.half_extents.x - hl).abs() < 1e-12,
+            "{length_m} x {width_m}"
+        );
+        assert!(
+            (cuboid.half_extents.y - hw).abs() < 1e-12,
+            "{length_m} x {width_m}"
+        );
+        let center = fp.center(pose.x, pose.y, pose.heading.sin_cos());
+        let (s, c) = pose.heading.sin_cos();
+        let wheels = [center[0] + shift * c, center[1] + shift * s];
+        assert!((at.translation.x - wheels[0]).abs() < 1e-12);
+        assert!((at.translation.y - wheels[1]).abs() < 1e-12);
     }
 }
 
