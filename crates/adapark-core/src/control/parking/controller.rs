@@ -498,25 +498,35 @@ impl ParkingController {
                 0.0
             };
             // Tracking error must not carry the car into a body: where the
-            // car will be at the end of this tick (the wheels turning
-            // towards the command at their rate limit, then held, as the
-            // episode moves the car).
+            // car will be halfway through and at the end of this tick (the
+            // wheels turning towards the command at their rate limit, then
+            // held, as the episode moves the car).
             if speed > 0.0 {
                 let turn = v.max_steer_rate_rad_s * self.tick_s;
                 let steer = steer_rad + (cmd.steer_rad - steer_rad).clamp(-turn, turn);
-                let next = drive(
-                    pose,
-                    cmd.gear * speed * self.tick_s,
-                    steer.tan() / v.wheelbase_m,
-                );
+                let (step, curvature) =
+                    (cmd.gear * speed * self.tick_s, steer.tan() / v.wheelbase_m);
                 let known = &self.supervisor.known;
-                let safe = pose_clear_in(
-                    world,
-                    &v,
-                    |i, b| !b.moving && known.get(i).copied().unwrap_or(false),
-                    next,
-                    GUARD_MARGIN_M,
-                );
+                let clear = |at: Pose, margin: f64| {
+                    pose_clear_in(
+                        world,
+                        &v,
+                        |i, b| !b.moving && known.get(i).copied().unwrap_or(false),
+                        at,
+                        margin,
+                    )
+                };
+                // Halfway through the tick no point of the footprint is
+                // farther than half its travel from where it ends: an end
+                // clear by that much more needs no second check.
+                let corner = (v.length_m - v.rear_overhang_m)
+                    .max(v.rear_overhang_m)
+                    .hypot(0.5 * v.width_m);
+                let half_travel = 0.5 * step.abs() * (1.0 + curvature.abs() * corner);
+                let end = drive(pose, step, curvature);
+                let safe = clear(end, GUARD_MARGIN_M + half_travel)
+                    || (clear(end, GUARD_MARGIN_M)
+                        && clear(drive(pose, 0.5 * step, curvature), GUARD_MARGIN_M));
                 if !safe {
                     self.plan(pose, world);
                     return self.stop(steer_rad, cmd.bearing_rad);
