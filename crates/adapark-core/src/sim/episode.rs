@@ -189,10 +189,7 @@ impl Episode {
             .iter()
             .filter_map(|o| o.motion.as_ref().map(|m| m.speed_m_s))
             .fold(0.0, f64::max);
-        let far_x = vehicle.length_m - vehicle.rear_overhang_m;
-        let corner_radius = far_x
-            .max(vehicle.rear_overhang_m)
-            .hypot(0.5 * vehicle.width_m);
+        let corner_radius = vehicle.corner_radius_m();
         let mut world = World::new(Arc::clone(&scenario));
         world.update(0.0, scenario.start.x_m);
         let mut ep = Episode {

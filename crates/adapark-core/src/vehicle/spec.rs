@@ -53,6 +53,16 @@ impl VehicleSpec {
         0.5 * self.length_m - self.rear_overhang_m
     }
 
+    /// Distance from the rear-axle centre to the body's farthest corner,
+    /// metres: no point of the body moves farther than
+    /// `distance × (1 + |curvature| × this)` while the rear axle drives
+    /// `distance` on an arc.
+    pub fn corner_radius_m(&self) -> f64 {
+        (self.length_m - self.rear_overhang_m)
+            .max(self.rear_overhang_m)
+            .hypot(0.5 * self.width_m)
+    }
+
     /// Smallest turning radius of the rear-axle centre, metres.
     pub fn min_turn_radius_m(&self) -> f64 {
         self.wheelbase_m / self.max_steer_rad.tan()

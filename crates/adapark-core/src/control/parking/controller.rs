@@ -519,10 +519,7 @@ impl ParkingController {
                 // Halfway through the tick no point of the footprint is
                 // farther than half its travel from where it ends: an end
                 // clear by that much more needs no second check.
-                let corner = (v.length_m - v.rear_overhang_m)
-                    .max(v.rear_overhang_m)
-                    .hypot(0.5 * v.width_m);
-                let half_travel = 0.5 * step.abs() * (1.0 + curvature.abs() * corner);
+                let half_travel = 0.5 * step.abs() * (1.0 + curvature.abs() * v.corner_radius_m());
                 let end = drive(pose, step, curvature);
                 let safe = clear(end, GUARD_MARGIN_M + half_travel)
                     || (clear(end, GUARD_MARGIN_M)
