@@ -139,6 +139,19 @@ pub struct ParkingController {
 /// how many travels of moving bodies (see [`Supervisor::travels`]).
 type Knowledge = (Vec<bool>, usize);
 
+/// [`aligned_in_slot`] for `vehicle` with its rear axle at `pose`, heading
+/// as `goal` does in `slot` ([`ParkingController::aligned`], taking the
+/// fields it reads, so that it can be asked while the tracker is borrowed).
+fn parked_at(vehicle: &VehicleSpec, goal: &ParkingGoal, slot: &ParkingSlot, pose: Pose) -> bool {
+    aligned_in_slot(
+        pose,
+        goal.heading,
+        slot,
+        vehicle.center_offset_m(),
+        [0.5 * vehicle.length_m, 0.5 * vehicle.width_m],
+    )
+}
+
 impl ParkingController {
     /// The controller for `vehicle` in `scenario`, in reverse when
     /// `reverse`; it starts in the approach.
@@ -172,14 +185,7 @@ impl ParkingController {
     /// True when the car whose rear axle is at `pose` is parked as far as
     /// the controller can tell (see [`aligned_in_slot`]).
     pub fn aligned(&self, pose: Pose) -> bool {
-        let v = &self.vehicle;
-        aligned_in_slot(
-            pose,
-            self.goal.heading,
-            &self.slot,
-            v.center_offset_m(),
-            [0.5 * v.length_m, 0.5 * v.width_m],
-        )
+        parked_at(&self.vehicle, &self.goal, &self.slot, pose)
     }
 
     /// What the plan knows: the bodies, and how many travels of moving
@@ -461,13 +467,7 @@ impl ParkingController {
             if cmd.remaining_m <= STOP_DISTANCE_M
                 || (last
                     && cmd.remaining_m <= FINAL_STOP_M
-                    && aligned_in_slot(
-                        pose,
-                        self.goal.heading,
-                        &self.slot,
-                        v.center_offset_m(),
-                        [0.5 * v.length_m, 0.5 * v.width_m],
-                    ))
+                    && parked_at(&v, &self.goal, &self.slot, pose))
             {
                 tracker.next_move();
                 self.stopped = true;
